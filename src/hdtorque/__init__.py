@@ -1,0 +1,31 @@
+"""hdtorque: torque control of harmonic-drive actuators.
+
+IMC feedback (section 2.2 of the paper) plus DOB-based repetitive learning of
+the torque ripple (section 3), with the analysis, simulation and
+identification tools to design and check them.
+"""
+
+from . import paper
+from .controllers import Controller, ImcParams, design_imc
+from .errors import (
+    ConfigError,
+    DataError,
+    DesignError,
+    HdtorqueError,
+    NumericalWarning,
+    ParameterError,
+    SimulationDiverged,
+    StabilityWarning,
+)
+from .lti import DiscreteFilter, DiscreteLTI, discretize
+from .plant import Harmonic, LinearPlant
+from .sim import Reference, SimulationResult, simulate
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "paper", "Controller", "ImcParams", "design_imc", "DiscreteFilter", "DiscreteLTI",
+    "discretize", "Harmonic", "LinearPlant", "Reference", "SimulationResult", "simulate",
+    "HdtorqueError", "ParameterError", "DesignError", "ConfigError", "DataError",
+    "SimulationDiverged", "NumericalWarning", "StabilityWarning",
+]

@@ -1,0 +1,52 @@
+"""The ``hdtorque`` command (typer).
+
+Every subcommand lives in its own module and registers itself on :data:`app`.
+Errors of hdtorque become one line on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+from ..errors import HdtorqueError
+
+__all__ = ["app", "main"]
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="Torque control of harmonic-drive actuators (IMC + DOB-based learning).")
+
+
+@app.callback()
+def _root() -> None:
+    """Torque control of harmonic-drive actuators (IMC + DOB-based learning)."""
+
+
+def _register() -> None:
+    from . import demo  # noqa: F401
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the console script; returns the exit code."""
+    _register()
+    try:
+        app(args=argv, standalone_mode=False)
+    except HdtorqueError as exc:
+        print(f"hdtorque: error: {exc}", file=sys.stderr)
+        return 2
+    except (typer.Abort, KeyboardInterrupt):
+        print("hdtorque: aborted", file=sys.stderr)
+        return 130
+    except typer.Exit as exc:
+        return exc.exit_code
+    except typer.exceptions.TyperException as exc:  # usage errors, bad parameters
+        if getattr(exc, "exit_code", 1) == 0:
+            return 0
+        print(f"hdtorque: error: {exc.format_message()}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

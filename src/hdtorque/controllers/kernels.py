@@ -1,0 +1,350 @@
+"""Compiled controller steps: one implementation for the simulator and ``step()``.
+
+Each sample is split in two phases so that a plant with direct feedthrough can
+be solved with the controller in the loop:
+
+* :func:`controller_output` computes the command from the state, r, y and q_m
+  and writes intermediate values to ``work``; it changes no state.
+* :func:`controller_update` advances filters and learning with the same inputs.
+
+Notes
+-----
+IMC (Fig. 2, eqs. (3)-(4)): ``u_fb = K [r - (y - y_m)]``, ``y_m = M u_fb`` with
+K = Q_im P_n^-1 and M = P_n. With direct feedthroughs D_K and D_M the loop
+``u_fb = C_K x_K + D_K (r - y + C_M x_M + D_M u_fb)`` is solved exactly.
+
+DOB estimate of the compensation error, eq. (6):
+``d_hat = Q_do u_fb - Q_do P_n^-1 y``.
+
+Learning in the motor-angle domain (section 3.3): one cycle is one motor
+revolution, between two multiples of 2 pi. A revolution is complete when it
+is left through the boundary opposite to the one it was entered by; only then
+is the learning updated, so reversals and stops never update on partial data.
+"""
+
+import math
+
+import numba as nb
+import numpy as np
+
+from ..lti.kernels import bank_output, bank_update
+from .layout import (
+    F_K,
+    F_MODEL,
+    F_QU,
+    F_QY,
+    I_KIND,
+    I_LEAD,
+    I_NGRID,
+    I_NORD,
+    I_NSPEED,
+    KIND_DOB_AFC,
+    KIND_DOB_FEEDBACK,
+    KIND_DOB_RLC,
+    KIND_DOB_RLC_MEMORY,
+    KIND_DOB_RLC_PC,
+    KIND_IMC,
+    KIND_RLC_ERROR,
+    N_FIXED_FLOATS,
+    N_FIXED_STATES,
+    P_ALPHA,
+    P_DT,
+    P_GAIN,
+    P_LEAK,
+    S_ACC_LEN,
+    S_CELL,
+    S_ENTRY,
+    S_ENTRY_VALID,
+    S_INIT,
+    S_LAST_SPEED,
+    S_NSAMP,
+    S_NUPD,
+    S_QPREV,
+    W_DHAT,
+    W_E,
+    W_EVENT,
+    W_U,
+    W_UFB,
+    W_UFF,
+    W_YM,
+)
+
+__all__ = ["controller_output", "controller_update", "controller_step", "controller_run"]
+
+TWO_PI = 2.0 * math.pi
+
+
+@nb.njit(cache=True)
+def _imc_output(A, B, C, D, order, X, r, y, work):
+    ymx = bank_output(A, B, C, D, order, X, F_MODEL, 0.0)
+    kx = bank_output(A, B, C, D, order, X, F_K, 0.0)
+    dk = D[F_K]
+    dm = D[F_MODEL]
+    u_fb = (kx + dk * (r - y + ymx)) / (1.0 - dk * dm)
+    y_m = ymx + dm * u_fb
+    work[W_UFB] = u_fb
+    work[W_YM] = y_m
+    work[W_E] = r - y + y_m
+    return u_fb
+
+
+@nb.njit(cache=True)
+def _fourier_synthesis(pf, pi, s, q):
+    """CTFS: u_ff = sum_m w_a cos(m q) + w_b sin(m q), eqs. (13), (16)."""
+    nord = pi[I_NORD]
+    u = 0.0
+    for j in range(nord):
+        m = pf[N_FIXED_FLOATS + j]
+        u += s[N_FIXED_STATES + 2 * j] * math.cos(m * q) + s[N_FIXED_STATES + 2 * j + 1] * math.sin(
+            m * q)
+    return u
+
+
+@nb.njit(cache=True)
+def _table_offset(pi):
+    return N_FIXED_STATES
+
+
+@nb.njit(cache=True)
+def _table_readout(pi, s, q):
+    """Periodic linear interpolation of the memory table between cell centres."""
+    n = pi[I_NGRID]
+    off = _table_offset(pi)
+    x = (q / TWO_PI - math.floor(q / TWO_PI)) * n - 0.5
+    j0 = int(math.floor(x))
+    frac = x - j0
+    j0 = j0 % n
+    j1 = (j0 + 1) % n
+    return (1.0 - frac) * s[off + j0] + frac * s[off + j1]
+
+
+@nb.njit(cache=True)
+def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
+    """Command u for this sample (no state change). See the module notes."""
+    kind = pi[I_KIND]
+    u_fb = _imc_output(A, B, C, D, order, X, r, y, work)
+    u_ff = 0.0
+    u = u_fb
+    if kind == KIND_DOB_FEEDBACK:
+        qyx = bank_output(A, B, C, D, order, X, F_QY, y)
+        qux = bank_output(A, B, C, D, order, X, F_QU, 0.0)
+        u = (u_fb - qyx + qux) / (1.0 - D[F_QU])
+        work[W_DHAT] = qyx - qux - D[F_QU] * u
+    elif kind == KIND_DOB_RLC or kind == KIND_DOB_AFC or kind == KIND_DOB_RLC_PC:
+        u_ff = _fourier_synthesis(pf, pi, s, q)
+        u = u_fb + u_ff
+    elif kind == KIND_DOB_RLC_MEMORY or kind == KIND_RLC_ERROR:
+        u_ff = _table_readout(pi, s, q)
+        u = u_fb + u_ff
+    work[W_UFF] = u_ff
+    work[W_U] = u
+    return u
+
+
+@nb.njit(cache=True)
+def _fourier_offsets(pi):
+    nord = pi[I_NORD]
+    w_off = N_FIXED_STATES
+    acc_off = w_off + 2 * nord
+    return nord, w_off, acc_off
+
+
+@nb.njit(cache=True)
+def _gain_at_speed(pf, pi, j, speed):
+    """Complex learning gain of order j at |speed| (rad/s), interpolated in the table."""
+    nord = pi[I_NORD]
+    ns = pi[I_NSPEED]
+    so = N_FIXED_FLOATS + nord
+    ro = so + ns
+    io = ro + ns * nord
+    sp = abs(speed)
+    if ns == 1 or sp <= pf[so]:
+        k = 0
+        frac = 0.0
+    elif sp >= pf[so + ns - 1]:
+        k = ns - 2
+        frac = 1.0
+    else:
+        k = 0
+        while pf[so + k + 1] < sp:
+            k += 1
+        frac = (sp - pf[so + k]) / (pf[so + k + 1] - pf[so + k])
+    if ns == 1:
+        return pf[ro + j], pf[io + j]
+    kre = (1 - frac) * pf[ro + k * nord + j] + frac * pf[ro + (k + 1) * nord + j]
+    kim = (1 - frac) * pf[io + k * nord + j] + frac * pf[io + (k + 1) * nord + j]
+    return kre, kim
+
+
+@nb.njit(cache=True)
+def _fourier_accumulate(pf, pi, s, sig, q, dq):
+    """CTFA over the angle: accumulate sig cos(mq) |dq| and sig sin(mq) |dq|, eq. (12)."""
+    nord, _, acc = _fourier_offsets(pi)
+    for j in range(nord):
+        m = pf[N_FIXED_FLOATS + j]
+        s[acc + 2 * j] += sig * math.cos(m * q) * dq
+        s[acc + 2 * j + 1] += sig * math.sin(m * q) * dq
+
+
+@nb.njit(cache=True)
+def _fourier_update(pf, pi, s, speed):
+    """w <- (1 - leak) w + K theta per order, eqs. (14), (17); K = 1 in the paper."""
+    nord, w, acc = _fourier_offsets(pi)
+    scale = 2.0 / s[S_ACC_LEN]
+    leak = pf[P_LEAK]
+    for j in range(nord):
+        a = s[acc + 2 * j] * scale
+        b = s[acc + 2 * j + 1] * scale
+        kre, kim = _gain_at_speed(pf, pi, j, speed)
+        if speed < 0.0:
+            kim = -kim  # e^{j m q} turns the other way when q_m decreases
+        s[w + 2 * j] = (1.0 - leak) * s[w + 2 * j] + kre * a + kim * b
+        s[w + 2 * j + 1] = (1.0 - leak) * s[w + 2 * j + 1] + kre * b - kim * a
+
+
+@nb.njit(cache=True)
+def _fourier_reset_acc(pi, s):
+    nord, _, acc = _fourier_offsets(pi)
+    for j in range(2 * nord):
+        s[acc + j] = 0.0
+
+
+@nb.njit(cache=True)
+def _table_accumulate(pi, s, sig, q, dq):
+    n = pi[I_NGRID]
+    off = _table_offset(pi)
+    j = int((q / TWO_PI - math.floor(q / TWO_PI)) * n)
+    if j >= n:
+        j = n - 1
+    s[off + n + j] += sig * dq
+    s[off + 2 * n + j] += dq
+
+
+@nb.njit(cache=True)
+def _table_update(pf, pi, s, gain, lead):
+    """u_ff^{i+1} = alpha u_ff^i + gain * signal^i(shifted by lead), eqs. (5)-(6).
+
+    alpha is the circular zero-phase low-pass [a, 1 - 2a, a] along the stored
+    cycle (a = pf[P_ALPHA]; a = 0 is alpha = 1).
+    """
+    n = pi[I_NGRID]
+    off = _table_offset(pi)
+    a = pf[P_ALPHA]
+    leak = pf[P_LEAK]
+    new = np.empty(n)
+    for j in range(n):
+        left = s[off + (j - 1) % n]
+        right = s[off + (j + 1) % n]
+        filt = a * left + (1.0 - 2.0 * a) * s[off + j] + a * right
+        k = (j + lead) % n
+        length = s[off + 2 * n + k]
+        inc = s[off + n + k] / length if length > 0.0 else 0.0
+        new[j] = (1.0 - leak) * filt + gain * inc
+    for j in range(n):
+        s[off + j] = new[j]
+        s[off + n + j] = 0.0
+        s[off + 2 * n + j] = 0.0
+
+
+@nb.njit(cache=True)
+def _table_reset_acc(pi, s):
+    n = pi[I_NGRID]
+    off = _table_offset(pi)
+    for j in range(n, 3 * n):
+        s[off + j] = 0.0
+
+
+@nb.njit(cache=True)
+def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
+    """Advance the controller's filters and learning after :func:`controller_output`.
+
+    Returns 1 when this sample completed a motor revolution and the learning
+    was updated, else 0.
+    """
+    kind = pi[I_KIND]
+    u_fb = work[W_UFB]
+    bank_update(A, B, C, D, order, X, F_K, work[W_E], tmp)
+    bank_update(A, B, C, D, order, X, F_MODEL, u_fb, tmp)
+    work[W_EVENT] = 0.0
+    if kind == KIND_IMC:
+        return 0
+    if kind == KIND_DOB_FEEDBACK:
+        bank_update(A, B, C, D, order, X, F_QU, work[W_U], tmp)
+        bank_update(A, B, C, D, order, X, F_QY, y, tmp)
+        return 0
+    d_hat = (bank_output(A, B, C, D, order, X, F_QU, u_fb)
+             - bank_output(A, B, C, D, order, X, F_QY, y))
+    bank_update(A, B, C, D, order, X, F_QU, u_fb, tmp)
+    bank_update(A, B, C, D, order, X, F_QY, y, tmp)
+    work[W_DHAT] = d_hat
+    if s[S_INIT] == 0.0:
+        s[S_INIT] = 1.0
+        s[S_QPREV] = q
+        s[S_CELL] = math.floor(q / TWO_PI)
+        return 0
+    dq = abs(q - s[S_QPREV])
+    dt = pf[P_DT]
+    if kind == KIND_DOB_AFC:
+        # Lu and Lin [5]: weights adapted continuously from the DOB output
+        nord, w, _ = _fourier_offsets(pi)
+        g = pf[P_GAIN] * dt
+        for j in range(nord):
+            m = pf[N_FIXED_FLOATS + j]
+            s[w + 2 * j] += g * d_hat * math.cos(m * q)
+            s[w + 2 * j + 1] += g * d_hat * math.sin(m * q)
+    elif kind == KIND_DOB_RLC or kind == KIND_DOB_RLC_PC:
+        _fourier_accumulate(pf, pi, s, d_hat, q, dq)
+    elif kind == KIND_DOB_RLC_MEMORY:
+        _table_accumulate(pi, s, d_hat, q, dq)
+    elif kind == KIND_RLC_ERROR:
+        _table_accumulate(pi, s, r - y, q, dq)
+    s[S_ACC_LEN] += dq
+    s[S_NSAMP] += 1.0
+    signed = q - s[S_QPREV]
+    s[S_QPREV] = q
+    cell = math.floor(q / TWO_PI)
+    if cell == s[S_CELL]:
+        return 0
+    boundary = max(cell, s[S_CELL])
+    complete = (s[S_ENTRY_VALID] == 1.0 and s[S_ENTRY] != boundary
+                and abs(cell - s[S_CELL]) == 1.0)
+    event = 0
+    if complete:
+        speed = math.copysign(s[S_ACC_LEN] / (s[S_NSAMP] * dt), signed)
+        s[S_LAST_SPEED] = speed
+        if kind == KIND_DOB_RLC or kind == KIND_DOB_RLC_PC:
+            _fourier_update(pf, pi, s, speed)
+        elif kind == KIND_DOB_RLC_MEMORY:
+            _table_update(pf, pi, s, 1.0, 0)
+        elif kind == KIND_RLC_ERROR:
+            _table_update(pf, pi, s, pf[P_GAIN], pi[I_LEAD])
+        s[S_NUPD] += 1.0
+        event = 1
+    if kind == KIND_DOB_RLC or kind == KIND_DOB_RLC_PC:
+        _fourier_reset_acc(pi, s)
+    elif kind == KIND_DOB_RLC_MEMORY or kind == KIND_RLC_ERROR:
+        _table_reset_acc(pi, s)
+    s[S_ENTRY] = boundary
+    s[S_ENTRY_VALID] = 1.0
+    s[S_CELL] = cell
+    s[S_ACC_LEN] = 0.0
+    s[S_NSAMP] = 0.0
+    work[W_EVENT] = float(event)
+    return event
+
+
+@nb.njit(cache=True)
+def controller_step(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
+    """Output then update: the call a hardware loop makes once per sample."""
+    u = controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q)
+    controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp)
+    return u
+
+
+@nb.njit(cache=True)
+def controller_run(A, B, C, D, order, X, pf, pi, s, work, r, y, q, u_out, uff_out):
+    """Step over recorded arrays (open loop in y): for replay and tests."""
+    tmp = np.empty(A.shape[1])
+    for k in range(r.shape[0]):
+        u_out[k] = controller_step(A, B, C, D, order, X, pf, pi, s, work, r[k], y[k], q[k], tmp)
+        uff_out[k] = work[W_UFF]

@@ -1,0 +1,213 @@
+"""Controller programs (frozen arrays) and the runtime :class:`Controller`.
+
+A design object turns itself into a :class:`ControllerProgram`; the simulator
+copies the program's initial state and runs the compiled kernels on it, and
+:class:`Controller` wraps the very same kernels for a user's hardware loop.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from ..lti.kernels import make_bank
+from .kernels import controller_step
+from .layout import (
+    I_KIND,
+    I_LEAD,
+    I_NGRID,
+    I_NMAP,
+    I_NORD,
+    I_NSPEED,
+    KIND_NAMES,
+    N_FIXED_FLOATS,
+    N_FIXED_STATES,
+    N_INTS,
+    N_WORK,
+    P_ALPHA,
+    P_DT,
+    P_GAIN,
+    P_LEAK,
+    P_MAP_HI,
+    P_MAP_LO,
+    S_NUPD,
+    W_DHAT,
+    W_UFB,
+    W_UFF,
+)
+
+__all__ = ["ControllerProgram", "Controller", "build_program"]
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ControllerProgram:
+    """Everything a controller kernel needs, as frozen arrays.
+
+    Attributes
+    ----------
+    name : str
+        CLI name of the controller (``"imc"``, ``"dob-rlc"``, ...).
+    bank : tuple of ndarray
+        ``(A, B, C, D, order)`` of the filter bank (see :mod:`hdtorque.lti.kernels`).
+    ints, floats : ndarray
+        Integer and float parameters (offsets in :mod:`hdtorque.controllers.layout`).
+    state0 : ndarray
+        Initial learning state.
+    dt : float
+        Sample period, s.
+    orders : tuple of float
+        Learned orders (cycles per motor revolution), empty for IMC.
+    """
+
+    name: str
+    bank: tuple
+    ints: np.ndarray
+    floats: np.ndarray
+    state0: np.ndarray
+    dt: float
+    orders: tuple = ()
+
+    @property
+    def n_weights(self) -> int:
+        """Length of the learned-state block recorded after each revolution."""
+        ni = int(self.ints[I_NORD])
+        ng = int(self.ints[I_NGRID])
+        return 2 * ni if ni else ng
+
+
+def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=(0.0,),
+                  gain_re=None, gain_im=None, n_grid: int = 0, lead_cells: int = 0,
+                  gain: float = 0.0, alpha: float = 0.0, leak: float = 0.0,
+                  map_bins: int = 0, map_range=(0.0, 0.0)) -> ControllerProgram:
+    """Pack a controller's realizations and parameters into a :class:`ControllerProgram`.
+
+    Parameters
+    ----------
+    name : str
+        Controller kind, one of :data:`hdtorque.controllers.layout.KIND_NAMES`.
+    realizations : sequence of DiscreteLTI
+        In bank order: K, P_n model, then (DOB kinds) Q_do and Q_do P_n^-1.
+    dt : float
+        Sample period, s.
+    orders : sequence of float
+        Learned orders (Fourier forms).
+    gain_speeds, gain_re, gain_im : sequences
+        Learning-gain table: |motor speed| grid (rad/s) and the complex gain per
+        (speed, order). Default: gain 1 (the paper's eq. (14)).
+    n_grid : int
+        Memory-table cells per revolution (memory forms).
+    lead_cells : int
+        Phase lead of the error-based repetitive controller, cells.
+    gain : float
+        Learning gain (rlc-error, dimensionless; dob-afc, 1/s).
+    alpha : float
+        Memory forms: neighbour weight of the alpha low-pass.
+    leak : float
+        Leakage of the learned state per update.
+    map_bins, map_range : int, (float, float)
+        Speed-indexed map of learned weights (number of bins, |speed| range rad/s).
+    """
+    kind = KIND_NAMES[name]
+    orders = tuple(float(m) for m in orders)
+    nord = len(orders)
+    speeds = np.asarray(gain_speeds, float)
+    ns = speeds.size
+    kre = np.ones((ns, nord)) if gain_re is None else np.asarray(gain_re, float).reshape(ns, nord)
+    kim = np.zeros((ns, nord)) if gain_im is None else np.asarray(gain_im, float).reshape(ns, nord)
+    ints = np.zeros(N_INTS, np.int64)
+    ints[I_KIND] = kind
+    ints[I_NORD] = nord
+    ints[I_NSPEED] = ns
+    ints[I_NGRID] = n_grid
+    ints[I_LEAD] = lead_cells
+    ints[I_NMAP] = map_bins
+    fixed = np.zeros(N_FIXED_FLOATS)
+    fixed[P_DT] = dt
+    fixed[P_GAIN] = gain
+    fixed[P_ALPHA] = alpha
+    fixed[P_LEAK] = leak
+    fixed[P_MAP_LO], fixed[P_MAP_HI] = map_range
+    floats = np.concatenate([fixed, np.asarray(orders, float), speeds, kre.ravel(), kim.ravel()])
+    n_state = N_FIXED_STATES + 4 * nord + 3 * n_grid + 2 * nord * map_bins + map_bins
+    bank = make_bank(list(realizations))
+    return ControllerProgram(name, bank, ints, floats, np.zeros(n_state), dt, orders)
+
+
+class Controller:
+    """A controller for a hardware loop: ``u = ctrl.step(r, y, q_m)`` once per sample.
+
+    It runs the compiled kernel the simulator runs, on its own copy of the
+    program's state.
+
+    Parameters
+    ----------
+    program : ControllerProgram
+        From a design's ``program()`` method.
+
+    Examples
+    --------
+    >>> from hdtorque.controllers import ImcParams, design_imc
+    >>> ctrl = design_imc(ImcParams()).controller()
+    >>> u = ctrl.step(1.0, 0.0)
+    >>> ctrl.reset(); u == ctrl.step(1.0, 0.0)
+    True
+    """
+
+    def __init__(self, program: ControllerProgram):
+        self.program = program
+        self._X = np.zeros_like(program.bank[1])
+        self._s = program.state0.copy()
+        self._work = np.zeros(N_WORK)
+        self._tmp = np.zeros(program.bank[1].shape[1])
+
+    @property
+    def dt(self) -> float:
+        """Sample period the controller was designed for, s."""
+        return self.program.dt
+
+    def reset(self) -> None:
+        """Return to the initial state (filters at rest, nothing learned)."""
+        self._X[:] = 0.0
+        self._s[:] = self.program.state0
+        self._work[:] = 0.0
+
+    def step(self, r: float, y: float, q_m: float = 0.0) -> float:
+        """One sample: reference r (Nm), measured torque y (Nm), motor angle q_m (rad) -> u (Nm)."""
+        A, B, C, D, order = self.program.bank
+        return controller_step(A, B, C, D, order, self._X, self.program.floats,
+                               self.program.ints, self._s, self._work, float(r), float(y),
+                               float(q_m), self._tmp)
+
+    @property
+    def u_fb(self) -> float:
+        """IMC feedback command of the last sample, Nm."""
+        return float(self._work[W_UFB])
+
+    @property
+    def u_ff(self) -> float:
+        """Learned feedforward of the last sample, Nm."""
+        return float(self._work[W_UFF])
+
+    @property
+    def d_hat(self) -> float:
+        """DOB estimate of the compensation error of the last sample (eq. (6)), Nm."""
+        return float(self._work[W_DHAT])
+
+    @property
+    def revolutions_learned(self) -> int:
+        """Number of learning updates so far."""
+        return int(self._s[S_NUPD])
+
+    def learned_state(self) -> np.ndarray:
+        """Copy of the full learning state (weights, tables, map)."""
+        return self._s.copy()
+
+    def load_state(self, state) -> None:
+        """Restore a state saved with :meth:`learned_state`."""
+        state = np.asarray(state, float)
+        if state.shape != self._s.shape:
+            from ..errors import ParameterError
+
+            raise ParameterError(f"state must have shape {self._s.shape}, got {state.shape}")
+        self._s[:] = state

@@ -1,0 +1,75 @@
+"""Compiled one-sample and whole-array steps of discrete state-space filters.
+
+A filter bank stores several SISO filters padded to a common order, so that a
+controller kernel can step any of them by index with no allocation:
+``A[f]`` is (nmax, nmax), ``B[f]``, ``C[f]``, ``X[f]`` are (nmax,), ``D[f]``
+scalar, ``order[f]`` the true order.
+"""
+
+import numba as nb
+import numpy as np
+
+__all__ = ["bank_step", "bank_output", "bank_update", "filter_run", "make_bank"]
+
+
+@nb.njit(cache=True, inline="always")
+def bank_output(A, B, C, D, order, X, f, u):
+    """Output y = C x + D u of filter ``f`` without advancing its state."""
+    y = D[f] * u
+    for i in range(order[f]):
+        y += C[f, i] * X[f, i]
+    return y
+
+
+@nb.njit(cache=True, inline="always")
+def bank_update(A, B, C, D, order, X, f, u, tmp):
+    """Advance filter ``f``: x <- A x + B u (``tmp`` is scratch of length nmax)."""
+    n = order[f]
+    for i in range(n):
+        acc = B[f, i] * u
+        for j in range(n):
+            acc += A[f, i, j] * X[f, j]
+        tmp[i] = acc
+    for i in range(n):
+        X[f, i] = tmp[i]
+
+
+@nb.njit(cache=True, inline="always")
+def bank_step(A, B, C, D, order, X, f, u, tmp):
+    """One sample of filter ``f``: returns y[k], then advances the state."""
+    y = bank_output(A, B, C, D, order, X, f, u)
+    bank_update(A, B, C, D, order, X, f, u, tmp)
+    return y
+
+
+@nb.njit(cache=True)
+def filter_run(A, B, C, D, order, X, f, u, y):
+    """Run filter ``f`` over the array ``u`` into ``y``, continuing from its state."""
+    tmp = np.empty(A.shape[1])
+    for k in range(u.shape[0]):
+        y[k] = bank_step(A, B, C, D, order, X, f, u[k], tmp)
+
+
+def make_bank(realizations):
+    """Pack :class:`~hdtorque.lti.DiscreteLTI` objects into bank arrays.
+
+    Returns
+    -------
+    tuple
+        ``(A, B, C, D, order)`` arrays; the state array is ``np.zeros_like(B)``.
+    """
+    nmax = max([1] + [r.order for r in realizations])
+    nf = max(1, len(realizations))
+    A = np.zeros((nf, nmax, nmax))
+    B = np.zeros((nf, nmax))
+    C = np.zeros((nf, nmax))
+    D = np.zeros(nf)
+    order = np.zeros(nf, np.int64)
+    for f, r in enumerate(realizations):
+        n = r.order
+        A[f, :n, :n] = r.A
+        B[f, :n] = r.B
+        C[f, :n] = r.C
+        D[f] = r.D
+        order[f] = n
+    return A, B, C, D, order

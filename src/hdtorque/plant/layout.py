@@ -1,0 +1,39 @@
+"""Index layout of the physical actuator's parameter and state arrays."""
+
+__all__ = [
+    "PP_GEAR", "PP_JM", "PP_JL", "PP_BM", "PP_TC", "PP_WS", "PP_C", "PP_WE", "PP_ZE",
+    "PP_G", "PP_K1", "PP_K2", "PP_K3", "PP_D1", "PP_D2", "PP_T1", "PP_T2", "PP_NSUB",
+    "PP_CLAMP", "PP_NKE", "PP_KE", "N_PP_FIXED",
+    "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X",
+]
+
+PP_GEAR = 0   # gear ratio N
+PP_JM = 1     # motor + wave-generator inertia, load side, kg m^2
+PP_JL = 2     # load inertia, kg m^2
+PP_BM = 3     # motor viscous friction, load side, Nm s/rad
+PP_TC = 4     # motor Coulomb friction, load side, Nm
+PP_WS = 5     # Coulomb smoothing speed, load side, rad/s
+PP_C = 6      # structural damping across the compliance, Nm s/rad
+PP_WE = 7     # drive-electronics natural frequency, rad/s
+PP_ZE = 8     # drive-electronics damping ratio
+PP_G = 9      # pendulum gravity torque peak, Nm
+PP_K1 = 10    # series stiffness below the first breakpoint, Nm/rad
+PP_K2 = 11    # ... between the breakpoints
+PP_K3 = 12    # ... above the second breakpoint
+PP_D1 = 13    # twist at the first breakpoint, rad
+PP_D2 = 14    # twist at the second breakpoint, rad
+PP_T1 = 15    # torque at the first breakpoint, Nm
+PP_T2 = 16    # torque at the second breakpoint, Nm
+PP_NSUB = 17  # RK4 sub-steps per sample
+PP_CLAMP = 18  # 1: load clamped (theta_L fixed)
+PP_NKE = 19   # number of kinematic-error harmonics
+PP_KE = 20    # (order, amplitude rad, phase rad) per harmonic follow
+N_PP_FIXED = 20
+
+X_TM = 0      # motor torque from the drive electronics, Nm (load side)
+X_DTM = 1     # its derivative, Nm/s
+X_THM = 2     # motor angle referred to the load, q_m / N, rad
+X_WM = 3      # its speed, rad/s
+X_THL = 4     # load angle, rad
+X_WL = 5      # load speed, rad/s
+N_X = 6

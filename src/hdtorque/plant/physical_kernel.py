@@ -1,0 +1,166 @@
+"""Compiled dynamics of the physical harmonic-drive actuator (load-side quantities).
+
+State x = [tau_m, dtau_m, theta_m, omega_m, theta_L, omega_L] with
+theta_m = q_m / N. Equations::
+
+    tau_m'' = w_e^2 (u - tau_m) - 2 z_e w_e tau_m'                  drive electronics
+    delta   = theta_m + theta_ke(q_m) - theta_L                         twist
+    tau_s   = f(delta) + c delta'                                       transmitted torque
+    J_m omega_m' = tau_m - (1 + d theta_ke/d theta_m) tau_s
+                   - b_m omega_m - tau_c tanh(omega_m / w_s)
+    J_L omega_L' = tau_s + G sin(theta_L)                              pendulum
+
+f is the piecewise-linear stiffening of the gear in series with the sensor;
+theta_ke(q_m) = sum_i a_i sin(m_i q_m + phi_i) is the kinematic error. The
+pendulum's angle is measured from its upper position, so that a sensed torque
+r = -G sin(q_m/N) holds the load at constant speed (section 3.3).
+"""
+
+import math
+
+import numba as nb
+
+from .layout import (
+    N_PP_FIXED,
+    PP_BM,
+    PP_C,
+    PP_CLAMP,
+    PP_D1,
+    PP_D2,
+    PP_G,
+    PP_GEAR,
+    PP_JL,
+    PP_JM,
+    PP_K1,
+    PP_K2,
+    PP_K3,
+    PP_NKE,
+    PP_NSUB,
+    PP_T1,
+    PP_T2,
+    PP_TC,
+    PP_WE,
+    PP_WS,
+    PP_ZE,
+    X_THL,
+    X_THM,
+    X_TM,
+    X_WL,
+    X_WM,
+)
+
+__all__ = ["spring_torque", "kinematic_error", "transmitted_torque", "physical_measure",
+           "physical_motion", "physical_advance", "physical_derivative"]
+
+
+@nb.njit(cache=True, inline="always")
+def spring_torque(pp, delta):
+    """Piecewise-linear series stiffness f(delta), Nm (odd in delta)."""
+    a = abs(delta)
+    if a <= pp[PP_D1]:
+        f = pp[PP_K1] * a
+    elif a <= pp[PP_D2]:
+        f = pp[PP_T1] + pp[PP_K2] * (a - pp[PP_D1])
+    else:
+        f = pp[PP_T2] + pp[PP_K3] * (a - pp[PP_D2])
+    return f if delta >= 0.0 else -f
+
+
+@nb.njit(cache=True, inline="always")
+def kinematic_error(pp, q):
+    """Kinematic error theta_ke(q_m) (rad, load side) and d theta_ke / d q_m."""
+    n = int(pp[PP_NKE])
+    e = 0.0
+    de = 0.0
+    for i in range(n):
+        o = N_PP_FIXED + 3 * i
+        arg = pp[o] * q + pp[o + 2]
+        e += pp[o + 1] * math.sin(arg)
+        de += pp[o + 1] * pp[o] * math.cos(arg)
+    return e, de
+
+
+@nb.njit(cache=True, inline="always")
+def transmitted_torque(pp, tm, wm, thl, wl, thm):
+    """Torque through the gear and sensor, Nm, and the reaction factor on the motor."""
+    q = pp[PP_GEAR] * thm
+    e, de = kinematic_error(pp, q)
+    dgear = 1.0 + pp[PP_GEAR] * de
+    delta = thm + e - thl
+    ddelta = dgear * wm - wl
+    return spring_torque(pp, delta) + pp[PP_C] * ddelta, dgear
+
+
+@nb.njit(cache=True)
+def physical_measure(pp, x):
+    """Transmitted torque the sensor sees, Nm."""
+    ts, _ = transmitted_torque(pp, x[X_TM], x[X_WM], x[X_THL], x[X_WL], x[X_THM])
+    return ts
+
+
+@nb.njit(cache=True)
+def physical_motion(pp, x):
+    """Motor angle q_m (rad), motor speed (rad/s, motor side) and load speed (rad/s)."""
+    n = pp[PP_GEAR]
+    return n * x[X_THM], n * x[X_WM], x[X_WL]
+
+
+@nb.njit(cache=True, inline="always")
+def physical_derivative(pp, u, tm, dtm, thm, wm, thl, wl):
+    """Right-hand side of the actuator's equations (see the module notes)."""
+    we = pp[PP_WE]
+    ddtm = we * we * (u - tm) - 2.0 * pp[PP_ZE] * we * dtm
+    ts, dgear = transmitted_torque(pp, tm, wm, thl, wl, thm)
+    fric = pp[PP_BM] * wm + pp[PP_TC] * math.tanh(wm / pp[PP_WS])
+    dwm = (tm - dgear * ts - fric) / pp[PP_JM]
+    if pp[PP_CLAMP] > 0.5:
+        dwl = 0.0
+        dthl = 0.0
+    else:
+        dwl = (ts + pp[PP_G] * math.sin(thl)) / pp[PP_JL]
+        dthl = wl
+    return dtm, ddtm, wm, dwm, dthl, dwl
+
+
+@nb.njit(cache=True)
+def physical_advance(pp, x, u, r, dt, ideal):
+    """Advance the state over one sample with the command ``u`` held (RK4 sub-steps).
+
+    With ``ideal`` the output torque is imposed equal to ``r`` on a rigid
+    transmission (theta_L = q_m / N): the check of the pendulum's signs.
+    """
+    nsub = int(pp[PP_NSUB])
+    h = dt / nsub
+    if ideal:
+        for _ in range(nsub):
+            th, w = x[X_THL], x[X_WL]
+            jl = pp[PP_JL]
+            g = pp[PP_G]
+            k1t, k1w = w, (r + g * math.sin(th)) / jl
+            k2t, k2w = w + 0.5 * h * k1w, (r + g * math.sin(th + 0.5 * h * k1t)) / jl
+            k3t, k3w = w + 0.5 * h * k2w, (r + g * math.sin(th + 0.5 * h * k2t)) / jl
+            k4t, k4w = w + h * k3w, (r + g * math.sin(th + h * k3t)) / jl
+            x[X_THL] = th + h / 6.0 * (k1t + 2 * k2t + 2 * k3t + k4t)
+            x[X_WL] = w + h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w)
+            x[X_THM] = x[X_THL]
+            x[X_WM] = x[X_WL]
+        return
+    for _ in range(nsub):
+        x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
+        a0, a1, a2, a3, a4, a5 = physical_derivative(pp, u, x0, x1, x2, x3, x4, x5)
+        b0, b1, b2, b3, b4, b5 = physical_derivative(
+            pp, u, x0 + 0.5 * h * a0, x1 + 0.5 * h * a1, x2 + 0.5 * h * a2,
+            x3 + 0.5 * h * a3, x4 + 0.5 * h * a4, x5 + 0.5 * h * a5)
+        c0, c1, c2, c3, c4, c5 = physical_derivative(
+            pp, u, x0 + 0.5 * h * b0, x1 + 0.5 * h * b1, x2 + 0.5 * h * b2,
+            x3 + 0.5 * h * b3, x4 + 0.5 * h * b4, x5 + 0.5 * h * b5)
+        d0, d1, d2, d3, d4, d5 = physical_derivative(
+            pp, u, x0 + h * c0, x1 + h * c1, x2 + h * c2, x3 + h * c3, x4 + h * c4,
+            x5 + h * c5)
+        s = h / 6.0
+        x[0] = x0 + s * (a0 + 2 * b0 + 2 * c0 + d0)
+        x[1] = x1 + s * (a1 + 2 * b1 + 2 * c1 + d1)
+        x[2] = x2 + s * (a2 + 2 * b2 + 2 * c2 + d2)
+        x[3] = x3 + s * (a3 + 2 * b3 + 2 * c3 + d3)
+        x[4] = x4 + s * (a4 + 2 * b4 + 2 * c4 + d4)
+        x[5] = x5 + s * (a5 + 2 * b5 + 2 * c5 + d5)

@@ -1,0 +1,64 @@
+"""Index layout of the simulator's flat parameter arrays (see :mod:`hdtorque.sim.core`)."""
+
+__all__ = [
+    "PLANT_LINEAR", "PLANT_PHYSICAL",
+    "R_AMP_Q", "R_GEAR", "R_OFF_HI", "R_OFF_LO", "R_Q_SWITCH", "R_AMP_T", "R_FREQ_T",
+    "R_PHASE_T", "R_CONST", "N_REF",
+    "IO_NOISE_STD", "IO_RESOLUTION", "IO_DAC_BITS", "IO_DAC_RANGE", "IO_DELAY", "IO_SEED",
+    "IO_IDEAL_TRACKING", "N_IO",
+    "ST_MODE", "ST_REVS", "ST_MAX_REVS", "ST_SPEED0", "ST_Q_SWITCH", "ST_Y_LIMIT", "N_STOP",
+    "STOP_STEPS", "STOP_REVOLUTIONS", "STOP_VARIABLE_SPEED",
+    "CH_T", "CH_Q", "CH_SPEED", "CH_R", "CH_Y", "CH_U", "CH_UFF", "CH_DHAT", "CH_YTRUE",
+    "CH_LOAD_SPEED", "N_CH",
+]
+
+PLANT_LINEAR = 0
+PLANT_PHYSICAL = 1
+
+# reference r(t, q_m) = amp_q sin(q_m/N) + (q_m >= q_sw ? off_hi : off_lo)
+#                      + amp_t sin(2 pi f t + phase) + const
+R_AMP_Q = 0
+R_GEAR = 1
+R_OFF_HI = 2
+R_OFF_LO = 3
+R_Q_SWITCH = 4
+R_AMP_T = 5
+R_FREQ_T = 6
+R_PHASE_T = 7
+R_CONST = 8
+N_REF = 9
+
+# sensor, D/A converter and computation delay
+IO_NOISE_STD = 0     # torque-sensor noise, Nm rms
+IO_RESOLUTION = 1    # torque-sensor resolution, Nm (0: none)
+IO_DAC_BITS = 2      # D/A converter bits (0: ideal)
+IO_DAC_RANGE = 3     # D/A full scale, +- Nm (load side)
+IO_DELAY = 4         # samples of computation delay (0 or 1)
+IO_SEED = 5          # noise seed
+IO_IDEAL_TRACKING = 6  # 1: the sensed torque is forced to equal r (physical plant only)
+N_IO = 8
+
+# when to stop
+ST_MODE = 0
+ST_REVS = 1        # complete motor revolutions to run (mode revolutions)
+ST_MAX_REVS = 2    # upper bound on revolutions (variable speed)
+ST_SPEED0 = 3      # |initial speed|, rad/s: variable speed stops below it after the switch
+ST_Q_SWITCH = 4    # switching angle of eq. (18), rad
+ST_Y_LIMIT = 5     # |y| or |state| above this is divergence
+N_STOP = 8
+STOP_STEPS = 0
+STOP_REVOLUTIONS = 1
+STOP_VARIABLE_SPEED = 2
+
+# recorded channels
+CH_T = 0
+CH_Q = 1        # motor angle, rad
+CH_SPEED = 2    # motor speed, rad/s
+CH_R = 3
+CH_Y = 4        # measured torque, Nm
+CH_U = 5        # command sent to the D/A converter, Nm
+CH_UFF = 6
+CH_DHAT = 7
+CH_YTRUE = 8    # transmitted torque before the sensor, Nm
+CH_LOAD_SPEED = 9  # load speed, rad/s (physical plant)
+N_CH = 10
