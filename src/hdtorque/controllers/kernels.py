@@ -25,7 +25,6 @@ is the learning updated, so reversals and stops never update on partial data.
 import math
 
 import numba as nb
-import numpy as np
 
 from ..lti.kernels import bank_output, bank_update
 from .layout import (
@@ -74,7 +73,7 @@ __all__ = ["controller_output", "controller_update", "controller_step", "control
 TWO_PI = 2.0 * math.pi
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _imc_output(A, B, C, D, order, X, r, y, work):
     ymx = bank_output(A, B, C, D, order, X, F_MODEL, 0.0)
     kx = bank_output(A, B, C, D, order, X, F_K, 0.0)
@@ -88,7 +87,7 @@ def _imc_output(A, B, C, D, order, X, r, y, work):
     return u_fb
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _fourier_synthesis(pf, pi, s, q):
     """CTFS: u_ff = sum_m w_a cos(m q) + w_b sin(m q), eqs. (13), (16)."""
     nord = pi[I_NORD]
@@ -100,12 +99,12 @@ def _fourier_synthesis(pf, pi, s, q):
     return u
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _table_offset(pi):
     return N_FIXED_STATES
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _table_readout(pi, s, q):
     """Periodic linear interpolation of the memory table between cell centres."""
     n = pi[I_NGRID]
@@ -118,7 +117,7 @@ def _table_readout(pi, s, q):
     return (1.0 - frac) * s[off + j0] + frac * s[off + j1]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
     """Command u for this sample (no state change). See the module notes."""
     kind = pi[I_KIND]
@@ -141,7 +140,7 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
     return u
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _fourier_offsets(pi):
     nord = pi[I_NORD]
     w_off = N_FIXED_STATES
@@ -149,7 +148,7 @@ def _fourier_offsets(pi):
     return nord, w_off, acc_off
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _gain_at_speed(pf, pi, j, speed):
     """Complex learning gain of order j at |speed| (rad/s), interpolated in the table."""
     nord = pi[I_NORD]
@@ -176,7 +175,7 @@ def _gain_at_speed(pf, pi, j, speed):
     return kre, kim
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _fourier_accumulate(pf, pi, s, sig, q, dq):
     """CTFA over the angle: accumulate sig cos(mq) |dq| and sig sin(mq) |dq|, eq. (12)."""
     nord, _, acc = _fourier_offsets(pi)
@@ -186,7 +185,7 @@ def _fourier_accumulate(pf, pi, s, sig, q, dq):
         s[acc + 2 * j + 1] += sig * math.sin(m * q) * dq
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _fourier_update(pf, pi, s, speed):
     """w <- (1 - leak) w + K theta per order, eqs. (14), (17); K = 1 in the paper."""
     nord, w, acc = _fourier_offsets(pi)
@@ -202,14 +201,14 @@ def _fourier_update(pf, pi, s, speed):
         s[w + 2 * j + 1] = (1.0 - leak) * s[w + 2 * j + 1] + kre * b - kim * a
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _fourier_reset_acc(pi, s):
     nord, _, acc = _fourier_offsets(pi)
     for j in range(2 * nord):
         s[acc + j] = 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _table_accumulate(pi, s, sig, q, dq):
     n = pi[I_NGRID]
     off = _table_offset(pi)
@@ -220,7 +219,7 @@ def _table_accumulate(pi, s, sig, q, dq):
     s[off + 2 * n + j] += dq
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _table_update(pf, pi, s, gain, lead):
     """u_ff^{i+1} = alpha u_ff^i + gain * signal^i(shifted by lead), eqs. (5)-(6).
 
@@ -231,22 +230,22 @@ def _table_update(pf, pi, s, gain, lead):
     off = _table_offset(pi)
     a = pf[P_ALPHA]
     leak = pf[P_LEAK]
-    new = np.empty(n)
+    first = s[off]
+    left = s[off + n - 1]
     for j in range(n):
-        left = s[off + (j - 1) % n]
-        right = s[off + (j + 1) % n]
-        filt = a * left + (1.0 - 2.0 * a) * s[off + j] + a * right
+        cur = s[off + j]
+        right = s[off + j + 1] if j < n - 1 else first
+        filt = a * left + (1.0 - 2.0 * a) * cur + a * right
+        left = cur
         k = (j + lead) % n
         length = s[off + 2 * n + k]
         inc = s[off + n + k] / length if length > 0.0 else 0.0
-        new[j] = (1.0 - leak) * filt + gain * inc
-    for j in range(n):
-        s[off + j] = new[j]
-        s[off + n + j] = 0.0
-        s[off + 2 * n + j] = 0.0
+        s[off + j] = (1.0 - leak) * filt + gain * inc
+    for j in range(n, 3 * n):
+        s[off + j] = 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _table_reset_acc(pi, s):
     n = pi[I_NGRID]
     off = _table_offset(pi)
@@ -254,7 +253,7 @@ def _table_reset_acc(pi, s):
         s[off + j] = 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """Advance the controller's filters and learning after :func:`controller_output`.
 
@@ -333,7 +332,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     return event
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, _nrt=False)  # see hdtorque.sim.core.run_loop
 def controller_step(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """Output then update: the call a hardware loop makes once per sample."""
     u = controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q)
@@ -341,10 +340,9 @@ def controller_step(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     return u
 
 
-@nb.njit(cache=True)
-def controller_run(A, B, C, D, order, X, pf, pi, s, work, r, y, q, u_out, uff_out):
+@nb.njit(cache=True, _nrt=False)
+def controller_run(A, B, C, D, order, X, pf, pi, s, work, r, y, q, u_out, uff_out, tmp):
     """Step over recorded arrays (open loop in y): for replay and tests."""
-    tmp = np.empty(A.shape[1])
     for k in range(r.shape[0]):
         u_out[k] = controller_step(A, B, C, D, order, X, pf, pi, s, work, r[k], y[k], q[k], tmp)
         uff_out[k] = work[W_UFF]

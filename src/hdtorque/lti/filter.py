@@ -54,5 +54,5 @@ class DiscreteFilter:
         """Filter a whole array, continuing from the current state."""
         u = np.ascontiguousarray(u, float)
         y = np.empty_like(u)
-        filter_run(self._A, self._B, self._C, self._D, self._order, self._X, 0, u, y)
+        filter_run(self._A, self._B, self._C, self._D, self._order, self._X, 0, u, y, self._tmp)
         return y

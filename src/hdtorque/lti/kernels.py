@@ -42,10 +42,9 @@ def bank_step(A, B, C, D, order, X, f, u, tmp):
     return y
 
 
-@nb.njit(cache=True)
-def filter_run(A, B, C, D, order, X, f, u, y):
+@nb.njit(cache=True, _nrt=False)  # no refcounting in the loop; scratch passed in
+def filter_run(A, B, C, D, order, X, f, u, y, tmp):
     """Run filter ``f`` over the array ``u`` into ``y``, continuing from its state."""
-    tmp = np.empty(A.shape[1])
     for k in range(u.shape[0]):
         y[k] = bank_step(A, B, C, D, order, X, f, u[k], tmp)
 

@@ -34,6 +34,8 @@ from .layout import (
     PP_K1,
     PP_K2,
     PP_K3,
+    PP_KE_INTEGER,
+    PP_KE_TRIG,
     PP_NKE,
     PP_NSUB,
     PP_T1,
@@ -68,10 +70,30 @@ def spring_torque(pp, delta):
 
 @nb.njit(cache=True, inline="always")
 def kinematic_error(pp, q):
-    """Kinematic error theta_ke(q_m) (rad, load side) and d theta_ke / d q_m."""
+    """Kinematic error theta_ke(q_m) (rad, load side) and d theta_ke / d q_m.
+
+    Integer orders use the angle-addition recurrence from one sin/cos pair.
+    """
     n = int(pp[PP_NKE])
     e = 0.0
     de = 0.0
+    if pp[PP_KE_INTEGER] > 0.5:
+        s1 = math.sin(q)
+        c1 = math.cos(q)
+        sk, ck = 0.0, 1.0
+        m = 0
+        for i in range(n):
+            o = N_PP_FIXED + 3 * i
+            target = int(pp[o])
+            while m < target:
+                sk, ck = sk * c1 + ck * s1, ck * c1 - sk * s1
+                m += 1
+            # sin(m q + phi) = sin(mq) cos(phi) + cos(mq) sin(phi)
+            cp = pp[PP_KE_TRIG + 2 * i]
+            sp = pp[PP_KE_TRIG + 2 * i + 1]
+            e += pp[o + 1] * (sk * cp + ck * sp)
+            de += pp[o + 1] * pp[o] * (ck * cp - sk * sp)
+        return e, de
     for i in range(n):
         o = N_PP_FIXED + 3 * i
         arg = pp[o] * q + pp[o + 2]
@@ -91,14 +113,14 @@ def transmitted_torque(pp, tm, wm, thl, wl, thm):
     return spring_torque(pp, delta) + pp[PP_C] * ddelta, dgear
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def physical_measure(pp, x):
     """Transmitted torque the sensor sees, Nm."""
     ts, _ = transmitted_torque(pp, x[X_TM], x[X_WM], x[X_THL], x[X_WL], x[X_THM])
     return ts
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def physical_motion(pp, x):
     """Motor angle q_m (rad), motor speed (rad/s, motor side) and load speed (rad/s)."""
     n = pp[PP_GEAR]
@@ -122,7 +144,7 @@ def physical_derivative(pp, u, tm, dtm, thm, wm, thl, wl):
     return dtm, ddtm, wm, dwm, dthl, dwl
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def physical_advance(pp, x, u, r, dt, ideal):
     """Advance the state over one sample with the command ``u`` held (RK4 sub-steps).
 

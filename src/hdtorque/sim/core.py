@@ -99,11 +99,13 @@ def _quantize(u, bits, full_scale):
     return math.floor(u / lsb + 0.5) * lsb
 
 
-@nb.njit(cache=True)
+# _nrt=False: no reference counting of the many array arguments in the hot
+# loop (it cost ~5x); the loop therefore allocates nothing (scratch is passed in).
+@nb.njit(cache=True, _nrt=False)
 def run_loop(n_max, dt, plant_kind, pA, pB, pC, pD, porder, pX, lp, pp, px,
              cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, n_weights,
-             rp, io, stop, out, weights_out):
-    """Run the closed loop for at most ``n_max`` samples.
+             rp, io, stop, out, weights_out, ctmp, ptmp):
+    """Run the closed loop for at most ``n_max`` samples (``ctmp``, ``ptmp``: scratch).
 
     Returns
     -------
@@ -114,8 +116,6 @@ def run_loop(n_max, dt, plant_kind, pA, pB, pC, pD, porder, pX, lp, pp, px,
     diverged_at : int
         Sample at which the run diverged, or -1.
     """
-    ctmp = np.empty(cA.shape[1])
-    ptmp = np.empty(pA.shape[1])
     np.random.seed(int(io[IO_SEED]))  # noqa: NPY002 (numba's per-thread generator)
     noise = io[IO_NOISE_STD]
     res = io[IO_RESOLUTION]

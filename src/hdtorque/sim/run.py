@@ -134,7 +134,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     pX = np.zeros_like(pbank[1])
     args = (n_max, dt, kind, *pbank, pX, lp, pp, px, cA, cB, cC, cD, corder, cX,
             program.floats, program.ints, cs, cwork, program.n_weights, reference.array(), io,
-            stop, out, weights)
+            stop, out, weights, np.zeros(cA.shape[1]), np.zeros(pbank[0].shape[1]))
     run_loop(0, *args[1:])  # compile (or load from cache) outside the timing
     t0 = time.perf_counter()
     n, n_upd, div = run_loop(*args)

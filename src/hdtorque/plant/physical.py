@@ -1,0 +1,360 @@
+"""Physical model of a harmonic-drive actuator like the paper's SD-25B.
+
+Quantities are referred to the load side of the gear. The dynamics are in
+:mod:`hdtorque.plant.physical_kernel`; this module holds the parameters with
+their sources, builds the arrays of the compiled core, and linearizes.
+
+Sources of the defaults: "P_n" means chosen so that the load-clamped
+linearization reproduces the identified model of eq. (1); "catalog" means a
+size-25 harmonic-drive catalog (stiffness, transmission accuracy); "paper" is
+section 2.1/3.3; "assumption" is ours and says so.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import control
+import numpy as np
+
+from .. import paper
+from .._validate import finite, in_range, nonnegative, positive
+from ..errors import ParameterError
+from .layout import (
+    MAX_KE,
+    N_PP_FIXED,
+    N_X,
+    PP_BM,
+    PP_C,
+    PP_CLAMP,
+    PP_D1,
+    PP_D2,
+    PP_G,
+    PP_GEAR,
+    PP_JL,
+    PP_JM,
+    PP_K1,
+    PP_K2,
+    PP_K3,
+    PP_KE_INTEGER,
+    PP_KE_TRIG,
+    PP_NKE,
+    PP_NSUB,
+    PP_T1,
+    PP_T2,
+    PP_TC,
+    PP_WE,
+    PP_WS,
+    PP_ZE,
+    X_THL,
+    X_THM,
+    X_WL,
+    X_WM,
+)
+from .physical_kernel import kinematic_error, physical_derivative, transmitted_torque
+
+__all__ = ["ActuatorParams", "PhysicalActuator", "series_stiffness", "default_sensor_stiffness"]
+
+_PN_POLES = paper.nominal_plant_zpk()[1]
+_MECH = _PN_POLES[np.argmin(np.abs(_PN_POLES))]
+_ELEC = _PN_POLES[np.argmax(np.abs(_PN_POLES))]
+#: P_n's lightly damped pair: natural frequency (rad/s) and damping ratio (32.6 Hz, 0.068).
+PN_MECH_WN = float(abs(_MECH))
+PN_MECH_ZETA = float(-_MECH.real / abs(_MECH))
+#: P_n's fast pair, the drive electronics (171 Hz, 0.45).
+PN_ELEC_WN = float(abs(_ELEC))
+PN_ELEC_ZETA = float(-_ELEC.real / abs(_ELEC))
+
+_DEFAULT_JM = 0.1
+_DEFAULT_K1 = 31e3
+_STRUCTURAL_ZETA = 0.01
+
+
+def default_sensor_stiffness(motor_inertia: float = _DEFAULT_JM, k1: float = _DEFAULT_K1) -> float:
+    """Sensor stiffness (Nm/rad) that puts the clamped resonance on P_n's 32.6 Hz pair."""
+    k_eff = PN_MECH_WN**2 * motor_inertia
+    if k_eff >= k1:
+        raise ParameterError(f"motor_inertia {motor_inertia} kg m^2 needs a series stiffness "
+                             f"{k_eff:.4g} Nm/rad above the gear's K1 = {k1:.4g} Nm/rad")
+    return 1.0 / (1.0 / k_eff - 1.0 / k1)
+
+
+_DEFAULT_KS = default_sensor_stiffness()
+_DEFAULT_DAMP_TOTAL = 2 * PN_MECH_ZETA * math.sqrt(PN_MECH_WN**2 * _DEFAULT_JM * _DEFAULT_JM)
+_DEFAULT_C = 2 * _STRUCTURAL_ZETA * math.sqrt(PN_MECH_WN**2 * _DEFAULT_JM * _DEFAULT_JM)
+
+
+def _f(default, unit, doc):
+    return dataclasses.field(default=default, metadata={"unit": unit, "doc": doc})
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class ActuatorParams:
+    """Parameters of the physical actuator (load-side SI units; sources in each doc).
+
+    Examples
+    --------
+    >>> ActuatorParams(motor_inertia=-1.0)
+    Traceback (most recent call last):
+    ...
+    hdtorque.errors.ParameterError: motor_inertia must be > 0 kg m^2, got -1.0
+    """
+
+    gear_ratio: float = _f(paper.GEAR_RATIO, "-", "gear ratio N (assumption: not in the paper)")
+    motor_inertia: float = _f(_DEFAULT_JM, "kg m^2",
+                              "motor + wave generator, load side (1e-5 kg m^2 at the motor; "
+                              "assumption, sets the sensor stiffness with P_n)")
+    load_inertia: float = _f(3.0, "kg m^2", "pendulum load (assumption: quasi-constant speed "
+                                            "in Fig. 5, +25 % speed under eq. (18))")
+    gravity_torque: float = _f(paper.RIPPLE_AMPLITUDE_REFERENCE_NM, "Nm",
+                               "pendulum gravity peak (paper, section 3.3)")
+    viscous_friction: float = _f(_DEFAULT_DAMP_TOTAL - _DEFAULT_C, "Nm s/rad",
+                                 "motor-side viscous friction, load side (P_n: with the "
+                                 "structural damping gives the 0.068 damping)")
+    coulomb_friction: float = _f(0.5, "Nm", "motor-side Coulomb friction, load side (assumption)")
+    coulomb_speed: float = _f(0.005, "rad/s", "speed over which Coulomb friction is smoothed "
+                                              "through zero (tanh), load side (assumption)")
+    structural_damping: float = _f(_DEFAULT_C, "Nm s/rad",
+                                   "damping across gear and sensor (assumption: 1 % of "
+                                   "critical; its zero sits at 1.6 kHz)")
+    gear_k1: float = _f(_DEFAULT_K1, "Nm/rad", "gear stiffness below T1 (catalog, size 25)")
+    gear_k2: float = _f(50e3, "Nm/rad", "gear stiffness between T1 and T2 (catalog)")
+    gear_k3: float = _f(57e3, "Nm/rad", "gear stiffness above T2 (catalog)")
+    gear_t1: float = _f(14.0, "Nm", "first stiffness breakpoint (catalog)")
+    gear_t2: float = _f(48.0, "Nm", "second stiffness breakpoint (catalog)")
+    sensor_stiffness: float = _f(_DEFAULT_KS, "Nm/rad",
+                                 "torque-sensor stiffness in series with the gear (P_n: "
+                                 "puts the clamped resonance at 32.6 Hz)")
+    electronics_hz: float = _f(PN_ELEC_WN / (2 * math.pi), "Hz",
+                               "drive electronics natural frequency (P_n's fast pair)")
+    electronics_damping: float = _f(PN_ELEC_ZETA, "-", "drive electronics damping (P_n)")
+    ke_orders: tuple = _f((1.0, 2.0, 3.0, 4.0), "cycles/rev",
+                          "orders of the kinematic error (order 2 dominant, catalog)")
+    ke_amplitudes: tuple = _f((0.3e-4, 1.3e-4, 0.03e-4, 0.12e-4), "rad",
+                              "kinematic-error amplitudes, load side (peak within the "
+                              "catalog's 1 arcmin = 2.9e-4 rad; assumption)")
+    ke_phases: tuple = _f((0.4, 0.0, 1.3, 2.1), "rad", "kinematic-error phases (assumption)")
+    sensor_noise: float = _f(0.01, "Nm", "torque-sensor noise, rms (assumption)")
+    sensor_resolution: float = _f(0.005, "Nm", "torque-sensor resolution (assumption)")
+    dac_bits: int = _f(12, "bits", "D/A converter resolution (paper, section 2.1)")
+    dac_range: float = _f(60.0, "Nm", "D/A full scale, +-, load side (assumption)")
+    delay_samples: int = _f(0, "samples", "computation delay, 0 or 1 (assumption: none)")
+    substeps: int = _f(1, "-", "RK4 sub-steps per sample period (1 already gives 4e-8 Nm)")
+    seed: int = _f(1, "-", "seed of the sensor noise")
+
+    def __post_init__(self):
+        for name in ("gear_ratio", "motor_inertia", "load_inertia", "coulomb_speed",
+                     "gear_k1", "gear_k2", "gear_k3", "gear_t1", "gear_t2",
+                     "sensor_stiffness", "electronics_hz", "electronics_damping", "dac_range"):
+            positive(name, getattr(self, name), self.unit(name))
+        for name in ("gravity_torque", "viscous_friction", "coulomb_friction",
+                     "structural_damping", "sensor_noise", "sensor_resolution"):
+            nonnegative(name, getattr(self, name), self.unit(name))
+        if self.gear_t2 <= self.gear_t1:
+            raise ParameterError(f"gear_t2 must be > gear_t1 = {self.gear_t1} Nm, "
+                                 f"got {self.gear_t2}")
+        for name in ("ke_orders", "ke_amplitudes", "ke_phases"):
+            v = getattr(self, name)
+            if not isinstance(v, tuple | list):
+                raise ParameterError(f"{name} must be a list of numbers, got {v!r}")
+            for x in v:
+                finite(name, x, self.unit(name))
+            object.__setattr__(self, name, tuple(float(x) for x in v))
+        if len(self.ke_orders) > MAX_KE:
+            raise ParameterError(f"ke_orders may hold at most {MAX_KE} harmonics, "
+                                 f"got {len(self.ke_orders)}")
+        if not len(self.ke_orders) == len(self.ke_amplitudes) == len(self.ke_phases):
+            raise ParameterError("ke_orders, ke_amplitudes and ke_phases must have equal "
+                                 f"lengths, got {len(self.ke_orders)}, "
+                                 f"{len(self.ke_amplitudes)}, {len(self.ke_phases)}")
+        for name in ("dac_bits", "delay_samples", "substeps", "seed"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or int(v) != v:
+                raise ParameterError(f"{name} must be an integer, got {v!r}")
+        in_range("dac_bits", self.dac_bits, 0, 24, "bits")
+        in_range("delay_samples", self.delay_samples, 0, 1, "samples")
+        in_range("substeps", self.substeps, 1, 64)
+
+    @classmethod
+    def unit(cls, name: str) -> str:
+        """Unit of a field."""
+        return {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(cls)}[name]
+
+    def stiffness_segments(self):
+        """Series stiffnesses (Nm/rad) and the twist breakpoints (rad) of gear + sensor."""
+        ks = self.sensor_stiffness
+        k = [1.0 / (1.0 / kg + 1.0 / ks) for kg in (self.gear_k1, self.gear_k2, self.gear_k3)]
+        d1 = self.gear_t1 / k[0]
+        d2 = d1 + (self.gear_t2 - self.gear_t1) / k[1]
+        return k, d1, d2
+
+
+def series_stiffness(params: ActuatorParams, torque: float = 0.0) -> float:
+    """Local series stiffness (Nm/rad) of gear + sensor at a transmitted torque (Nm)."""
+    k, _, _ = params.stiffness_segments()
+    a = abs(torque)
+    return k[0] if a <= params.gear_t1 else (k[1] if a <= params.gear_t2 else k[2])
+
+
+class PhysicalActuator:
+    """The physical actuator with its initial condition, ready for :func:`hdtorque.simulate`.
+
+    Parameters
+    ----------
+    params : ActuatorParams
+        Model parameters.
+    initial_speed_rps : float
+        Initial motor speed, rev/s (signed; the paper's runs go negative).
+    q0 : float
+        Initial motor angle, rad.
+    clamped : bool
+        Hold the load still (identification with the output locked).
+
+    Examples
+    --------
+    >>> act = PhysicalActuator(ActuatorParams(), initial_speed_rps=-11.4)
+    >>> round(act.initial_speed, 2)
+    -71.63
+    """
+
+    def __init__(self, params: ActuatorParams = ActuatorParams(), *,
+                 initial_speed_rps: float = -paper.INITIAL_SPEED_RPS, q0: float = 0.0,
+                 clamped: bool = False):
+        self.params = params
+        self.initial_speed_rps = finite("initial_speed_rps", initial_speed_rps, "rev/s")
+        self.q0 = finite("q0", q0, "rad")
+        self.clamped = bool(clamped)
+
+    @property
+    def initial_speed(self) -> float:
+        """Initial motor speed, rad/s (motor side)."""
+        return 2 * math.pi * self.initial_speed_rps
+
+    def parameter_array(self) -> np.ndarray:
+        """Parameters for the compiled kernels (layout in :mod:`hdtorque.plant.layout`)."""
+        p = self.params
+        k, d1, d2 = p.stiffness_segments()
+        pp = np.zeros(N_PP_FIXED + 3 * len(p.ke_orders))
+        pp[PP_GEAR] = p.gear_ratio
+        pp[PP_JM] = p.motor_inertia
+        pp[PP_JL] = p.load_inertia
+        pp[PP_BM] = p.viscous_friction
+        pp[PP_TC] = p.coulomb_friction
+        pp[PP_WS] = p.coulomb_speed
+        pp[PP_C] = p.structural_damping
+        pp[PP_WE] = 2 * math.pi * p.electronics_hz
+        pp[PP_ZE] = p.electronics_damping
+        pp[PP_G] = p.gravity_torque
+        pp[PP_K1], pp[PP_K2], pp[PP_K3] = k
+        pp[PP_D1], pp[PP_D2] = d1, d2
+        pp[PP_T1], pp[PP_T2] = p.gear_t1, p.gear_t2
+        pp[PP_NSUB] = p.substeps
+        pp[PP_CLAMP] = 1.0 if self.clamped else 0.0
+        pp[PP_NKE] = len(p.ke_orders)
+        order = np.argsort(p.ke_orders, kind="stable")
+        orders = np.asarray(p.ke_orders)[order]
+        pp[PP_KE_INTEGER] = float(np.all(orders == np.round(orders)) and np.all(orders >= 0))
+        for i, j in enumerate(order):
+            m, a, ph = p.ke_orders[j], p.ke_amplitudes[j], p.ke_phases[j]
+            pp[N_PP_FIXED + 3 * i: N_PP_FIXED + 3 * i + 3] = (m, a, ph)
+            pp[PP_KE_TRIG + 2 * i: PP_KE_TRIG + 2 * i + 2] = (math.cos(ph), math.sin(ph))
+        return pp
+
+    def initial_state(self) -> np.ndarray:
+        """Zero twist and zero twist rate at q0 with the initial speed."""
+        pp = self.parameter_array()
+        x = np.zeros(N_X)
+        n = self.params.gear_ratio
+        x[X_THM] = self.q0 / n
+        x[X_WM] = self.initial_speed / n
+        e, de = kinematic_error(pp, self.q0)
+        x[X_THL] = x[X_THM] + e
+        x[X_WL] = 0.0 if self.clamped else (1.0 + n * de) * x[X_WM]
+        return x
+
+    def sim_arrays(self, dt: float):
+        """``(pp, x0, io)`` for the compiled core."""
+        from ..sim.layout import (
+            IO_DAC_BITS,
+            IO_DAC_RANGE,
+            IO_DELAY,
+            IO_NOISE_STD,
+            IO_RESOLUTION,
+            IO_SEED,
+            N_IO,
+        )
+
+        p = self.params
+        io = np.zeros(N_IO)
+        io[IO_NOISE_STD] = p.sensor_noise
+        io[IO_RESOLUTION] = p.sensor_resolution
+        io[IO_DAC_BITS] = p.dac_bits
+        io[IO_DAC_RANGE] = p.dac_range
+        io[IO_DELAY] = p.delay_samples
+        io[IO_SEED] = p.seed
+        return self.parameter_array(), self.initial_state(), io
+
+    def linearize(self, *, operating_torque: float = 0.0,
+                  operating_speed_rps: float | None = None) -> control.StateSpace:
+        """Linearized u -> y with the load clamped, by central differences of the model.
+
+        The load is clamped because P_n's DC gain (0.9978) says that at low
+        frequency the measured torque equals the commanded motor torque: the
+        FRF of eq. (1) is the drive working against a held (or very heavy)
+        output, not the free pendulum whose rigid-body mode would divide the
+        gain by (J_m + J_L)/J_L. Friction is linearized at the operating motor
+        speed (default: the initial speed), where the smooth Coulomb term has
+        negligible slope, as in a measurement taken while the motor turns.
+
+        Parameters
+        ----------
+        operating_torque : float
+            Transmitted torque at the operating point, Nm (sets the local stiffness).
+        operating_speed_rps : float, optional
+            Motor speed for the friction slope, rev/s.
+
+        Returns
+        -------
+        control.StateSpace
+            Four states: motor torque, its rate, motor angle (load side), motor speed.
+        """
+        pp = self.parameter_array()
+        pp[PP_NKE] = 0.0  # kinematic error is a disturbance, not a dynamic
+        pp[PP_CLAMP] = 1.0
+        n = self.params.gear_ratio
+        spd = self.initial_speed_rps if operating_speed_rps is None else operating_speed_rps
+        w0 = 2 * math.pi * spd / n
+        k, d1, _ = self.params.stiffness_segments()
+        a = abs(operating_torque)
+        if a <= self.params.gear_t1:
+            delta0 = operating_torque / k[0]
+        else:
+            delta0 = math.copysign(d1 + (a - self.params.gear_t1) / k[1], operating_torque)
+        fric0 = self.params.viscous_friction * w0 + self.params.coulomb_friction * math.tanh(
+            w0 / self.params.coulomb_speed)
+        tau0 = operating_torque + fric0
+        x0 = np.array([tau0, 0.0, delta0, w0])
+        u0 = tau0
+
+        def g(x):
+            ts, _ = transmitted_torque(pp, x[0], x[3], 0.0, 0.0, x[2])
+            return ts
+
+        def fx(x, u):
+            d = physical_derivative(pp, u, x[0], x[1], x[2], x[3], 0.0, 0.0)
+            return np.array([d[0], d[1], d[2], d[3]])
+
+        h = np.array([1e-6 * max(1.0, abs(tau0)), 1e-3, 1e-9, 1e-6])
+        A = np.zeros((4, 4))
+        C = np.zeros((1, 4))
+        for i in range(4):
+            dx = np.zeros(4)
+            dx[i] = h[i]
+            A[:, i] = (fx(x0 + dx, u0) - fx(x0 - dx, u0)) / (2 * h[i])
+            C[0, i] = (g(x0 + dx) - g(x0 - dx)) / (2 * h[i])
+        hu = 1e-6 * max(1.0, abs(u0))
+        B = ((fx(x0, u0 + hu) - fx(x0, u0 - hu)) / (2 * hu)).reshape(4, 1)
+        return control.ss(A, B, C, [[0.0]], name="actuator (load clamped)", inputs="u",
+                          outputs="y")
+
