@@ -1,7 +1,12 @@
 """IMC, DOB and learning controllers: parameters, designs, runtime."""
 
+from .design import ControllerDesign, design_controller
+from .dob import DobDesign, design_dob
 from .imc import DEFAULT_WC, ImcDesign, ImcParams, check_invertible, design_imc
 from .program import Controller, ControllerProgram, build_program
+from .settings import CONTROLLER_NAMES, ControllerSettings
 
 __all__ = ["DEFAULT_WC", "ImcParams", "ImcDesign", "design_imc", "check_invertible",
-           "Controller", "ControllerProgram", "build_program"]
+           "Controller", "ControllerProgram", "build_program", "ControllerSettings",
+           "CONTROLLER_NAMES", "ControllerDesign", "design_controller", "DobDesign",
+           "design_dob"]

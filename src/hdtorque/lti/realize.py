@@ -188,13 +188,18 @@ class DiscreteLTI:
             Angular frequencies, rad/s.
         """
         omega = np.atleast_1d(np.asarray(omega, float))
+        return self.frequency_response_z(np.exp(1j * omega * self.dt))
+
+    def frequency_response_z(self, z) -> np.ndarray:
+        """Complex response C (zI - A)^-1 B + D at complex points ``z``."""
+        z = np.atleast_1d(np.asarray(z, complex))
         n = self.order
-        out = np.empty(omega.shape, complex)
-        eye = np.eye(n)
-        for i, w in enumerate(omega):
-            z = np.exp(1j * w * self.dt)
-            out[i] = (self.C @ np.linalg.solve(z * eye - self.A, self.B) if n else 0) + self.D
-        return out
+        if n == 0:
+            return np.full(z.shape, self.D, complex)
+        # batched solve: (z_i I - A) x_i = B
+        mats = z[:, None, None] * np.eye(n)[None, :, :] - self.A[None, :, :]
+        x = np.linalg.solve(mats, np.broadcast_to(self.B, (z.size, n))[..., None])[..., 0]
+        return x @ self.C + self.D
 
     def dcgain(self) -> float:
         """Gain at z = 1."""

@@ -66,7 +66,7 @@ PN_MECH_ZETA = float(-_MECH.real / abs(_MECH))
 PN_ELEC_WN = float(abs(_ELEC))
 PN_ELEC_ZETA = float(-_ELEC.real / abs(_ELEC))
 
-_DEFAULT_JM = 0.1
+_DEFAULT_JM = 0.3
 _DEFAULT_K1 = 31e3
 _STRUCTURAL_ZETA = 0.01
 

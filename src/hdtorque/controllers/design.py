@@ -1,0 +1,158 @@
+"""Design every controller of the CLI from :class:`ControllerSettings`.
+
+* ``imc``: IMC alone (section 2.2).
+* ``dob-rlc``: the paper's DOB-based repetitive learning, Fourier form,
+  eqs. (6), (12)-(17).
+* ``dob-rlc-memory``: the same learning law in memory form, eqs. (5)-(6).
+* ``rlc-error``: conventional repetitive control learning from the tracking
+  error with a gain and a phase lead (refs. [18, 20-24]).
+* ``dob-feedback``: a classical DOB in the real-time loop (refs. [6-9]).
+* ``dob-afc``: Lu and Lin's DOB-based adaptive feedforward cancellation
+  (ref. [5]): cos/sin weights adapted continuously from the DOB output.
+* ``dob-rlc-pc``: phase-compensated, speed-scheduled learning over several
+  orders (beyond the paper).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .. import paper
+from .dob import DobDesign, design_dob
+from .imc import ImcDesign, ImcParams, check_invertible, design_imc
+from .program import Controller, ControllerProgram, build_program
+from .settings import ControllerSettings
+
+__all__ = ["ControllerDesign", "design_controller"]
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ControllerDesign:
+    """A designed controller: settings, IMC and DOB realizations, learning-gain table.
+
+    Attributes
+    ----------
+    settings : ControllerSettings
+    imc : ImcDesign
+    dob : DobDesign
+        Q_do (or, for ``dob-feedback``, the feedback DOB filter) and Q_do P_n^-1.
+    gain_speeds : ndarray
+        |motor speed| grid of the learning-gain table, rad/s.
+    gain : ndarray
+        Complex learning gain per (speed, order); 1 for the paper's eq. (14).
+    """
+
+    settings: ControllerSettings
+    imc: ImcDesign
+    dob: DobDesign
+    gain_speeds: np.ndarray
+    gain: np.ndarray
+
+    @property
+    def name(self) -> str:
+        """Controller name."""
+        return self.settings.name
+
+    @property
+    def dt(self) -> float:
+        """Sample period, s."""
+        return self.settings.dt
+
+    @property
+    def orders(self) -> tuple:
+        """Learned orders (cycles per motor revolution); empty for non-Fourier kinds."""
+        if self.name in ("dob-rlc", "dob-afc"):
+            return self.settings.orders
+        if self.name == "dob-rlc-pc":
+            return self.settings.pc_orders
+        return ()
+
+    def program(self) -> ControllerProgram:
+        """Kernel program (see :mod:`hdtorque.controllers.layout`)."""
+        s = self.settings
+        reals = [self.imc.k, self.imc.model, self.dob.q_do, self.dob.q_do_pinv]
+        name = s.name
+        if name == "imc":
+            return build_program(name, reals[:2], s.dt)
+        if name == "dob-feedback":
+            return build_program(name, reals, s.dt)
+        if name in ("dob-rlc", "dob-rlc-pc"):
+            map_bins = s.pc_map_bins if name == "dob-rlc-pc" else 0
+            lo, hi = (2 * math.pi * s.pc_speed_min_rps, 2 * math.pi * s.pc_speed_max_rps)
+            return build_program(name, reals, s.dt, orders=self.orders,
+                                 gain_speeds=self.gain_speeds, gain_re=self.gain.real,
+                                 gain_im=self.gain.imag, leak=s.leak, map_bins=map_bins,
+                                 map_range=(lo, hi))
+        if name == "dob-afc":
+            return build_program(name, reals, s.dt, orders=self.orders, gain=s.afc_gain)
+        if name == "dob-rlc-memory":
+            return build_program(name, reals, s.dt, n_grid=s.memory_cells,
+                                 alpha=s.memory_alpha, leak=s.leak)
+        if name == "rlc-error":
+            return build_program(name, reals, s.dt, n_grid=s.memory_cells, alpha=s.rlc_alpha,
+                                 gain=s.rlc_gain, lead_cells=s.rlc_lead_cells, leak=s.leak)
+        raise AssertionError(name)
+
+    def controller(self) -> Controller:
+        """Runtime controller: ``u = ctrl.step(r, y, q_m)`` once per sample."""
+        return Controller(self.program())
+
+
+def design_controller(settings: ControllerSettings | None = None, nominal=None
+                      ) -> ControllerDesign:
+    """Design the controller named in ``settings`` on a nominal plant.
+
+    Parameters
+    ----------
+    settings : ControllerSettings, optional
+        All controller parameters; ``settings.name`` selects the controller
+        (default: the paper's DOB-RLC).
+    nominal : control system or (zeros, poles, gain), optional
+        Nominal plant P_n (default eq. (1)), e.g. a model fitted by
+        :mod:`hdtorque.ident`.
+
+    Returns
+    -------
+    ControllerDesign
+
+    Examples
+    --------
+    >>> d = design_controller(ControllerSettings(name="dob-rlc"))
+    >>> d.orders, d.program().name
+    ((2.0,), 'dob-rlc')
+    """
+    s = settings or ControllerSettings()
+    pn = check_invertible(paper.nominal_plant_zpk() if nominal is None else nominal)
+    imc = design_imc(ImcParams(wc=s.wc, method=s.method, dt=s.dt), pn)
+    cutoff = s.dob_feedback_cutoff_hz if s.name == "dob-feedback" else s.q_do_cutoff_hz
+    dob = design_dob(pn, cutoff_hz=cutoff, order=s.q_do_order, dt=s.dt, method=s.method)
+    speeds = np.zeros(1)
+    nord = len(s.pc_orders if s.name == "dob-rlc-pc" else s.orders)
+    gain = np.ones((1, nord), complex)
+    design = ControllerDesign(s, imc, dob, speeds, gain)
+    if s.name == "dob-rlc-pc":
+        speeds = 2 * math.pi * np.linspace(s.pc_speed_min_rps, s.pc_speed_max_rps,
+                                           s.pc_speed_points)
+        gain = phase_compensating_gain(design, speeds, s.pc_orders, s.pc_gamma)
+        design = dataclasses.replace(design, gain_speeds=speeds, gain=gain)
+    return design
+
+
+def phase_compensating_gain(design: ControllerDesign, speeds, orders, gamma) -> np.ndarray:
+    """K_m = gamma / G_d,n(j omega_m), G_d,n the discrete learning gain on P = P_n.
+
+    ``speeds`` are motor speeds, rad/s; omega_m = m x speed.
+    """
+    from ..analysis.loops import learning_gain_discrete
+
+    out = np.empty((len(speeds), len(orders)), complex)
+    for j, m in enumerate(orders):
+        g = learning_gain_discrete(design, design.imc.nominal, m * np.asarray(speeds))
+        out[:, j] = gamma / g
+    return out
+
+
+

@@ -1,0 +1,107 @@
+"""Every controller's parameters in one frozen record: the ``[controller]`` section.
+
+Each controller reads the fields it needs; one configuration file therefore
+describes every controller of the paper and its baselines side by side.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from .. import paper
+from .._validate import below_nyquist, in_range, nonnegative, positive
+from ..errors import ParameterError
+from ..lti.realize import METHODS
+from .imc import DEFAULT_WC
+from .layout import KIND_NAMES
+
+__all__ = ["ControllerSettings", "CONTROLLER_NAMES"]
+
+CONTROLLER_NAMES = tuple(KIND_NAMES)
+
+
+def _f(default, unit, doc):
+    return dataclasses.field(default=default, metadata={"unit": unit, "doc": doc})
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class ControllerSettings:
+    """Parameters of IMC, DOB-RLC (both forms) and the baselines (SI units).
+
+    Examples
+    --------
+    >>> ControllerSettings(q_do_cutoff_hz=6000.0)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    hdtorque.errors.ParameterError: q_do_cutoff_hz must be below the Nyquist frequency ...
+    """
+
+    name: str = _f("dob-rlc", "-", "controller: " + ", ".join(KIND_NAMES))
+    dt: float = _f(paper.TS, "s", "sample period (paper: 0.1024 ms)")
+    wc: float = _f(DEFAULT_WC, "rad/s", "IMC pole of Q_im = wc^4/(s+wc)^4, eq. (4)")
+    method: str = _f("tustin", "-", "discretization of the controller: tustin, zoh, matched")
+    q_do_order: int = _f(paper.Q_DO_ORDER, "-", "order of the Butterworth Q_do (paper: 4)")
+    q_do_cutoff_hz: float = _f(paper.Q_DO_CUTOFF_HZ, "Hz", "cutoff of Q_do (paper: 180 Hz)")
+    orders: tuple = _f((2.0,), "cycles/rev", "learned orders of the Fourier forms (paper: [2])")
+    memory_cells: int = _f(256, "-", "memory form: table cells per motor revolution")
+    memory_alpha: float = _f(0.0, "-", "memory form: alpha low-pass [a, 1-2a, a] along the "
+                                       "cycle (0: alpha = 1)")
+    leak: float = _f(0.0, "-", "leakage of the learned state per revolution (0: none)")
+    rlc_gain: float = _f(0.5, "-", "rlc-error: learning gain on the tracking error")
+    rlc_lead_cells: int = _f(6, "cells", "rlc-error: phase lead, memory cells")
+    rlc_alpha: float = _f(0.1, "-", "rlc-error: alpha low-pass neighbour weight")
+    afc_gain: float = _f(40.0, "1/s", "dob-afc: adaptation gain of the cos/sin weights")
+    dob_feedback_cutoff_hz: float = _f(60.0, "Hz", "dob-feedback: cutoff of the feedback DOB "
+                                                   "filter (lower than Q_do for robustness)")
+    pc_gamma: float = _f(0.5, "-", "dob-rlc-pc: fraction gamma of the inverse learning gain")
+    pc_orders: tuple = _f((1.0, 2.0, 4.0), "cycles/rev", "dob-rlc-pc: learned orders")
+    pc_speed_min_rps: float = _f(1.0, "rev/s", "dob-rlc-pc: lowest speed of the gain table/map")
+    pc_speed_max_rps: float = _f(80.0, "rev/s", "dob-rlc-pc: highest speed of the gain table/map")
+    pc_speed_points: int = _f(80, "-", "dob-rlc-pc: speed points of the gain table")
+    pc_map_bins: int = _f(40, "-", "dob-rlc-pc: speed bins of the learned-weight map (0: off)")
+
+    def __post_init__(self):
+        if self.name not in KIND_NAMES:
+            raise ParameterError(f"controller name must be one of {', '.join(KIND_NAMES)}, "
+                                 f"got {self.name!r}")
+        positive("dt", self.dt, "s")
+        positive("wc", self.wc, "rad/s")
+        below_nyquist("wc/(2 pi)", self.wc / (2 * math.pi), self.dt)
+        if self.method not in METHODS:
+            raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {self.method!r}")
+        _integer("q_do_order", self.q_do_order, 1, 12)
+        below_nyquist("q_do_cutoff_hz", self.q_do_cutoff_hz, self.dt)
+        below_nyquist("dob_feedback_cutoff_hz", self.dob_feedback_cutoff_hz, self.dt)
+        for name in ("orders", "pc_orders"):
+            v = getattr(self, name)
+            if not isinstance(v, tuple | list) or len(v) == 0:
+                raise ParameterError(f"{name} must be a non-empty list of orders, got {v!r}")
+            vals = tuple(positive(name, x, "cycles/rev") for x in v)
+            object.__setattr__(self, name, vals)
+        _integer("memory_cells", self.memory_cells, 8, 1 << 16)
+        in_range("memory_alpha", self.memory_alpha, 0.0, 0.25)
+        in_range("rlc_alpha", self.rlc_alpha, 0.0, 0.25)
+        in_range("leak", self.leak, 0.0, 1.0, hi_open=True)
+        positive("rlc_gain", self.rlc_gain)
+        _integer("rlc_lead_cells", self.rlc_lead_cells, 0, self.memory_cells - 1)
+        nonnegative("afc_gain", self.afc_gain, "1/s")
+        in_range("pc_gamma", self.pc_gamma, 0.0, 1.0, "", lo_open=True)
+        positive("pc_speed_min_rps", self.pc_speed_min_rps, "rev/s")
+        if self.pc_speed_max_rps <= self.pc_speed_min_rps:
+            raise ParameterError(f"pc_speed_max_rps must be > pc_speed_min_rps = "
+                                 f"{self.pc_speed_min_rps} rev/s, got {self.pc_speed_max_rps}")
+        _integer("pc_speed_points", self.pc_speed_points, 2, 10000)
+        _integer("pc_map_bins", self.pc_map_bins, 0, 10000)
+
+    @classmethod
+    def unit(cls, name: str) -> str:
+        """Unit of a field."""
+        return {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(cls)}[name]
+
+
+def _integer(name, value, lo, hi):
+    if isinstance(value, bool) or not float(value).is_integer():
+        raise ParameterError(f"{name} must be an integer, got {value!r}")
+    if not lo <= value <= hi:
+        raise ParameterError(f"{name} must be in [{lo}, {hi}], got {value!r}")
