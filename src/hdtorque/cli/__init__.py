@@ -25,6 +25,7 @@ def _root() -> None:
 
 def _register() -> None:
     from . import demo  # noqa: F401
+    from .identify import identify  # noqa: F401
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,0 +1,94 @@
+"""The identification experiment on a simulated plant: excite, sample, add sensor noise.
+
+:func:`simulate_experiment` drives a plant with an excitation held by the
+D/A converter (one sample period ``dt``) and returns what the torque sensor
+would record. Today the plant is a linear discrete realization, such as the
+zero-order-hold discretization of P_n of eq. (1); the same call is the place
+where the physical actuator model will plug in.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from .. import paper
+from .._validate import nonnegative
+from ..errors import ParameterError
+from ..lti import DiscreteFilter, DiscreteLTI, discretize
+from .excitation import Excitation, MultisineParams
+from .frf import TimeData
+
+__all__ = ["DEFAULT_MULTISINE", "DEFAULT_NOISE_STD", "nominal_realization",
+           "simulate_experiment"]
+
+#: The default experiment: every line from 1 to 500 Hz at 0.6 Hz spacing (1.68 s periods at
+#: the paper's 0.1024 ms), five periods (the first dropped as the transient), 5 Nm peak.
+DEFAULT_MULTISINE = MultisineParams(f_lo_hz=1.0, f_hi_hz=500.0, dt=paper.TS,
+                                    period_samples=16384, periods=5, amplitude=5.0)
+#: Default standard deviation of the torque sensor's noise, Nm (an assumption: a few
+#: 1e-3 of the sensor's range is typical of strain-gauge torque sensors).
+DEFAULT_NOISE_STD = 0.01
+
+
+def nominal_realization(dt: float = paper.TS) -> DiscreteLTI:
+    """Zero-order-hold realization of P_n of eq. (1) at the sample period ``dt``, s.
+
+    Examples
+    --------
+    >>> from hdtorque.ident import nominal_realization
+    >>> round(nominal_realization().dcgain(), 5)
+    0.99775
+    """
+    return discretize(paper.nominal_plant(), dt, method="zoh", name="P_n")
+
+
+def simulate_experiment(plant_realization, excitation: Excitation, *, noise_std: float = 0.0,
+                        seed=None) -> TimeData:
+    """Run the open-loop identification experiment on a simulated plant.
+
+    Parameters
+    ----------
+    plant_realization : DiscreteLTI or control.TransferFunction or control.StateSpace
+        The plant from command u (Nm) to transmitted torque y (Nm). A
+        :class:`~hdtorque.lti.DiscreteLTI` must have the excitation's ``dt``;
+        a continuous python-control system is discretized with a zero-order
+        hold at that ``dt`` (exact for a command held by the D/A).
+    excitation : Excitation
+        The command, e.g. :func:`~hdtorque.ident.multisine`.
+    noise_std : float
+        Standard deviation of white, Gaussian sensor noise added to y, Nm (>= 0).
+    seed : int, numpy.random.Generator or None
+        Seed of the noise.
+
+    Returns
+    -------
+    TimeData
+        ``t`` and ``u`` of the excitation, ``y`` as measured. The plant starts
+        at rest, so the first samples hold the transient.
+
+    Examples
+    --------
+    >>> from hdtorque.ident import (MultisineParams, multisine, nominal_realization,
+    ...                             simulate_experiment)
+    >>> ex = multisine(MultisineParams(f_lo_hz=1.0, f_hi_hz=500.0, period_samples=4096))
+    >>> data = simulate_experiment(nominal_realization(), ex, noise_std=0.01, seed=1)
+    >>> data.y.shape == ex.u.shape
+    True
+    """
+    if not isinstance(excitation, Excitation):
+        raise ParameterError(f"excitation must be an Excitation, got {type(excitation).__name__}")
+    noise_std = nonnegative("noise_std", noise_std, "Nm")
+    dt = excitation.dt
+    if isinstance(plant_realization, control.TransferFunction | control.StateSpace):
+        plant_realization = discretize(plant_realization, dt, method="zoh")
+    if not isinstance(plant_realization, DiscreteLTI):
+        raise ParameterError("plant_realization must be a DiscreteLTI or a continuous "
+                             f"python-control system, got {type(plant_realization).__name__}")
+    if not np.isclose(plant_realization.dt, dt, rtol=1e-12, atol=0.0):
+        raise ParameterError(f"plant_realization.dt must equal the excitation's dt = {dt:g} s, "
+                             f"got {plant_realization.dt:g} s")
+    y = DiscreteFilter(plant_realization).run(excitation.u)
+    if noise_std > 0:
+        y = y + noise_std * np.random.default_rng(seed).standard_normal(y.size)
+    return TimeData(excitation.t, excitation.u, y, dt)
