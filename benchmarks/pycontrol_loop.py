@@ -141,11 +141,12 @@ class PythonActuator:
         we = self.we
         ddtm = we * we * (u - tm) - 2.0 * self.ze * we * dtm
         ts, dgear = self.transmitted_torque(wm, thl, wl, thm)
-        fric = self.bm * wm + self.tc * math.tanh(wm / self.ws)
+        v = wm / self.ws
+        fric = self.bm * wm + self.tc * v / math.sqrt(1.0 + v * v)
         dwm = (tm - dgear * ts - fric) / self.jm
-        if self.clamped:
+        if self.clamped:  # load speed imposed, as in the kernel
             dwl = 0.0
-            dthl = 0.0
+            dthl = wl
         else:
             dwl = (ts + self.g * math.sin(thl)) / self.jl
             dthl = wl

@@ -3,7 +3,8 @@
 __all__ = [
     "PP_GEAR", "PP_JM", "PP_JL", "PP_BM", "PP_TC", "PP_WS", "PP_C", "PP_WE", "PP_ZE",
     "PP_G", "PP_K1", "PP_K2", "PP_K3", "PP_D1", "PP_D2", "PP_T1", "PP_T2", "PP_NSUB",
-    "PP_CLAMP", "PP_NKE", "PP_KE_INTEGER", "PP_KE_TRIG", "N_PP_FIXED", "MAX_KE",
+    "PP_CLAMP", "PP_NKE", "PP_KE_INTEGER", "PP_KE_TRIG", "PP_INV_JM", "PP_INV_JL", "PP_WE2",
+    "PP_2ZW", "N_PP_FIXED", "MAX_KE",
     "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X",
 ]
 
@@ -25,11 +26,15 @@ PP_D2 = 14    # twist at the second breakpoint, rad
 PP_T1 = 15    # torque at the first breakpoint, Nm
 PP_T2 = 16    # torque at the second breakpoint, Nm
 PP_NSUB = 17  # RK4 sub-steps per sample
-PP_CLAMP = 18  # 1: load clamped (theta_L fixed)
+PP_CLAMP = 18  # 1: load speed imposed (0: clamped, else a dynamometer)
 PP_NKE = 19   # number of kinematic-error harmonics
 PP_KE_INTEGER = 20  # 1 when the orders are integers sorted ascending (fast recurrence)
 PP_KE_TRIG = 21     # cos(phase), sin(phase) per harmonic, 16 harmonics at most
-N_PP_FIXED = 53     # (order, amplitude rad, phase rad) per harmonic follow
+PP_INV_JM = 53      # 1 / J_m (precomputed for the hot loop)
+PP_INV_JL = 54      # 1 / J_L
+PP_WE2 = 55         # w_e^2
+PP_2ZW = 56         # 2 z_e w_e
+N_PP_FIXED = 57     # (order, amplitude rad, phase rad) per harmonic follow
 MAX_KE = 16
 
 X_TM = 0      # motor torque from the drive electronics, Nm (load side)

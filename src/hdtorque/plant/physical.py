@@ -25,6 +25,7 @@ from .layout import (
     MAX_KE,
     N_PP_FIXED,
     N_X,
+    PP_2ZW,
     PP_BM,
     PP_C,
     PP_CLAMP,
@@ -32,6 +33,8 @@ from .layout import (
     PP_D2,
     PP_G,
     PP_GEAR,
+    PP_INV_JL,
+    PP_INV_JM,
     PP_JL,
     PP_JM,
     PP_K1,
@@ -45,6 +48,7 @@ from .layout import (
     PP_T2,
     PP_TC,
     PP_WE,
+    PP_WE2,
     PP_WS,
     PP_ZE,
     X_THL,
@@ -54,7 +58,10 @@ from .layout import (
 )
 from .physical_kernel import kinematic_error, physical_derivative, transmitted_torque
 
-__all__ = ["ActuatorParams", "PhysicalActuator", "series_stiffness", "default_sensor_stiffness"]
+LOADS = ("pendulum", "clamped", "constant-speed")
+
+__all__ = ["LOADS", "ActuatorParams", "PhysicalActuator", "series_stiffness",
+           "default_sensor_stiffness"]
 
 _PN_POLES = paper.nominal_plant_zpk()[1]
 _MECH = _PN_POLES[np.argmin(np.abs(_PN_POLES))]
@@ -114,7 +121,7 @@ class ActuatorParams:
                                  "structural damping gives the 0.068 damping)")
     coulomb_friction: float = _f(0.5, "Nm", "motor-side Coulomb friction, load side (assumption)")
     coulomb_speed: float = _f(0.005, "rad/s", "speed over which Coulomb friction is smoothed "
-                                              "through zero (tanh), load side (assumption)")
+                                              "through zero, load side (assumption)")
     structural_damping: float = _f(_DEFAULT_C, "Nm s/rad",
                                    "damping across gear and sensor (assumption: 1 % of "
                                    "critical; its zero sits at 1.6 kHz)")
@@ -208,8 +215,10 @@ class PhysicalActuator:
         Initial motor speed, rev/s (signed; the paper's runs go negative).
     q0 : float
         Initial motor angle, rad.
-    clamped : bool
-        Hold the load still (identification with the output locked).
+    load : {"pendulum", "clamped", "constant-speed"}
+        The paper's pendulum (section 3.3); the output locked (identification);
+        or the output driven at the initial speed by a stiff dynamometer, which
+        holds the speed constant whatever the torque (speed sweeps).
 
     Examples
     --------
@@ -220,11 +229,20 @@ class PhysicalActuator:
 
     def __init__(self, params: ActuatorParams = ActuatorParams(), *,
                  initial_speed_rps: float = -paper.INITIAL_SPEED_RPS, q0: float = 0.0,
-                 clamped: bool = False):
+                 load: str = "pendulum"):
+        if load not in LOADS:
+            raise ParameterError(f"load must be one of {', '.join(LOADS)}, got {load!r}")
         self.params = params
         self.initial_speed_rps = finite("initial_speed_rps", initial_speed_rps, "rev/s")
         self.q0 = finite("q0", q0, "rad")
-        self.clamped = bool(clamped)
+        self.load = load
+        if load == "clamped":
+            self.initial_speed_rps = 0.0
+
+    @property
+    def clamped(self) -> bool:
+        """True when the load's speed is imposed (clamped or constant speed)."""
+        return self.load != "pendulum"
 
     @property
     def initial_speed(self) -> float:
@@ -246,6 +264,10 @@ class PhysicalActuator:
         pp[PP_WE] = 2 * math.pi * p.electronics_hz
         pp[PP_ZE] = p.electronics_damping
         pp[PP_G] = p.gravity_torque
+        pp[PP_INV_JM] = 1.0 / p.motor_inertia
+        pp[PP_INV_JL] = 1.0 / p.load_inertia
+        pp[PP_WE2] = pp[PP_WE] ** 2
+        pp[PP_2ZW] = 2.0 * pp[PP_ZE] * pp[PP_WE]
         pp[PP_K1], pp[PP_K2], pp[PP_K3] = k
         pp[PP_D1], pp[PP_D2] = d1, d2
         pp[PP_T1], pp[PP_T2] = p.gear_t1, p.gear_t2
@@ -270,7 +292,7 @@ class PhysicalActuator:
         x[X_WM] = self.initial_speed / n
         e, de = kinematic_error(pp, self.q0)
         x[X_THL] = x[X_THM] + e
-        x[X_WL] = 0.0 if self.clamped else (1.0 + n * de) * x[X_WM]
+        x[X_WL] = (1.0 + n * de) * x[X_WM]
         return x
 
     def sim_arrays(self, dt: float):
@@ -331,8 +353,9 @@ class PhysicalActuator:
             delta0 = operating_torque / k[0]
         else:
             delta0 = math.copysign(d1 + (a - self.params.gear_t1) / k[1], operating_torque)
-        fric0 = self.params.viscous_friction * w0 + self.params.coulomb_friction * math.tanh(
-            w0 / self.params.coulomb_speed)
+        v0 = w0 / self.params.coulomb_speed
+        fric0 = (self.params.viscous_friction * w0
+                 + self.params.coulomb_friction * v0 / math.sqrt(1.0 + v0 * v0))
         tau0 = operating_torque + fric0
         x0 = np.array([tau0, 0.0, delta0, w0])
         u0 = tau0

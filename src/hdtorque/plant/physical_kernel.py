@@ -7,13 +7,14 @@ theta_m = q_m / N. Equations::
     delta   = theta_m + theta_ke(q_m) - theta_L                         twist
     tau_s   = f(delta) + c delta'                                       transmitted torque
     J_m omega_m' = tau_m - (1 + d theta_ke/d theta_m) tau_s
-                   - b_m omega_m - tau_c tanh(omega_m / w_s)
+                   - b_m omega_m - tau_c sigma(omega_m / w_s)
     J_L omega_L' = tau_s + G sin(theta_L)                              pendulum
 
-f is the piecewise-linear stiffening of the gear in series with the sensor;
-theta_ke(q_m) = sum_i a_i sin(m_i q_m + phi_i) is the kinematic error. The
-pendulum's angle is measured from its upper position, so that a sensed torque
-r = -G sin(q_m/N) holds the load at constant speed (section 3.3).
+sigma(v) = v / sqrt(1 + v^2) smooths Coulomb friction through zero (as tanh
+does, at a fraction of the cost). f is the piecewise-linear stiffening of the
+gear in series with the sensor; theta_ke(q_m) = sum_i a_i sin(m_i q_m + phi_i)
+is the kinematic error. The pendulum's angle is measured from its upper
+position, so that a sensed torque r = -G sin(q_m/N) holds the load at constant speed (section 3.3).
 """
 
 import math
@@ -22,6 +23,7 @@ import numba as nb
 
 from .layout import (
     N_PP_FIXED,
+    PP_2ZW,
     PP_BM,
     PP_C,
     PP_CLAMP,
@@ -29,8 +31,9 @@ from .layout import (
     PP_D2,
     PP_G,
     PP_GEAR,
+    PP_INV_JL,
+    PP_INV_JM,
     PP_JL,
-    PP_JM,
     PP_K1,
     PP_K2,
     PP_K3,
@@ -41,9 +44,8 @@ from .layout import (
     PP_T1,
     PP_T2,
     PP_TC,
-    PP_WE,
+    PP_WE2,
     PP_WS,
-    PP_ZE,
     X_THL,
     X_THM,
     X_TM,
@@ -51,8 +53,9 @@ from .layout import (
     X_WM,
 )
 
-__all__ = ["spring_torque", "kinematic_error", "transmitted_torque", "physical_measure",
-           "physical_motion", "physical_advance", "physical_derivative"]
+__all__ = ["sincos_near", "spring_torque", "kinematic_error", "kinematic_error_sc",
+           "transmitted_torque_sc", "physical_derivative_sc", "transmitted_torque",
+           "physical_measure", "physical_motion", "physical_advance", "physical_derivative"]
 
 
 @nb.njit(cache=True, inline="always")
@@ -69,17 +72,37 @@ def spring_torque(pp, delta):
 
 
 @nb.njit(cache=True, inline="always")
-def kinematic_error(pp, q):
-    """Kinematic error theta_ke(q_m) (rad, load side) and d theta_ke / d q_m.
+def sincos_near(x, x0, s0, c0):
+    """sin(x), cos(x) from sin(x0), cos(x0) by rotation when x is near x0.
 
-    Integer orders use the angle-addition recurrence from one sin/cos pair.
+    For |x - x0| < 0.05 rad the 7th-order series of the rotation is exact to
+    rounding; farther away it calls sin and cos.
+    """
+    d = x - x0
+    if abs(d) < 0.05:
+        d2 = d * d
+        sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)))
+        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)))
+        return s0 * cd + c0 * sd, c0 * cd - s0 * sd
+    return math.sin(x), math.cos(x)
+
+
+@nb.njit(cache=True, inline="always")
+def kinematic_error(pp, q):
+    """Kinematic error theta_ke(q_m) (rad, load side) and d theta_ke / d q_m."""
+    return kinematic_error_sc(pp, q, math.sin(q), math.cos(q))
+
+
+@nb.njit(cache=True, inline="always")
+def kinematic_error_sc(pp, q, s1, c1):
+    """:func:`kinematic_error` given sin(q_m) and cos(q_m).
+
+    Integer orders use the angle-addition recurrence from that one pair.
     """
     n = int(pp[PP_NKE])
     e = 0.0
     de = 0.0
     if pp[PP_KE_INTEGER] > 0.5:
-        s1 = math.sin(q)
-        c1 = math.cos(q)
         sk, ck = 0.0, 1.0
         m = 0
         for i in range(n):
@@ -106,7 +129,14 @@ def kinematic_error(pp, q):
 def transmitted_torque(pp, tm, wm, thl, wl, thm):
     """Torque through the gear and sensor, Nm, and the reaction factor on the motor."""
     q = pp[PP_GEAR] * thm
-    e, de = kinematic_error(pp, q)
+    return transmitted_torque_sc(pp, wm, thl, wl, thm, math.sin(q), math.cos(q))
+
+
+@nb.njit(cache=True, inline="always")
+def transmitted_torque_sc(pp, wm, thl, wl, thm, sq, cq):
+    """:func:`transmitted_torque` given sin(q_m) and cos(q_m)."""
+    q = pp[PP_GEAR] * thm
+    e, de = kinematic_error_sc(pp, q, sq, cq)
     dgear = 1.0 + pp[PP_GEAR] * de
     delta = thm + e - thl
     ddelta = dgear * wm - wl
@@ -130,16 +160,24 @@ def physical_motion(pp, x):
 @nb.njit(cache=True, inline="always")
 def physical_derivative(pp, u, tm, dtm, thm, wm, thl, wl):
     """Right-hand side of the actuator's equations (see the module notes)."""
-    we = pp[PP_WE]
-    ddtm = we * we * (u - tm) - 2.0 * pp[PP_ZE] * we * dtm
-    ts, dgear = transmitted_torque(pp, tm, wm, thl, wl, thm)
-    fric = pp[PP_BM] * wm + pp[PP_TC] * math.tanh(wm / pp[PP_WS])
-    dwm = (tm - dgear * ts - fric) / pp[PP_JM]
-    if pp[PP_CLAMP] > 0.5:
+    q = pp[PP_GEAR] * thm
+    return physical_derivative_sc(pp, u, tm, dtm, thm, wm, thl, wl, math.sin(q), math.cos(q),
+                                  math.sin(thl))
+
+
+@nb.njit(cache=True, inline="always")
+def physical_derivative_sc(pp, u, tm, dtm, thm, wm, thl, wl, sq, cq, sl):
+    """:func:`physical_derivative` given sin(q_m), cos(q_m) and sin(theta_L)."""
+    ddtm = pp[PP_WE2] * (u - tm) - pp[PP_2ZW] * dtm
+    ts, dgear = transmitted_torque_sc(pp, wm, thl, wl, thm, sq, cq)
+    v = wm / pp[PP_WS]
+    fric = pp[PP_BM] * wm + pp[PP_TC] * v / math.sqrt(1.0 + v * v)
+    dwm = (tm - dgear * ts - fric) * pp[PP_INV_JM]
+    if pp[PP_CLAMP] > 0.5:  # load held (clamped) or driven at a constant speed
         dwl = 0.0
-        dthl = 0.0
+        dthl = wl
     else:
-        dwl = (ts + pp[PP_G] * math.sin(thl)) / pp[PP_JL]
+        dwl = (ts + pp[PP_G] * sl) * pp[PP_INV_JL]
         dthl = wl
     return dtm, ddtm, wm, dwm, dthl, dwl
 
@@ -167,22 +205,34 @@ def physical_advance(pp, x, u, r, dt, ideal):
             x[X_THM] = x[X_THL]
             x[X_WM] = x[X_WL]
         return
+    n = pp[PP_GEAR]
     for _ in range(nsub):
         x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
-        a0, a1, a2, a3, a4, a5 = physical_derivative(pp, u, x0, x1, x2, x3, x4, x5)
-        b0, b1, b2, b3, b4, b5 = physical_derivative(
-            pp, u, x0 + 0.5 * h * a0, x1 + 0.5 * h * a1, x2 + 0.5 * h * a2,
-            x3 + 0.5 * h * a3, x4 + 0.5 * h * a4, x5 + 0.5 * h * a5)
-        c0, c1, c2, c3, c4, c5 = physical_derivative(
-            pp, u, x0 + 0.5 * h * b0, x1 + 0.5 * h * b1, x2 + 0.5 * h * b2,
-            x3 + 0.5 * h * b3, x4 + 0.5 * h * b4, x5 + 0.5 * h * b5)
-        d0, d1, d2, d3, d4, d5 = physical_derivative(
-            pp, u, x0 + h * c0, x1 + h * c1, x2 + h * c2, x3 + h * c3, x4 + h * c4,
-            x5 + h * c5)
+        q0 = n * x2
+        s0, c0 = math.sin(q0), math.cos(q0)
+        sl0, cl0 = math.sin(x4), math.cos(x4)
+        a0, a1, a2, a3, a4, a5 = physical_derivative_sc(pp, u, x0, x1, x2, x3, x4, x5, s0, c0, sl0)
+        y2, y4 = x2 + 0.5 * h * a2, x4 + 0.5 * h * a4
+        sq, cq = sincos_near(n * y2, q0, s0, c0)
+        sl, _ = sincos_near(y4, x4, sl0, cl0)
+        b0, b1, b2, b3, b4, b5 = physical_derivative_sc(
+            pp, u, x0 + 0.5 * h * a0, x1 + 0.5 * h * a1, y2,
+            x3 + 0.5 * h * a3, y4, x5 + 0.5 * h * a5, sq, cq, sl)
+        y2, y4 = x2 + 0.5 * h * b2, x4 + 0.5 * h * b4
+        sq, cq = sincos_near(n * y2, q0, s0, c0)
+        sl, _ = sincos_near(y4, x4, sl0, cl0)
+        c0_, c1_, c2_, c3_, c4_, c5_ = physical_derivative_sc(
+            pp, u, x0 + 0.5 * h * b0, x1 + 0.5 * h * b1, y2,
+            x3 + 0.5 * h * b3, y4, x5 + 0.5 * h * b5, sq, cq, sl)
+        y2, y4 = x2 + h * c2_, x4 + h * c4_
+        sq, cq = sincos_near(n * y2, q0, s0, c0)
+        sl, _ = sincos_near(y4, x4, sl0, cl0)
+        d0, d1, d2, d3, d4, d5 = physical_derivative_sc(
+            pp, u, x0 + h * c0_, x1 + h * c1_, y2, x3 + h * c3_, y4, x5 + h * c5_, sq, cq, sl)
         s = h / 6.0
-        x[0] = x0 + s * (a0 + 2 * b0 + 2 * c0 + d0)
-        x[1] = x1 + s * (a1 + 2 * b1 + 2 * c1 + d1)
-        x[2] = x2 + s * (a2 + 2 * b2 + 2 * c2 + d2)
-        x[3] = x3 + s * (a3 + 2 * b3 + 2 * c3 + d3)
-        x[4] = x4 + s * (a4 + 2 * b4 + 2 * c4 + d4)
-        x[5] = x5 + s * (a5 + 2 * b5 + 2 * c5 + d5)
+        x[0] = x0 + s * (a0 + 2 * b0 + 2 * c0_ + d0)
+        x[1] = x1 + s * (a1 + 2 * b1 + 2 * c1_ + d1)
+        x[2] = x2 + s * (a2 + 2 * b2 + 2 * c2_ + d2)
+        x[3] = x3 + s * (a3 + 2 * b3 + 2 * c3_ + d3)
+        x[4] = x4 + s * (a4 + 2 * b4 + 2 * c4_ + d4)
+        x[5] = x5 + s * (a5 + 2 * b5 + 2 * c5_ + d5)

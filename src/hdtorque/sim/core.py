@@ -62,9 +62,13 @@ TWO_PI = 2.0 * math.pi
 @nb.njit(cache=True)
 def reference(rp, t, q):
     """r(t, q_m), Nm: the paper's references (section 3.3, eq. (18)) and time sinusoids."""
-    off = rp[R_OFF_HI] if q >= rp[R_Q_SWITCH] else rp[R_OFF_LO]
-    return (rp[R_AMP_Q] * math.sin(q / rp[R_GEAR]) + off
-            + rp[R_AMP_T] * math.sin(TWO_PI * rp[R_FREQ_T] * t + rp[R_PHASE_T]) + rp[R_CONST])
+    r = rp[R_OFF_HI] if q >= rp[R_Q_SWITCH] else rp[R_OFF_LO]
+    r += rp[R_CONST]
+    if rp[R_AMP_Q] != 0.0:
+        r += rp[R_AMP_Q] * math.sin(q / rp[R_GEAR])
+    if rp[R_AMP_T] != 0.0:
+        r += rp[R_AMP_T] * math.sin(TWO_PI * rp[R_FREQ_T] * t + rp[R_PHASE_T])
+    return r
 
 
 @nb.njit(cache=True)
@@ -101,7 +105,8 @@ def _quantize(u, bits, full_scale):
 
 # _nrt=False: no reference counting of the many array arguments in the hot
 # loop (it cost ~5x); the loop therefore allocates nothing (scratch is passed in).
-@nb.njit(cache=True, _nrt=False)
+# fastmath without nnan/ninf, so that the divergence test still sees NaN and inf
+@nb.njit(cache=True, _nrt=False, fastmath={"contract", "arcp", "reassoc", "nsz"})
 def run_loop(n_max, dt, plant_kind, pA, pB, pC, pD, porder, pX, lp, pp, px,
              cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, n_weights,
              rp, io, stop, out, weights_out, ctmp, ptmp):
@@ -193,7 +198,8 @@ def run_loop(n_max, dt, plant_kind, pA, pB, pC, pD, porder, pX, lp, pp, px,
         elif mode == STOP_VARIABLE_SPEED:
             if q < stop[ST_Q_SWITCH]:
                 passed_switch = True
-            if passed_switch and abs(speed) < stop[ST_SPEED0]:
+            smooth = speed if plant_kind == PLANT_LINEAR else load_speed * pp[0]
+            if passed_switch and abs(smooth) < stop[ST_SPEED0]:
                 break
             if travelled >= stop[ST_MAX_REVS] * TWO_PI:
                 break
