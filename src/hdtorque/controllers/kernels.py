@@ -71,6 +71,8 @@ from .layout import (
 __all__ = ["controller_output", "controller_update", "controller_step", "controller_run"]
 
 TWO_PI = 2.0 * math.pi
+#: LLVM fast-math flags of the hot loops: no nnan/ninf, so divergence (NaN, inf) stays visible.
+FASTMATH = {"contract", "arcp", "reassoc", "nsz"}
 
 
 @nb.njit(cache=True, inline="always")
@@ -332,7 +334,9 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     return event
 
 
-@nb.njit(cache=True, _nrt=False)  # see hdtorque.sim.core.run_loop
+# Same flags as hdtorque.sim.core.run_loop, so that step() and the simulator
+# compute bit-identical commands.
+@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
 def controller_step(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """Output then update: the call a hardware loop makes once per sample."""
     u = controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q)
@@ -340,7 +344,7 @@ def controller_step(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     return u
 
 
-@nb.njit(cache=True, _nrt=False)
+@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
 def controller_run(A, B, C, D, order, X, pf, pi, s, work, r, y, q, u_out, uff_out, tmp):
     """Step over recorded arrays (open loop in y): for replay and tests."""
     for k in range(r.shape[0]):

@@ -12,7 +12,7 @@ import math
 import numba as nb
 import numpy as np
 
-from ..controllers.kernels import controller_output, controller_update
+from ..controllers.kernels import FASTMATH, controller_output, controller_update
 from ..controllers.layout import N_FIXED_STATES, W_DHAT, W_EVENT, W_UFF
 from ..lti.kernels import bank_output, bank_update
 from ..plant.physical_kernel import physical_advance, physical_measure, physical_motion
@@ -105,8 +105,7 @@ def _quantize(u, bits, full_scale):
 
 # _nrt=False: no reference counting of the many array arguments in the hot
 # loop (it cost ~5x); the loop therefore allocates nothing (scratch is passed in).
-# fastmath without nnan/ninf, so that the divergence test still sees NaN and inf
-@nb.njit(cache=True, _nrt=False, fastmath={"contract", "arcp", "reassoc", "nsz"})
+@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
 def run_loop(n_max, dt, plant_kind, pA, pB, pC, pD, porder, pX, lp, pp, px,
              cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, n_weights,
              rp, io, stop, out, weights_out, ctmp, ptmp):
