@@ -24,8 +24,14 @@ def _root() -> None:
 
 
 def _register() -> None:
-    from . import demo  # noqa: F401
-    from .identify import identify  # noqa: F401
+    import importlib
+
+    for module in ("demo", "simulate", "config_cmd", "plant_cmd", "identify", "stability"):
+        try:
+            importlib.import_module(f"{__name__}.{module}")
+        except ModuleNotFoundError as exc:  # a command whose module is not there yet
+            if exc.name != f"{__name__}.{module}":
+                raise
 
 
 def main(argv: list[str] | None = None) -> int:

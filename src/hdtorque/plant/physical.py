@@ -110,7 +110,7 @@ class ActuatorParams:
 
     gear_ratio: float = _f(paper.GEAR_RATIO, "-", "gear ratio N (assumption: not in the paper)")
     motor_inertia: float = _f(_DEFAULT_JM, "kg m^2",
-                              "motor + wave generator, load side (1e-5 kg m^2 at the motor; "
+                              "motor + wave generator, load side (3e-5 kg m^2 at the motor; "
                               "assumption, sets the sensor stiffness with P_n)")
     load_inertia: float = _f(3.0, "kg m^2", "pendulum load (assumption: quasi-constant speed "
                                             "in Fig. 5, +25 % speed under eq. (18))")

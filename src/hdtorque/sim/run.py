@@ -135,7 +135,10 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     args = (n_max, dt, kind, *pbank, pX, lp, pp, px, cA, cB, cC, cD, corder, cX,
             program.floats, program.ints, cs, cwork, program.n_weights, reference.array(), io,
             stop, out, weights, np.zeros(cA.shape[1]), np.zeros(pbank[0].shape[1]))
-    run_loop(0, *args[1:])  # compile (or load from cache) outside the timing
+    # compile (or load from cache) and touch every code path outside the timing
+    warm = [a.copy() if isinstance(a, np.ndarray) else a for a in args]
+    warm[0] = min(n_max, 64)
+    run_loop(*warm)
     t0 = time.perf_counter()
     n, n_upd, div = run_loop(*args)
     wall = time.perf_counter() - t0

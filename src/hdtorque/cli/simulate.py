@@ -1,0 +1,73 @@
+"""``hdtorque simulate SCENARIO``."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import typer
+
+from . import app
+from .options import CONFIG, SET, config_from
+
+__all__ = ["simulate_command"]
+
+
+@app.command("simulate")
+def simulate_command(
+    scenario: str = typer.Argument(..., help="quasi-constant, variable-speed or constant-speed."),
+    controller: str = typer.Option(None, "--controller", "-c",
+                                   help="imc, dob-rlc, dob-rlc-memory, rlc-error, dob-feedback, "
+                                        "dob-afc, dob-rlc-pc (default: the configuration's)."),
+    config: Path = CONFIG,
+    set_: list[str] = SET,
+    json_out: bool = typer.Option(False, "--json", help="Print only a JSON object."),
+    out: Path = typer.Option(None, "--out", help="Directory for result.json and plots."),
+    plot: bool = typer.Option(False, "--plot", help="Write Fig. 5/6-style PNGs (to --out, "
+                                                    "default out/)."),
+) -> None:
+    """Simulate a scenario on the physical actuator model."""
+    from ..sim.scenarios import run_scenario
+
+    extra = {"scenario.name": json.dumps(scenario)}
+    if controller is not None:
+        extra["controller.name"] = json.dumps(controller)
+    cfg = config_from(config, set_, **extra)
+    _warn_condition_15(cfg)
+    run = run_scenario(cfg)
+    data = run.to_dict()
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "result.json").write_text(json.dumps(data, indent=1))
+    if plot:
+        from ..plots.sim import plot_tracking
+
+        target = (out or Path("out")) / f"{scenario}-{run.design.name}.png"
+        plot_tracking({run.design.name: run}, target,
+                      title=f"{scenario}, {run.design.name}")
+        if not json_out:
+            typer.echo(f"wrote {target}")
+    if json_out:
+        typer.echo(json.dumps(data))
+        return
+    typer.echo(f"{scenario} with {run.design.name}: {len(run.revolutions)} revolutions, "
+               f"{run.result.sim_time_s:.3f} s simulated in {run.result.wall_s * 1e3:.1f} ms "
+               f"({run.result.real_time_factor:.0f}x real time)"
+               + (f", DIVERGED in revolution {run.diverged_at_revolution}"
+                  if run.result.diverged else ""))
+    typer.echo(" rev  speed(rps)  " + "  ".join(f"order{m}(Nm)" for m in range(1, 7))
+               + "  rms(Nm)")
+    for m in run.revolutions:
+        amps = "  ".join(f"{m.order_amplitude_nm[k]:10.4f}" for k in range(1, 7))
+        typer.echo(f"{m.index + 1:4d}  {m.mean_speed_rps:9.3f}  {amps}  {m.rms_error_nm:7.4f}")
+
+
+def _warn_condition_15(cfg) -> None:
+    """Warn on stderr when condition (15) fails at the scenario's speeds (if available)."""
+    try:
+        from ..analysis.stability import scenario_warnings
+    except ImportError:
+        return
+    for line in scenario_warnings(cfg):
+        print(f"hdtorque: warning: {line}", file=sys.stderr)
