@@ -8,7 +8,8 @@ import typer
 
 __all__ = ["CONFIG", "SET", "config_from"]
 
-CONFIG = typer.Option(None, "--config", help="TOML configuration file (see `hdtorque config show`).")
+CONFIG = typer.Option(None, "--config",
+                      help="TOML configuration file (see `hdtorque config show`).")
 SET = typer.Option(None, "--set", help="Override a key: section.key=value (repeatable).")
 
 
