@@ -318,16 +318,23 @@ class PhysicalActuator:
         return self.parameter_array(), self.initial_state(), io
 
     def linearize(self, *, operating_torque: float = 0.0,
-                  operating_speed_rps: float | None = None) -> control.StateSpace:
-        """Linearized u -> y with the load clamped, by central differences of the model.
+                  operating_speed_rps: float | None = None, load: str = "clamped",
+                  load_angle: float = 0.0) -> control.StateSpace:
+        """Linearized u -> y, by central differences of the simulated model.
 
-        The load is clamped because P_n's DC gain (0.9978) says that at low
-        frequency the measured torque equals the commanded motor torque: the
-        FRF of eq. (1) is the drive working against a held (or very heavy)
-        output, not the free pendulum whose rigid-body mode would divide the
-        gain by (J_m + J_L)/J_L. Friction is linearized at the operating motor
-        speed (default: the initial speed), where the smooth Coulomb term has
-        negligible slope, as in a measurement taken while the motor turns.
+        ``load="clamped"`` (default, also right for the constant-speed
+        dynamometer) is the model to compare with P_n: P_n's DC gain (0.9978)
+        says that at low frequency the measured torque equals the commanded
+        motor torque, i.e. the FRF of eq. (1) is the drive working against a
+        held (or very heavy) output, not the free pendulum whose rigid-body
+        mode divides the gain by (J_m + J_L)/J_L. ``load="pendulum"`` keeps
+        the load's inertia and the gravity slope G cos(load_angle) (an
+        unstable rigid-body pole near the upper position): the actual plant the
+        quasi-constant and variable-speed scenarios run on.
+
+        Friction is linearized at the operating motor speed (default: the
+        initial speed), where the smooth Coulomb term has negligible slope, as
+        in a measurement taken while the motor turns.
 
         Parameters
         ----------
@@ -335,15 +342,22 @@ class PhysicalActuator:
             Transmitted torque at the operating point, Nm (sets the local stiffness).
         operating_speed_rps : float, optional
             Motor speed for the friction slope, rev/s.
+        load : {"clamped", "pendulum"}
+            See above.
+        load_angle : float
+            Pendulum angle of the operating point, rad.
 
         Returns
         -------
         control.StateSpace
-            Four states: motor torque, its rate, motor angle (load side), motor speed.
+            States: motor torque, its rate, motor angle (load side), motor
+            speed, and for the pendulum load angle and speed.
         """
+        if load not in ("clamped", "pendulum"):
+            raise ParameterError(f"load must be 'clamped' or 'pendulum', got {load!r}")
         pp = self.parameter_array()
         pp[PP_NKE] = 0.0  # kinematic error is a disturbance, not a dynamic
-        pp[PP_CLAMP] = 1.0
+        pp[PP_CLAMP] = 1.0 if load == "clamped" else 0.0
         n = self.params.gear_ratio
         spd = self.initial_speed_rps if operating_speed_rps is None else operating_speed_rps
         w0 = 2 * math.pi * spd / n
@@ -357,27 +371,32 @@ class PhysicalActuator:
         fric0 = (self.params.viscous_friction * w0
                  + self.params.coulomb_friction * v0 / math.sqrt(1.0 + v0 * v0))
         tau0 = operating_torque + fric0
-        x0 = np.array([tau0, 0.0, delta0, w0])
+        nx = 4 if load == "clamped" else 6
+        x0 = np.array([tau0, 0.0, load_angle + delta0, w0, load_angle, w0])[:nx]
         u0 = tau0
 
+        def full(x):
+            return x if nx == 6 else np.concatenate([x, [load_angle, w0]])
+
         def g(x):
-            ts, _ = transmitted_torque(pp, x[0], x[3], 0.0, 0.0, x[2])
+            xf = full(x)
+            ts, _ = transmitted_torque(pp, xf[0], xf[3], xf[4], xf[5], xf[2])
             return ts
 
         def fx(x, u):
-            d = physical_derivative(pp, u, x[0], x[1], x[2], x[3], 0.0, 0.0)
-            return np.array([d[0], d[1], d[2], d[3]])
+            xf = full(x)
+            return np.array(physical_derivative(pp, u, *xf))[:nx]
 
-        h = np.array([1e-6 * max(1.0, abs(tau0)), 1e-3, 1e-9, 1e-6])
-        A = np.zeros((4, 4))
-        C = np.zeros((1, 4))
-        for i in range(4):
-            dx = np.zeros(4)
+        h = np.array([1e-6 * max(1.0, abs(tau0)), 1e-3, 1e-9, 1e-6, 1e-9, 1e-6])[:nx]
+        A = np.zeros((nx, nx))
+        C = np.zeros((1, nx))
+        for i in range(nx):
+            dx = np.zeros(nx)
             dx[i] = h[i]
             A[:, i] = (fx(x0 + dx, u0) - fx(x0 - dx, u0)) / (2 * h[i])
             C[0, i] = (g(x0 + dx) - g(x0 - dx)) / (2 * h[i])
         hu = 1e-6 * max(1.0, abs(u0))
-        B = ((fx(x0, u0 + hu) - fx(x0, u0 - hu)) / (2 * hu)).reshape(4, 1)
-        return control.ss(A, B, C, [[0.0]], name="actuator (load clamped)", inputs="u",
+        B = ((fx(x0, u0 + hu) - fx(x0, u0 - hu)) / (2 * hu)).reshape(nx, 1)
+        return control.ss(A, B, C, [[0.0]], name=f"actuator (load {load})", inputs="u",
                           outputs="y")
 
