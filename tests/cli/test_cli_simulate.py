@@ -1,0 +1,103 @@
+import json
+import tomllib
+
+import pytest
+
+from hdtorque.cli import main
+
+
+def run(capsys, *args):
+    code = main(list(args))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_simulate_json(capsys):
+    code, out, err = run(capsys, "simulate", "quasi-constant", "--controller", "imc", "--json",
+                         "--set", "scenario.revolutions=3")
+    assert code == 0
+    d = json.loads(out)
+    for key in ("scenario", "controller", "revolutions", "diverged", "diverged_at_revolution",
+                "sim_time_s", "wall_s", "real_time_factor"):
+        assert key in d
+    rev = d["revolutions"][0]
+    assert rev["index"] == 0
+    assert set(rev["order_amplitude_nm"]) == {"1", "2", "3", "4", "5", "6"}
+    assert rev["mean_speed_rps"] > 0 and rev["rms_error_nm"] > 0
+    assert len(d["revolutions"]) == 3
+
+
+def test_simulate_json_learned_weights(capsys):
+    code, out, _ = run(capsys, "simulate", "quasi-constant", "--json",
+                       "--set", "scenario.revolutions=3")
+    d = json.loads(out)
+    assert d["controller"] == "dob-rlc"
+    assert len(d["learned_weights"]["2"]) >= 2
+    assert set(d["learned_weights"]["2"][0]) == {"cos", "sin"}
+
+
+def test_simulate_plot(tmp_path, capsys):
+    code, out, _ = run(capsys, "simulate", "quasi-constant", "-c", "imc", "--plot",
+                       "--out", str(tmp_path), "--set", "scenario.revolutions=2")
+    assert code == 0
+    assert (tmp_path / "quasi-constant-imc.png").stat().st_size > 10000
+    assert (tmp_path / "result.json").exists()
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["--set", "plant.motor_inertia=-1"], "plant.motor_inertia must be > 0 kg m^2, got -1.0"),
+    (["--set", "plant.gear_k2=0"], "plant.gear_k2 must be > 0"),
+    (["--set", "plant.viscous_friction=-2"], "plant.viscous_friction must be >= 0"),
+    (["--set", "plant.coulomb_friction=nan"], "plant.coulomb_friction must be a finite number"),
+    (["--set", "plant.bogus=1"], "unknown key plant.bogus"),
+    (["--set", "nosection=1"], "--set expects section.key=value"),
+    (["--set", "scenario.initial_speed_rps=0"], "never completes a motor revolution"),
+    (["--controller", "pid"], "controller.controller name must be one of"),
+])
+def test_bad_input_is_one_line(capsys, args, needle):
+    code, out, err = run(capsys, "simulate", "quasi-constant", *args)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], err
+    assert "Traceback" not in err
+
+
+def test_malformed_toml(tmp_path, capsys):
+    f = tmp_path / "bad.toml"
+    f.write_text("[plant\nmotor_inertia = ")
+    code, _, err = run(capsys, "simulate", "quasi-constant", "--config", str(f))
+    assert code == 2 and "is not valid TOML" in err and len(err.strip().splitlines()) == 1
+
+
+def test_unknown_scenario(capsys):
+    code, _, err = run(capsys, "simulate", "fast")
+    assert code == 2 and "scenario.name must be one of" in err
+
+
+def test_config_show_is_complete_toml(capsys):
+    code, out, _ = run(capsys, "config", "show")
+    assert code == 0
+    data = tomllib.loads(out)
+    assert data["plant"]["gear_ratio"] == 100.0
+    assert "motor_inertia" in data["plant"] and "load_inertia" in data["plant"]
+    assert data["controller"]["q_do_cutoff_hz"] == 180.0
+    keys = [line for line in out.splitlines() if "=" in line and not line.startswith("#")]
+    comments = [line for line in out.splitlines() if line.startswith("# ")]
+    assert len(comments) >= len(keys)
+    assert "[kg m^2]" in out and "[rad/s]" in out
+
+
+def test_config_file_roundtrip(tmp_path, capsys):
+    run(capsys, "config", "show")
+    code, out, _ = run(capsys, "config", "show")
+    f = tmp_path / "c.toml"
+    f.write_text(out.replace('name = "dob-rlc"', 'name = "imc"'))
+    code, out, _ = run(capsys, "simulate", "quasi-constant", "--config", str(f), "--json",
+                       "--set", "scenario.revolutions=2")
+    assert code == 0 and json.loads(out)["controller"] == "imc"
+
+
+def test_plant_bode(tmp_path, capsys):
+    code, out, _ = run(capsys, "plant", "bode", "--out", str(tmp_path))
+    assert code == 0 and (tmp_path / "plant-bode.png").exists()
+    assert "max |error|" in out
