@@ -89,16 +89,32 @@ class ControllerDesign:
         if name == "dob-afc":
             return build_program(name, reals, s.dt, orders=self.orders, gain=s.afc_gain)
         if name == "dob-rlc-memory":
+            kernel = alpha_kernel(s.memory_cells, s.memory_alpha, s.memory_alpha_order)
             return build_program(name, reals, s.dt, n_grid=s.memory_cells,
-                                 alpha=s.memory_alpha, leak=s.leak)
+                                 alpha_kernel=kernel, leak=s.leak)
         if name == "rlc-error":
-            return build_program(name, reals, s.dt, n_grid=s.memory_cells, alpha=s.rlc_alpha,
+            kernel = alpha_kernel(s.memory_cells, 0.0, s.rlc_alpha_order)
+            return build_program(name, reals, s.dt, n_grid=s.memory_cells, alpha_kernel=kernel,
                                  gain=s.rlc_gain, lead_cells=s.rlc_lead_cells, leak=s.leak)
         raise AssertionError(name)
 
     def controller(self) -> Controller:
         """Runtime controller: ``u = ctrl.step(r, y, q_m)`` once per sample."""
         return Controller(self.program())
+
+    def alpha_response(self, orders) -> np.ndarray:
+        """alpha at the given orders (cycles per revolution) for the memory forms; 1 otherwise.
+
+        alpha acts along the stored cycle, so at motor speed v it is the
+        frequency response alpha(omega = m v) of eq. (6) (condition (9)).
+        """
+        s = self.settings
+        m = np.asarray(orders, float)
+        if s.name == "dob-rlc-memory":
+            return alpha_of_order(m, s.memory_cells, s.memory_alpha, s.memory_alpha_order)
+        if s.name == "rlc-error":
+            return alpha_of_order(m, s.memory_cells, 0.0, s.rlc_alpha_order)
+        return np.ones_like(m)
 
 
 def design_controller(settings: ControllerSettings | None = None, nominal=None
@@ -139,6 +155,26 @@ def design_controller(settings: ControllerSettings | None = None, nominal=None
         gain = phase_compensating_gain(design, speeds, s.pc_orders, s.pc_gamma)
         design = dataclasses.replace(design, gain_speeds=speeds, gain=gain)
     return design
+
+
+def alpha_of_order(m, n_cells: int, a: float, m_c: float) -> np.ndarray:
+    """Zero-phase alpha of the memory forms at order ``m`` (cycles per revolution).
+
+    ``alpha(m) = [1 - 2a (1 - cos(2 pi m / n))] / (1 + (m / m_c)^4)``; the
+    second factor is 1 when ``m_c = 0``. Orders above n/2 alias as on the grid.
+    """
+    m = np.abs(np.asarray(m, float))
+    smooth = 1.0 - 2.0 * a * (1.0 - np.cos(2 * math.pi * m / n_cells))
+    if m_c > 0:
+        folded = np.minimum(np.mod(m, n_cells), n_cells - np.mod(m, n_cells))
+        smooth = smooth / (1.0 + (folded / m_c) ** 4)
+    return smooth
+
+
+def alpha_kernel(n_cells: int, a: float, m_c: float) -> np.ndarray:
+    """Circular convolution kernel (length n_cells) whose DFT is :func:`alpha_of_order`."""
+    m = np.arange(n_cells)
+    return np.real(np.fft.ifft(alpha_of_order(m, n_cells, a, m_c)))
 
 
 def phase_compensating_gain(design: ControllerDesign, speeds, orders, gamma) -> np.ndarray:

@@ -46,7 +46,6 @@ from .layout import (
     KIND_RLC_ERROR,
     N_FIXED_FLOATS,
     N_FIXED_STATES,
-    P_ALPHA,
     P_DT,
     P_GAIN,
     P_LEAK,
@@ -222,27 +221,33 @@ def _table_accumulate(pi, s, sig, q, dq):
 
 
 @nb.njit(cache=True, inline="always")
-def _table_update(pf, pi, s, gain, lead):
-    """u_ff^{i+1} = alpha u_ff^i + gain * signal^i(shifted by lead), eqs. (5)-(6).
+def _alpha_offset(pi):
+    nord = pi[I_NORD]
+    ns = pi[I_NSPEED]
+    return N_FIXED_FLOATS + nord + ns + 2 * ns * nord
 
-    alpha is the circular zero-phase low-pass [a, 1 - 2a, a] along the stored
-    cycle (a = pf[P_ALPHA]; a = 0 is alpha = 1).
+
+@nb.njit(cache=True, inline="always")
+def _table_update(pf, pi, s, gain, lead):
+    """u_ff^{i+1} = alpha u_ff^i + gain * signal^i (shifted by lead cells), eqs. (5)-(6).
+
+    alpha is a zero-phase low-pass along the stored cycle: a circular
+    convolution with the kernel stored in ``pf`` (see ``alpha_kernel``).
     """
     n = pi[I_NGRID]
     off = _table_offset(pi)
-    a = pf[P_ALPHA]
+    ko = _alpha_offset(pi)
     leak = pf[P_LEAK]
-    first = s[off]
-    left = s[off + n - 1]
     for j in range(n):
-        cur = s[off + j]
-        right = s[off + j + 1] if j < n - 1 else first
-        filt = a * left + (1.0 - 2.0 * a) * cur + a * right
-        left = cur
+        acc = 0.0
+        for k in range(n):
+            acc += pf[ko + k] * s[off + (j - k) % n]
+        s[off + 3 * n + j] = acc
+    for j in range(n):
         k = (j + lead) % n
         length = s[off + 2 * n + k]
         inc = s[off + n + k] / length if length > 0.0 else 0.0
-        s[off + j] = (1.0 - leak) * filt + gain * inc
+        s[off + j] = (1.0 - leak) * s[off + 3 * n + j] + gain * inc
     for j in range(n, 3 * n):
         s[off + j] = 0.0
 
@@ -318,7 +323,9 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         elif kind == KIND_DOB_RLC_MEMORY:
             _table_update(pf, pi, s, 1.0, 0)
         elif kind == KIND_RLC_ERROR:
-            _table_update(pf, pi, s, pf[P_GAIN], pi[I_LEAD])
+            # the lead looks ahead along the direction of rotation
+            lead = pi[I_LEAD] if speed > 0.0 else -pi[I_LEAD]
+            _table_update(pf, pi, s, pf[P_GAIN], lead)
         s[S_NUPD] += 1.0
         event = 1
     if kind == KIND_DOB_RLC or kind == KIND_DOB_RLC_PC:

@@ -25,7 +25,6 @@ from .layout import (
     N_FIXED_STATES,
     N_INTS,
     N_WORK,
-    P_ALPHA,
     P_DT,
     P_GAIN,
     P_LEAK,
@@ -78,7 +77,7 @@ class ControllerProgram:
 
 def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=(0.0,),
                   gain_re=None, gain_im=None, n_grid: int = 0, lead_cells: int = 0,
-                  gain: float = 0.0, alpha: float = 0.0, leak: float = 0.0,
+                  gain: float = 0.0, alpha_kernel=None, leak: float = 0.0,
                   map_bins: int = 0, map_range=(0.0, 0.0)) -> ControllerProgram:
     """Pack a controller's realizations and parameters into a :class:`ControllerProgram`.
 
@@ -101,8 +100,9 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         Phase lead of the error-based repetitive controller, cells.
     gain : float
         Learning gain (rlc-error, dimensionless; dob-afc, 1/s).
-    alpha : float
-        Memory forms: neighbour weight of the alpha low-pass.
+    alpha_kernel : array_like, optional
+        Memory forms: circular convolution kernel (length ``n_grid``) of the
+        alpha low-pass along the stored cycle; default the identity (alpha = 1).
     leak : float
         Leakage of the learned state per update.
     map_bins, map_range : int, (float, float)
@@ -125,11 +125,18 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     fixed = np.zeros(N_FIXED_FLOATS)
     fixed[P_DT] = dt
     fixed[P_GAIN] = gain
-    fixed[P_ALPHA] = alpha
     fixed[P_LEAK] = leak
     fixed[P_MAP_LO], fixed[P_MAP_HI] = map_range
-    floats = np.concatenate([fixed, np.asarray(orders, float), speeds, kre.ravel(), kim.ravel()])
-    n_state = N_FIXED_STATES + 4 * nord + 3 * n_grid + 2 * nord * map_bins + map_bins
+    if alpha_kernel is None:
+        alpha_kernel = np.zeros(n_grid)
+        if n_grid:
+            alpha_kernel[0] = 1.0
+    alpha_kernel = np.asarray(alpha_kernel, float)
+    if alpha_kernel.shape != (n_grid,):
+        raise ValueError(f"alpha_kernel must have length n_grid = {n_grid}")
+    floats = np.concatenate([fixed, np.asarray(orders, float), speeds, kre.ravel(), kim.ravel(),
+                             alpha_kernel])
+    n_state = N_FIXED_STATES + 4 * nord + 4 * n_grid + 2 * nord * map_bins + map_bins
     bank = make_bank(list(realizations))
     return ControllerProgram(name, bank, ints, floats, np.zeros(n_state), dt, orders)
 

@@ -44,13 +44,19 @@ class ControllerSettings:
     q_do_order: int = _f(paper.Q_DO_ORDER, "-", "order of the Butterworth Q_do (paper: 4)")
     q_do_cutoff_hz: float = _f(paper.Q_DO_CUTOFF_HZ, "Hz", "cutoff of Q_do (paper: 180 Hz)")
     orders: tuple = _f((2.0,), "cycles/rev", "learned orders of the Fourier forms (paper: [2])")
-    memory_cells: int = _f(256, "-", "memory form: table cells per motor revolution")
-    memory_alpha: float = _f(0.0, "-", "memory form: alpha low-pass [a, 1-2a, a] along the "
-                                       "cycle (0: alpha = 1)")
+    memory_cells: int = _f(64, "-", "memory forms: table cells per motor revolution")
+    memory_alpha: float = _f(0.0, "-", "memory form: alpha's [a, 1-2a, a] smoothing along the "
+                                       "cycle, a in [0, 0.25] (0: none)")
+    memory_alpha_order: float = _f(6.0, "cycles/rev",
+                                   "memory form: cutoff of alpha, 1/(1+(m/m_c)^4) over order m "
+                                   "(0: no cutoff; with memory_alpha = 0 that is alpha = 1)")
     leak: float = _f(0.0, "-", "leakage of the learned state per revolution (0: none)")
-    rlc_gain: float = _f(0.5, "-", "rlc-error: learning gain on the tracking error")
-    rlc_lead_cells: int = _f(6, "cells", "rlc-error: phase lead, memory cells")
-    rlc_alpha: float = _f(0.1, "-", "rlc-error: alpha low-pass neighbour weight")
+    rlc_gain: float = _f(0.1, "-", "rlc-error: learning gain on the tracking error (tuned "
+                                     "for 11.4 rps: rho = 0.76 at order 2)")
+    rlc_lead_cells: int = _f(2, "cells", "rlc-error: phase lead along the rotation, memory "
+                                                "cells")
+    rlc_alpha_order: float = _f(4.0, "cycles/rev", "rlc-error: cutoff of its alpha low-pass "
+                                                   "(as memory_alpha_order)")
     afc_gain: float = _f(40.0, "1/s", "dob-afc: adaptation gain of the cos/sin weights")
     dob_feedback_cutoff_hz: float = _f(60.0, "Hz", "dob-feedback: cutoff of the feedback DOB "
                                                    "filter (lower than Q_do for robustness)")
@@ -81,7 +87,8 @@ class ControllerSettings:
             object.__setattr__(self, name, vals)
         _integer("memory_cells", self.memory_cells, 8, 1 << 16)
         in_range("memory_alpha", self.memory_alpha, 0.0, 0.25)
-        in_range("rlc_alpha", self.rlc_alpha, 0.0, 0.25)
+        nonnegative("memory_alpha_order", self.memory_alpha_order, "cycles/rev")
+        nonnegative("rlc_alpha_order", self.rlc_alpha_order, "cycles/rev")
         in_range("leak", self.leak, 0.0, 1.0, hi_open=True)
         positive("rlc_gain", self.rlc_gain)
         _integer("rlc_lead_cells", self.rlc_lead_cells, 0, self.memory_cells - 1)
