@@ -73,30 +73,29 @@ class ControllerDesign:
     def program(self) -> ControllerProgram:
         """Kernel program (see :mod:`hdtorque.controllers.layout`)."""
         s = self.settings
-        reals = [self.imc.k, self.imc.model, self.dob.q_do, self.dob.q_do_pinv]
         name = s.name
+        reals = [self.imc.k, self.imc.model, self.dob.q_do, self.dob.q_do_pinv]
         if name == "imc":
             return build_program(name, reals[:2], s.dt)
-        if name == "dob-feedback":
-            return build_program(name, reals, s.dt)
+        common = {"bound": s.max_feedforward_nm, "leak": s.leak}
         if name in ("dob-rlc", "dob-rlc-pc"):
             map_bins = s.pc_map_bins if name == "dob-rlc-pc" else 0
             lo, hi = (2 * math.pi * s.pc_speed_min_rps, 2 * math.pi * s.pc_speed_max_rps)
-            return build_program(name, reals, s.dt, orders=self.orders,
-                                 gain_speeds=self.gain_speeds, gain_re=self.gain.real,
-                                 gain_im=self.gain.imag, leak=s.leak, map_bins=map_bins,
-                                 map_range=(lo, hi))
-        if name == "dob-afc":
-            return build_program(name, reals, s.dt, orders=self.orders, gain=s.afc_gain)
-        if name == "dob-rlc-memory":
-            kernel = alpha_kernel(s.memory_cells, s.memory_alpha, s.memory_alpha_order)
-            return build_program(name, reals, s.dt, n_grid=s.memory_cells,
-                                 alpha_kernel=kernel, leak=s.leak)
-        if name == "rlc-error":
-            kernel = alpha_kernel(s.memory_cells, 0.0, s.rlc_alpha_order)
-            return build_program(name, reals, s.dt, n_grid=s.memory_cells, alpha_kernel=kernel,
-                                 gain=s.rlc_gain, lead_cells=s.rlc_lead_cells, leak=s.leak)
-        raise AssertionError(name)
+            kw = {"orders": self.orders, "gain_speeds": self.gain_speeds,
+                  "gain_re": self.gain.real, "gain_im": self.gain.imag,
+                  "map_bins": map_bins, "map_range": (lo, hi)}
+        elif name == "dob-afc":
+            kw = {"orders": self.orders, "gain": s.afc_gain}
+        elif name == "dob-rlc-memory":
+            kw = {"n_grid": s.memory_cells,
+                  "alpha_kernel": alpha_kernel(s.memory_cells, s.memory_alpha,
+                                               s.memory_alpha_order)}
+        elif name == "rlc-error":
+            kw = {"n_grid": s.memory_cells, "gain": s.rlc_gain, "lead_cells": s.rlc_lead_cells,
+                  "alpha_kernel": alpha_kernel(s.memory_cells, 0.0, s.rlc_alpha_order)}
+        else:  # dob-feedback
+            kw = {}
+        return build_program(name, reals, s.dt, **common, **kw)
 
     def controller(self) -> Controller:
         """Runtime controller: ``u = ctrl.step(r, y, q_m)`` once per sample."""

@@ -49,6 +49,7 @@ from .layout import (
     P_DT,
     P_GAIN,
     P_LEAK,
+    P_WMAX,
     S_ACC_LEN,
     S_CELL,
     S_ENTRY,
@@ -200,6 +201,17 @@ def _fourier_update(pf, pi, s, speed):
             kim = -kim  # e^{j m q} turns the other way when q_m decreases
         s[w + 2 * j] = (1.0 - leak) * s[w + 2 * j] + kre * a + kim * b
         s[w + 2 * j + 1] = (1.0 - leak) * s[w + 2 * j + 1] + kre * b - kim * a
+        _bound_pair(pf, s, w + 2 * j)
+
+
+@nb.njit(cache=True, inline="always")
+def _bound_pair(pf, s, i):
+    """Scale the (cos, sin) pair at s[i], s[i+1] back to magnitude pf[P_WMAX] if above."""
+    mag = math.sqrt(s[i] * s[i] + s[i + 1] * s[i + 1])
+    if mag > pf[P_WMAX]:
+        f = pf[P_WMAX] / mag
+        s[i] *= f
+        s[i + 1] *= f
 
 
 @nb.njit(cache=True, inline="always")
@@ -247,7 +259,8 @@ def _table_update(pf, pi, s, gain, lead):
         k = (j + lead) % n
         length = s[off + 2 * n + k]
         inc = s[off + n + k] / length if length > 0.0 else 0.0
-        s[off + j] = (1.0 - leak) * s[off + 3 * n + j] + gain * inc
+        v = (1.0 - leak) * s[off + 3 * n + j] + gain * inc
+        s[off + j] = min(max(v, -pf[P_WMAX]), pf[P_WMAX])
     for j in range(n, 3 * n):
         s[off + j] = 0.0
 
@@ -298,6 +311,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
             m = pf[N_FIXED_FLOATS + j]
             s[w + 2 * j] += g * d_hat * math.cos(m * q)
             s[w + 2 * j + 1] += g * d_hat * math.sin(m * q)
+            _bound_pair(pf, s, w + 2 * j)
     elif kind == KIND_DOB_RLC or kind == KIND_DOB_RLC_PC:
         _fourier_accumulate(pf, pi, s, d_hat, q, dq)
     elif kind == KIND_DOB_RLC_MEMORY:

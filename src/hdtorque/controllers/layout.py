@@ -11,7 +11,7 @@ __all__ = [
     "KIND_DOB_FEEDBACK", "KIND_DOB_AFC", "KIND_DOB_RLC_PC",
     "F_K", "F_MODEL", "F_QU", "F_QY",
     "I_KIND", "I_NORD", "I_NSPEED", "I_NGRID", "I_LEAD", "I_NMAP", "N_INTS",
-    "P_DT", "P_GAIN", "P_SPARE", "P_MAP_LO", "P_MAP_HI", "P_LEAK", "N_FIXED_FLOATS",
+    "P_DT", "P_GAIN", "P_WMAX", "P_MAP_LO", "P_MAP_HI", "P_LEAK", "N_FIXED_FLOATS",
     "S_ENTRY", "S_ENTRY_VALID", "S_CELL", "S_QPREV", "S_ACC_LEN", "S_NSAMP", "S_NUPD",
     "S_INIT", "S_LAST_SPEED", "N_FIXED_STATES",
     "W_UFB", "W_YM", "W_E", "W_UFF", "W_DHAT", "W_U", "W_EVENT", "N_WORK",
@@ -53,7 +53,7 @@ N_INTS = 8
 # fixed floats; variable-length blocks follow (see program.py)
 P_DT = 0       # sample period, s
 P_GAIN = 1     # learning gain (rlc-error, dob-afc), dimensionless or 1/s
-P_SPARE = 2    # unused
+P_WMAX = 2     # bound of each learned component (cos/sin pair magnitude, table cell), Nm
 P_MAP_LO = 3   # lowest speed of the map, rad/s (motor)
 P_MAP_HI = 4   # highest speed of the map, rad/s (motor)
 P_LEAK = 5     # leakage per update (0: none)

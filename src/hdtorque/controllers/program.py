@@ -30,6 +30,7 @@ from .layout import (
     P_LEAK,
     P_MAP_HI,
     P_MAP_LO,
+    P_WMAX,
     S_NUPD,
     W_DHAT,
     W_UFB,
@@ -78,7 +79,8 @@ class ControllerProgram:
 def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=(0.0,),
                   gain_re=None, gain_im=None, n_grid: int = 0, lead_cells: int = 0,
                   gain: float = 0.0, alpha_kernel=None, leak: float = 0.0,
-                  map_bins: int = 0, map_range=(0.0, 0.0)) -> ControllerProgram:
+                  map_bins: int = 0, map_range=(0.0, 0.0), bound: float = 1e9
+                  ) -> ControllerProgram:
     """Pack a controller's realizations and parameters into a :class:`ControllerProgram`.
 
     Parameters
@@ -105,6 +107,10 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         alpha low-pass along the stored cycle; default the identity (alpha = 1).
     leak : float
         Leakage of the learned state per update.
+    bound : float
+        Largest magnitude of a learned component (a cos/sin pair, a table
+        cell), Nm: anti-windup when the measurement is stuck or the loop is
+        broken.
     map_bins, map_range : int, (float, float)
         Speed-indexed map of learned weights (number of bins, |speed| range rad/s).
     """
@@ -126,6 +132,7 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     fixed[P_DT] = dt
     fixed[P_GAIN] = gain
     fixed[P_LEAK] = leak
+    fixed[P_WMAX] = bound
     fixed[P_MAP_LO], fixed[P_MAP_HI] = map_range
     if alpha_kernel is None:
         alpha_kernel = np.zeros(n_grid)

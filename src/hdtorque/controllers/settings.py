@@ -51,6 +51,8 @@ class ControllerSettings:
                                    "memory form: cutoff of alpha, 1/(1+(m/m_c)^4) over order m "
                                    "(0: no cutoff; with memory_alpha = 0 that is alpha = 1)")
     leak: float = _f(0.0, "-", "leakage of the learned state per revolution (0: none)")
+    max_feedforward_nm: float = _f(10.0, "Nm", "bound of each learned component (anti-windup "
+                                               "for a stuck sensor or a broken loop)")
     rlc_gain: float = _f(0.1, "-", "rlc-error: learning gain on the tracking error (tuned "
                                      "for 11.4 rps: rho = 0.76 at order 2)")
     rlc_lead_cells: int = _f(2, "cells", "rlc-error: phase lead along the rotation, memory "
@@ -91,6 +93,7 @@ class ControllerSettings:
         nonnegative("rlc_alpha_order", self.rlc_alpha_order, "cycles/rev")
         in_range("leak", self.leak, 0.0, 1.0, hi_open=True)
         positive("rlc_gain", self.rlc_gain)
+        positive("max_feedforward_nm", self.max_feedforward_nm, "Nm")
         _integer("rlc_lead_cells", self.rlc_lead_cells, 0, self.memory_cells - 1)
         nonnegative("afc_gain", self.afc_gain, "1/s")
         in_range("pc_gamma", self.pc_gamma, 0.0, 1.0, "", lo_open=True)
