@@ -217,6 +217,25 @@ class Controller:
         """Copy of the full learning state (weights, tables, map)."""
         return self._s.copy()
 
+    def save(self, path) -> None:
+        """Write the learned state to a ``.npz`` file (with the controller's name and dt)."""
+        np.savez(path, name=self.program.name, dt=self.program.dt, state=self._s,
+                 orders=np.asarray(self.program.orders, float))
+
+    def load(self, path) -> None:
+        """Restore a learned state written by :meth:`save` for the same controller."""
+        from ..errors import DataError
+
+        try:
+            with np.load(path) as f:
+                name, dt, state = str(f["name"]), float(f["dt"]), f["state"]
+        except (OSError, KeyError, ValueError) as exc:
+            raise DataError(f"cannot read a learned state from {str(path)!r}: {exc}") from None
+        if name != self.program.name or dt != self.program.dt:
+            raise DataError(f"{str(path)!r} holds the state of {name!r} at dt = {dt} s, not of "
+                            f"{self.program.name!r} at dt = {self.program.dt} s")
+        self.load_state(state)
+
     def load_state(self, state) -> None:
         """Restore a state saved with :meth:`learned_state`."""
         state = np.asarray(state, float)

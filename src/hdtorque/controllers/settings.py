@@ -47,7 +47,7 @@ class ControllerSettings:
     memory_cells: int = _f(64, "-", "memory forms: table cells per motor revolution")
     memory_alpha: float = _f(0.0, "-", "memory form: alpha's [a, 1-2a, a] smoothing along the "
                                        "cycle, a in [0, 0.25] (0: none)")
-    memory_alpha_order: float = _f(6.0, "cycles/rev",
+    memory_alpha_order: float = _f(8.0, "cycles/rev",
                                    "memory form: cutoff of alpha, 1/(1+(m/m_c)^4) over order m "
                                    "(0: no cutoff; with memory_alpha = 0 that is alpha = 1)")
     leak: float = _f(0.0, "-", "leakage of the learned state per revolution (0: none)")
