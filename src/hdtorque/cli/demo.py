@@ -1,33 +1,105 @@
-"""``hdtorque demo``: the main job on built-in defaults."""
+"""``hdtorque demo``: the paper's experiment section, reproduced on the simulated actuator."""
 
 from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
 
 import typer
 
 from . import app
+from .options import CONFIG, SET, config_from
 
-__all__ = ["demo"]
+__all__ = ["demo", "DEFAULT_CONTROLLERS"]
+
+DEFAULT_CONTROLLERS = ("imc", "dob-rlc", "dob-rlc-memory", "rlc-error", "dob-feedback",
+                       "dob-afc", "dob-rlc-pc")
+SCENARIOS = ("quasi-constant", "variable-speed")
 
 
 @app.command()
 def demo(
-    wc: float = typer.Option(None, help="IMC pole wc, rad/s (default: hdtorque's DEFAULT_WC)."),
-    amplitude: float = typer.Option(1.0, help="Ripple disturbance amplitude A, Nm."),
-    speed_rps: float = typer.Option(11.4, help="Motor speed, rev/s."),
-    revolutions: int = typer.Option(12, help="Motor revolutions to simulate."),
+    out: Path = typer.Option(Path("out"), "--out", help="Directory for figures and report.md."),
+    controllers: str = typer.Option(",".join(DEFAULT_CONTROLLERS), "--controllers",
+                                    help="Comma-separated controllers to compare (imc first)."),
+    config: Path = CONFIG,
+    set_: list[str] = SET,
 ) -> None:
-    """IMC on the nominal plant under d = A cos(2 q_m); prints the order-2 error amplitude."""
-    from ..analysis import mean_order_amplitude, revolution_metrics
-    from ..controllers import DEFAULT_WC, ImcParams, design_imc
-    from ..plant import Harmonic, LinearPlant
-    from ..sim import simulate
+    """The experiments of section 3.3, IMC vs DOB-RLC and the baselines: table, figures, report."""
+    from ..analysis.comparison import compare_runs, format_table
+    from ..sim.scenarios import run_scenario
 
-    design = design_imc(ImcParams(wc=DEFAULT_WC if wc is None else wc))
-    plant = LinearPlant(speed_rps=-abs(speed_rps), harmonics=(Harmonic(order=2,
-                                                                        amplitude=amplitude),))
-    res = simulate(plant, design, revolutions=revolutions)
-    metrics = revolution_metrics(res.t, res.q_m, res.e)
-    a2 = mean_order_amplitude(metrics, 2, first=2)
-    typer.echo(f"IMC (wc = {design.params.wc:.1f} rad/s) on P_n, d = {amplitude:g} cos(2 q_m) "
-               f"at {abs(speed_rps):g} rps: order-2 error amplitude {a2:.4f} Nm "
-               f"(mean of revolutions 3-{len(metrics)})")
+    names = [c.strip() for c in controllers.split(",") if c.strip()]
+    if "imc" not in names:
+        names.insert(0, "imc")
+    out.mkdir(parents=True, exist_ok=True)
+    results: dict = {}
+    t0 = time.perf_counter()
+    for scenario in SCENARIOS:
+        runs = {}
+        for name in names:
+            cfg = config_from(config, set_, **{"scenario.name": json.dumps(scenario),
+                                              "controller.name": json.dumps(name)})
+            runs[name] = run_scenario(cfg)
+            print(f"  {scenario:15s} {name:15s} {len(runs[name].revolutions):3d} revolutions "
+                  f"({time.perf_counter() - t0:5.1f} s)", file=sys.stderr)
+        results[scenario] = runs
+    tables = {}
+    for scenario, runs in results.items():
+        rows = compare_runs(scenario, runs)
+        tables[scenario] = rows
+        typer.echo(f"\n{scenario} (order-2 error amplitude per phase, Nm; reduction vs IMC):")
+        typer.echo(format_table(scenario, rows))
+    files = _figures(results, out)
+    report = _report(results, tables, files, out)
+    (out / "demo.json").write_text(json.dumps(
+        {s: [r.to_dict() for r in rows] for s, rows in tables.items()}, indent=1))
+    typer.echo(f"\nwrote {report} and {len(files)} figures to {out}/")
+
+
+def _figures(results, out: Path) -> list[Path]:
+    from ..plots.sim import plot_error_spectra, plot_order_history, plot_tracking
+
+    q, v = results["quasi-constant"], results["variable-speed"]
+    pick = [n for n in ("imc", "dob-rlc") if n in q]
+    files = [
+        plot_tracking({n: q[n] for n in pick}, out / "fig5-quasi-constant.png",
+                      title="Fig. 5: quasi-constant speed, IMC vs DOB-RLC"),
+        plot_tracking({n: v[n] for n in pick}, out / "fig6-variable-speed.png",
+                      title="Fig. 6: variable speed, eq. (18), IMC vs DOB-RLC"),
+        plot_error_spectra({n: v[n] for n in pick}, out / "fig7-spectra.png",
+                           title="Fig. 7: tracking errors and spectra, variable speed"),
+        plot_order_history(q, out / "order2-quasi-constant.png",
+                           title="order-2 error per revolution, quasi-constant speed"),
+        plot_order_history(v, out / "order2-variable-speed.png",
+                           title="order-2 error per revolution, variable speed"),
+    ]
+    return files
+
+
+def _report(results, tables, files, out: Path) -> Path:
+    from ..analysis.comparison import STEADY, markdown_table
+
+    any_run = next(iter(results["quasi-constant"].values()))
+    cfg = any_run.config
+    lines = ["# hdtorque demo: the paper's experiments on the simulated actuator", "",
+             "Every number and figure below comes from the simulations this run made "
+             "(`hdtorque demo`).", "",
+             f"Actuator: gear ratio {cfg.plant.gear_ratio:g}, J_m = {cfg.plant.motor_inertia:g} "
+             f"kg m^2 and J_L = {cfg.plant.load_inertia:g} kg m^2 (load side), kinematic error "
+             f"orders {list(cfg.plant.ke_orders)}; IMC wc = {cfg.controller.wc:.1f} rad/s, "
+             f"Q_do {cfg.controller.q_do_order}th-order Butterworth at "
+             f"{cfg.controller.q_do_cutoff_hz:g} Hz, sample period {cfg.controller.dt * 1e3:g} ms.",
+             ""]
+    for scenario, rows in tables.items():
+        runs = results[scenario]
+        n = len(runs["imc"].revolutions)
+        lines += [f"## {scenario} ({n} revolutions; reductions over {STEADY[scenario]})", "",
+                  markdown_table(scenario, rows), ""]
+    for f in files:
+        lines += [f"![{f.stem}]({f.name})", ""]
+    path = out / "report.md"
+    path.write_text("\n".join(lines))
+    return path
