@@ -5,7 +5,10 @@ the torque ripple (section 3), with the analysis, simulation and
 identification tools to design and check them.
 """
 
-from . import paper
+from . import (
+    _numba_cache,  # noqa: F401  (first: drops a stale kernel cache on import)
+    paper,
+)
 from .controllers import Controller, ImcParams, design_imc
 from .errors import (
     ConfigError,

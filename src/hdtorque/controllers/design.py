@@ -83,7 +83,10 @@ class ControllerDesign:
             lo, hi = (2 * math.pi * s.pc_speed_min_rps, 2 * math.pi * s.pc_speed_max_rps)
             kw = {"orders": self.orders, "gain_speeds": self.gain_speeds,
                   "gain_re": self.gain.real, "gain_im": self.gain.imag,
-                  "map_bins": map_bins, "map_range": (lo, hi)}
+                  "map_bins": map_bins, "map_range": (lo, hi),
+                  "trend": s.pc_trend if name == "dob-rlc-pc" else 0.0,
+                  "speed_model": (_ripple_damping(self.imc.nominal)
+                                  if name == "dob-rlc-pc" and s.pc_speed_model else -1.0)}
         elif name == "dob-afc":
             kw = {"orders": self.orders, "gain": s.afc_gain}
         elif name == "dob-rlc-memory":
@@ -154,6 +157,16 @@ def design_controller(settings: ControllerSettings | None = None, nominal=None
         gain = phase_compensating_gain(design, speeds, s.pc_orders, s.pc_gamma)
         design = dataclasses.replace(design, gain_speeds=speeds, gain=gain)
     return design
+
+
+def _ripple_damping(nominal) -> float:
+    """2 zeta w_r of the nominal plant's most lightly damped pole pair, rad/s."""
+    poles = np.asarray(nominal[1])
+    pairs = poles[poles.imag > 0]
+    if pairs.size == 0:
+        return 0.0
+    p = pairs[np.argmin(-pairs.real / np.abs(pairs))]
+    return float(-2.0 * p.real)
 
 
 def alpha_of_order(m, n_cells: int, a: float, m_c: float) -> np.ndarray:

@@ -63,6 +63,10 @@ class ControllerSettings:
     dob_feedback_cutoff_hz: float = _f(60.0, "Hz", "dob-feedback: cutoff of the feedback DOB "
                                                    "filter (lower than Q_do for robustness)")
     pc_gamma: float = _f(0.5, "-", "dob-rlc-pc: fraction gamma of the inverse learning gain")
+    pc_trend: float = _f(0.5, "-", "dob-rlc-pc: trend gain kappa of the type-2 update "
+                                   "(follows a ripple that drifts with speed or load; 0: off)")
+    pc_speed_model: bool = _f(True, "-", "dob-rlc-pc: carry the weights to the next revolution's "
+                                         "speed with the ripple's speed model (from P_n)")
     pc_orders: tuple = _f((1.0, 2.0, 4.0), "cycles/rev", "dob-rlc-pc: learned orders")
     pc_speed_min_rps: float = _f(1.0, "rev/s", "dob-rlc-pc: lowest speed of the gain table/map")
     pc_speed_max_rps: float = _f(80.0, "rev/s", "dob-rlc-pc: highest speed of the gain table/map")
@@ -97,6 +101,7 @@ class ControllerSettings:
         _integer("rlc_lead_cells", self.rlc_lead_cells, 0, self.memory_cells - 1)
         nonnegative("afc_gain", self.afc_gain, "1/s")
         in_range("pc_gamma", self.pc_gamma, 0.0, 1.0, "", lo_open=True)
+        in_range("pc_trend", self.pc_trend, 0.0, 1.0)
         positive("pc_speed_min_rps", self.pc_speed_min_rps, "rev/s")
         if self.pc_speed_max_rps <= self.pc_speed_min_rps:
             raise ParameterError(f"pc_speed_max_rps must be > pc_speed_min_rps = "

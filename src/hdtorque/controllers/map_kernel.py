@@ -1,0 +1,115 @@
+"""Compiled speed-indexed map of learned Fourier weights (``dob-rlc-pc``).
+
+The map holds, per speed bin, the cos/sin weights of every learned order,
+learned at that |motor speed|. After each revolution the freshly updated
+weights are stored at the revolution's mean speed (two neighbouring bins,
+so that their linear interpolation returns the stored value), and the weights
+for the next revolution are read at the predicted speed (last speed plus its
+last change), interpolated between the two nearest learned bins around it.
+Where the map has not learned both sides of that speed it gives no value
+(the caller then extrapolates in time with its trend). The map belongs to
+one direction of rotation; a reversal clears it.
+
+Layout in the state array, after the fixed states, weights, accumulators,
+trends and tables: ``B x 2M`` weights, then ``B`` fill flags (B bins, M orders).
+"""
+
+import math
+
+import numba as nb
+
+from .layout import (
+    I_NGRID,
+    I_NMAP,
+    I_NORD,
+    N_FIXED_STATES,
+    P_MAP_HI,
+    P_MAP_LO,
+    S_MAP_SIGN,
+)
+
+__all__ = ["map_offset", "map_store", "map_lookup", "map_clear"]
+
+@nb.njit(cache=True, inline="always")
+def map_offset(pi):
+    """Start of the map in the state array."""
+    return N_FIXED_STATES + 6 * pi[I_NORD] + 4 * pi[I_NGRID]
+
+
+@nb.njit(cache=True, inline="always")
+def _position(pf, pi, speed):
+    nb_ = pi[I_NMAP]
+    width = (pf[P_MAP_HI] - pf[P_MAP_LO]) / nb_
+    x = (abs(speed) - pf[P_MAP_LO]) / width - 0.5
+    return min(max(x, 0.0), nb_ - 1.0)
+
+
+@nb.njit(cache=True, inline="always")
+def map_clear(pi, s):
+    """Forget the map (all bins empty)."""
+    off = map_offset(pi)
+    n = pi[I_NMAP] * (2 * pi[I_NORD] + 1)
+    for k in range(n):
+        s[off + k] = 0.0
+    s[S_MAP_SIGN] = 0.0
+
+
+@nb.njit(cache=True, inline="always")
+def map_store(pf, pi, s, speed, w_off):
+    """Store the live weights ``s[w_off:w_off+2M]`` as the value of the map at ``speed``."""
+    nbins = pi[I_NMAP]
+    nw = 2 * pi[I_NORD]
+    off = map_offset(pi)
+    flags = off + nbins * nw
+    sign = 1.0 if speed >= 0.0 else -1.0
+    if s[S_MAP_SIGN] != sign:
+        map_clear(pi, s)
+        s[S_MAP_SIGN] = sign
+    x = _position(pf, pi, speed)
+    b0 = min(int(math.floor(x)), nbins - 2) if nbins > 1 else 0
+    frac = x - b0 if nbins > 1 else 0.0
+    b1 = b0 + 1 if nbins > 1 else 0
+    for b in (b0, b1):
+        if s[flags + b] == 0.0:
+            for k in range(nw):
+                s[off + b * nw + k] = s[w_off + k]
+            s[flags + b] = 1.0
+    denom = (1.0 - frac) ** 2 + frac**2
+    for k in range(nw):
+        interp = (1.0 - frac) * s[off + b0 * nw + k] + frac * s[off + b1 * nw + k]
+        delta = (s[w_off + k] - interp) / denom
+        s[off + b0 * nw + k] += delta * (1.0 - frac)
+        if b1 != b0:
+            s[off + b1 * nw + k] += delta * frac
+
+
+@nb.njit(cache=True, inline="always")
+def map_lookup(pf, pi, s, speed, w_off):
+    """Write the map's prediction at ``speed`` into the live weights; False if empty."""
+    nbins = pi[I_NMAP]
+    nw = 2 * pi[I_NORD]
+    off = map_offset(pi)
+    flags = off + nbins * nw
+    sign = 1.0 if speed >= 0.0 else -1.0
+    if s[S_MAP_SIGN] != sign:
+        return False
+    x = _position(pf, pi, speed)
+    lo = int(math.floor(x))
+    bl = -1
+    for b in range(min(lo, nbins - 1), -1, -1):
+        if s[flags + b] != 0.0:
+            bl = b
+            break
+    bu = -1
+    for b in range(lo + 1, nbins):
+        if s[flags + b] != 0.0:
+            bu = b
+            break
+    if bl < 0 or bu < 0 or bu - bl > 2:
+        return False
+    t = (x - bl) / (bu - bl)
+    for k in range(nw):
+        va = s[off + bl * nw + k]
+        vc = s[off + bu * nw + k]
+        s[w_off + k] = va + t * (vc - va)
+    return True
