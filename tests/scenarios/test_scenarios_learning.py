@@ -59,12 +59,13 @@ def test_fourier_and_memory_forms_agree():
     learns the non-periodic part of the error as a sawtooth and ends about 5 dB
     short of the Fourier form: the paper's argument for the Fourier form.)
     """
-    runs = {n: _run("constant-speed", n) for n in ("imc", "dob-rlc", "dob-rlc-memory")}
+    runs = {n: _run("constant-speed", n, "scenario.revolutions=20")
+            for n in ("imc", "dob-rlc", "dob-rlc-memory")}
     base = mean_order_amplitude(runs["imc"].revolutions, 2, first=4)
     fourier = db(mean_order_amplitude(runs["dob-rlc"].revolutions, 2, first=4), base)
     memory = db(mean_order_amplitude(runs["dob-rlc-memory"].revolutions, 2, first=4), base)
     assert fourier < -20 and memory < -20
-    assert abs(fourier - memory) <= 3.0
+    assert abs(fourier - memory) <= 3.0, (fourier, memory)
 
 
 @pytest.mark.parametrize("scenario", ["quasi-constant", "variable-speed"])

@@ -83,10 +83,7 @@ class ControllerDesign:
             lo, hi = (2 * math.pi * s.pc_speed_min_rps, 2 * math.pi * s.pc_speed_max_rps)
             kw = {"orders": self.orders, "gain_speeds": self.gain_speeds,
                   "gain_re": self.gain.real, "gain_im": self.gain.imag,
-                  "map_bins": map_bins, "map_range": (lo, hi),
-                  "trend": s.pc_trend if name == "dob-rlc-pc" else 0.0,
-                  "speed_model": (_ripple_damping(self.imc.nominal)
-                                  if name == "dob-rlc-pc" and s.pc_speed_model else -1.0)}
+                  "map_bins": map_bins, "map_range": (lo, hi)}
         elif name == "dob-afc":
             kw = {"orders": self.orders, "gain": s.afc_gain}
         elif name == "dob-rlc-memory":
@@ -154,19 +151,10 @@ def design_controller(settings: ControllerSettings | None = None, nominal=None
     if s.name == "dob-rlc-pc":
         speeds = 2 * math.pi * np.linspace(s.pc_speed_min_rps, s.pc_speed_max_rps,
                                            s.pc_speed_points)
-        gain = phase_compensating_gain(design, speeds, s.pc_orders, s.pc_gamma)
+        gain = phase_compensating_gain(design, speeds, s.pc_orders, s.pc_gamma,
+                                       s.pc_resonance_uncertainty)
         design = dataclasses.replace(design, gain_speeds=speeds, gain=gain)
     return design
-
-
-def _ripple_damping(nominal) -> float:
-    """2 zeta w_r of the nominal plant's most lightly damped pole pair, rad/s."""
-    poles = np.asarray(nominal[1])
-    pairs = poles[poles.imag > 0]
-    if pairs.size == 0:
-        return 0.0
-    p = pairs[np.argmin(-pairs.real / np.abs(pairs))]
-    return float(-2.0 * p.real)
 
 
 def alpha_of_order(m, n_cells: int, a: float, m_c: float) -> np.ndarray:
@@ -189,18 +177,81 @@ def alpha_kernel(n_cells: int, a: float, m_c: float) -> np.ndarray:
     return np.real(np.fft.ifft(alpha_of_order(m, n_cells, a, m_c)))
 
 
-def phase_compensating_gain(design: ControllerDesign, speeds, orders, gamma) -> np.ndarray:
-    """K_m = gamma / G_d,n(j omega_m), G_d,n the discrete learning gain on P = P_n.
+def phase_compensating_gain(design: ControllerDesign, speeds, orders, gamma,
+                            uncertainty: float = 0.0, points: int = 9) -> np.ndarray:
+    """Learning gain K_m per (speed, order) for the phase-compensated update.
 
-    ``speeds`` are motor speeds, rad/s; omega_m = m x speed.
+    Without uncertainty, K_m = gamma / G_d,n(j omega_m), G_d,n the discrete
+    learning gain of eq. (35) on the nominal plant P_n: the update then
+    converges at rate |1 - gamma| per revolution on P_n.
+
+    With ``uncertainty`` u > 0 the natural frequency of P_n's lightly damped
+    pair is taken anywhere in [w_r / (1 + u), w_r (1 + u)] (stiffness and
+    inertias unknown to within that); K_m then minimises the worst-case
+    contraction max_p |1 - K_m G_d,p| over ``points`` plants of that set, and
+    gamma scales the result. Where no K_m contracts for the whole set (the
+    candidates' phases spread over more than 180 degrees, near the
+    resonance), K_m is 0: that order is not learned at that speed rather than
+    risk divergence.
+
+    Parameters
+    ----------
+    speeds : array_like
+        Motor speeds, rad/s; omega_m = m x speed.
+    orders : sequence of float
+        Learned orders.
+    gamma : float
+        Fraction of the (robust) gain, in (0, 1].
+    uncertainty : float
+        Relative uncertainty u of the resonance frequency (0: nominal design).
+    points : int
+        Plants sampled in the uncertainty set.
     """
     from ..analysis.loops import learning_gain_discrete
 
+    speeds = np.asarray(speeds, float)
     out = np.empty((len(speeds), len(orders)), complex)
+    plants = [design.imc.nominal]
+    if uncertainty > 0:
+        plants = [_scale_resonance(design.imc.nominal, f)
+                  for f in np.geomspace(1 / (1 + uncertainty), 1 + uncertainty, points)]
     for j, m in enumerate(orders):
-        g = learning_gain_discrete(design, design.imc.nominal, m * np.asarray(speeds))
-        out[:, j] = gamma / g
+        g_nom = learning_gain_discrete(design, design.imc.nominal, m * speeds)
+        if uncertainty <= 0:
+            out[:, j] = gamma / g_nom
+            continue
+        g = np.array([learning_gain_discrete(design, p, m * speeds) for p in plants])
+        out[:, j] = gamma * _minimax_gain(g, g_nom)
     return out
 
 
+def _scale_resonance(nominal, factor: float):
+    """P_n with its lightly damped pole pair's natural frequency times ``factor``, same DC gain."""
+    z, p, k = nominal
+    p = np.asarray(p, complex).copy()
+    pairs = np.nonzero(p.imag != 0)[0]
+    damping = -p.real / np.abs(p)
+    i = pairs[np.argmin(damping[pairs])]
+    dc = k * np.prod(-np.asarray(z)) / np.prod(-p) if len(z) else k / np.prod(-p)
+    for idx in np.nonzero(np.isclose(p, p[i]) | np.isclose(p, np.conj(p[i])))[0]:
+        p[idx] = p[idx] * factor
+    k_new = dc * np.prod(-p) / (np.prod(-np.asarray(z)) if len(z) else 1.0)
+    return z, p, float(np.real(k_new))
 
+
+def _minimax_gain(g, g_nom):
+    """Per column: K minimising max_p |1 - K g[p]| (grid over phase and magnitude of K g_nom).
+
+    Returns 0 where even the best K does not contract (worst case >= 1).
+    """
+    phases = np.linspace(-np.pi, np.pi, 145)
+    mags = np.geomspace(0.05, 2.0, 60)
+    cand = (mags[:, None] * np.exp(1j * phases)[None, :]).ravel()  # K * g_nom
+    out = np.zeros(g.shape[1], complex)
+    for i in range(g.shape[1]):
+        ratio = g[:, i] / g_nom[i]                      # G_p / G_n
+        worst = np.max(np.abs(1 - cand[:, None] * ratio[None, :]), axis=1)
+        best = int(np.argmin(worst))
+        if worst[best] < 1.0:
+            out[i] = cand[best] / g_nom[i]
+    return out

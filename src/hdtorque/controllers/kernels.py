@@ -50,8 +50,6 @@ from .layout import (
     P_DT,
     P_GAIN,
     P_LEAK,
-    P_SCALE,
-    P_TREND,
     P_WMAX,
     S_ACC_LEN,
     S_CELL,
@@ -108,7 +106,7 @@ def _fourier_synthesis(pf, pi, s, q):
 
 @nb.njit(cache=True, inline="always")
 def _table_offset(pi):
-    return N_FIXED_STATES + 6 * pi[I_NORD]
+    return N_FIXED_STATES + 4 * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -196,18 +194,10 @@ def _fourier_accumulate(pf, pi, s, sig, q, dq):
 def _fourier_update(pf, pi, s, speed):
     """w <- (1 - leak) w + K theta per order, eqs. (14), (17); K = 1 in the paper.
 
-    With a trend gain kappa = pf[P_TREND] > 0 (``dob-rlc-pc``) the update is of
-    type 2 in the revolution index: v <- v + kappa K theta, and v is added to
-    the weights of the next revolution, so that a ripple that drifts at a
-    steady rate from revolution to revolution (speed or load changing) is
-    followed without lag. The corrected weights without v are left in the
-    trend block's partner for the map (see ``_map_step``).
     """
     nord, w, acc = _fourier_offsets(pi)
-    v = acc + 2 * nord
     scale = 2.0 / s[S_ACC_LEN]
     leak = pf[P_LEAK]
-    kappa = pf[P_TREND]
     for j in range(nord):
         a = s[acc + 2 * j] * scale
         b = s[acc + 2 * j + 1] * scale
@@ -218,20 +208,6 @@ def _fourier_update(pf, pi, s, speed):
         db = kre * b - kim * a
         s[w + 2 * j] = (1.0 - leak) * s[w + 2 * j] + da
         s[w + 2 * j + 1] = (1.0 - leak) * s[w + 2 * j + 1] + db
-        _bound_pair(pf, s, w + 2 * j)
-        if kappa > 0.0:
-            s[v + 2 * j] += kappa * da
-            s[v + 2 * j + 1] += kappa * db
-            _bound_pair(pf, s, v + 2 * j)
-
-
-@nb.njit(cache=True, inline="always")
-def _add_trend(pf, pi, s):
-    nord, w, acc = _fourier_offsets(pi)
-    v = acc + 2 * nord
-    for j in range(2 * nord):
-        s[w + j] += s[v + j]
-    for j in range(nord):
         _bound_pair(pf, s, w + 2 * j)
 
 
@@ -246,58 +222,19 @@ def _bound_pair(pf, s, i):
 
 
 @nb.njit(cache=True, inline="always")
-def _scale_to_speed(pf, pi, s, w, speed, target):
-    """Carry the weights from ``speed`` to ``target`` with the ripple's speed model.
-
-    The kinematic error is a displacement at the compliance; its input-equivalent
-    disturbance at omega is proportional to Z(omega) = omega^2 - j 2 zeta w_r omega
-    (motor inertia and damping, both known from P_n's lightly damped pair), so
-    the weights of order m scale by Z(m |target|) / Z(m |speed|).
-    """
-    b = pf[P_SCALE]
-    if b < 0.0 or speed == 0.0 or target * speed <= 0.0:
-        return
-    nord = pi[I_NORD]
-    for j in range(nord):
-        m = pf[N_FIXED_FLOATS + j]
-        w1 = m * abs(speed)
-        w2 = m * abs(target)
-        z1r, z1i = w1 * w1, -b * w1
-        z2r, z2i = w2 * w2, -b * w2
-        d = z1r * z1r + z1i * z1i
-        rr = (z2r * z1r + z2i * z1i) / d
-        ri = (z2i * z1r - z2r * z1i) / d
-        if speed < 0.0:
-            ri = -ri
-        # phasor c = a - j b_w of a cos + b_w sin
-        a = s[w + 2 * j]
-        bw = s[w + 2 * j + 1]
-        cr, ci = rr * a + ri * bw, ri * a - rr * bw
-        s[w + 2 * j] = cr
-        s[w + 2 * j + 1] = -ci
-        _bound_pair(pf, s, w + 2 * j)
-
-
-@nb.njit(cache=True, inline="always")
 def _map_step(pf, pi, s, speed):
-    """After the update, the weights for the next revolution (``dob-rlc-pc``).
-
-    They are read from the speed map at the predicted speed where the map has
-    learned both neighbouring bins; elsewhere the updated weights are carried
-    to the predicted speed by the ripple's speed model and the trend is added.
-    """
+    """After the update (``dob-rlc-pc``): store the weights at this revolution's speed and
+    load the next revolution's from the map at the predicted speed, where the map has
+    learned both neighbouring bins; elsewhere the updated weights are kept."""
+    if pi[I_NMAP] == 0:
+        return
     _, w, _ = _fourier_offsets(pi)
     prev = s[S_PREV_SPEED]
     predicted = speed + (speed - prev) if prev * speed > 0.0 else speed
-    if pi[I_NMAP] > 0:
-        map_store(pf, pi, s, speed, w)
-        if map_lookup(pf, pi, s, predicted, w):
-            nord = pi[I_NORD]
-            for j in range(nord):
-                _bound_pair(pf, s, w + 2 * j)
-            return
-    _scale_to_speed(pf, pi, s, w, speed, predicted)
-    _add_trend(pf, pi, s)
+    map_store(pf, pi, s, speed, w)
+    if map_lookup(pf, pi, s, predicted, w):
+        for j in range(pi[I_NORD]):
+            _bound_pair(pf, s, w + 2 * j)
 
 
 @nb.njit(cache=True, inline="always")

@@ -11,8 +11,7 @@ __all__ = [
     "KIND_DOB_FEEDBACK", "KIND_DOB_AFC", "KIND_DOB_RLC_PC",
     "F_K", "F_MODEL", "F_QU", "F_QY",
     "I_KIND", "I_NORD", "I_NSPEED", "I_NGRID", "I_LEAD", "I_NMAP", "N_INTS",
-    "P_DT", "P_GAIN", "P_WMAX", "P_MAP_LO", "P_MAP_HI", "P_LEAK", "P_TREND", "P_SCALE",
-    "N_FIXED_FLOATS",
+    "P_DT", "P_GAIN", "P_WMAX", "P_MAP_LO", "P_MAP_HI", "P_LEAK", "N_FIXED_FLOATS",
     "S_ENTRY", "S_ENTRY_VALID", "S_CELL", "S_QPREV", "S_ACC_LEN", "S_NSAMP", "S_NUPD",
     "S_INIT", "S_LAST_SPEED", "S_PREV_SPEED", "S_MAP_SIGN", "N_FIXED_STATES",
     "W_UFB", "W_YM", "W_E", "W_UFF", "W_DHAT", "W_U", "W_EVENT", "N_WORK",
@@ -58,8 +57,6 @@ P_WMAX = 2     # bound of each learned component (cos/sin pair magnitude, table 
 P_MAP_LO = 3   # lowest speed of the map, rad/s (motor)
 P_MAP_HI = 4   # highest speed of the map, rad/s (motor)
 P_LEAK = 5     # leakage per update (0: none)
-P_TREND = 6    # trend gain kappa of the type-2 update (dob-rlc-pc; 0: none)
-P_SCALE = 7    # ripple speed model 2 zeta w_r, rad/s (dob-rlc-pc; < 0: no speed scaling)
 N_FIXED_FLOATS = 8
 
 # fixed states; learned weights, accumulators and tables follow

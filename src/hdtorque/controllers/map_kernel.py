@@ -7,11 +7,11 @@ so that their linear interpolation returns the stored value), and the weights
 for the next revolution are read at the predicted speed (last speed plus its
 last change), interpolated between the two nearest learned bins around it.
 Where the map has not learned both sides of that speed it gives no value
-(the caller then extrapolates in time with its trend). The map belongs to
+(the caller then keeps its updated weights). The map belongs to
 one direction of rotation; a reversal clears it.
 
-Layout in the state array, after the fixed states, weights, accumulators,
-trends and tables: ``B x 2M`` weights, then ``B`` fill flags (B bins, M orders).
+Layout in the state array, after the fixed states, weights, accumulators and
+tables: ``B x 2M`` weights, then ``B`` fill flags (B bins, M orders).
 """
 
 import math
@@ -33,7 +33,7 @@ __all__ = ["map_offset", "map_store", "map_lookup", "map_clear"]
 @nb.njit(cache=True, inline="always")
 def map_offset(pi):
     """Start of the map in the state array."""
-    return N_FIXED_STATES + 6 * pi[I_NORD] + 4 * pi[I_NGRID]
+    return N_FIXED_STATES + 4 * pi[I_NORD] + 4 * pi[I_NGRID]
 
 
 @nb.njit(cache=True, inline="always")

@@ -30,8 +30,6 @@ from .layout import (
     P_LEAK,
     P_MAP_HI,
     P_MAP_LO,
-    P_SCALE,
-    P_TREND,
     P_WMAX,
     S_NUPD,
     W_DHAT,
@@ -81,8 +79,7 @@ class ControllerProgram:
 def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=(0.0,),
                   gain_re=None, gain_im=None, n_grid: int = 0, lead_cells: int = 0,
                   gain: float = 0.0, alpha_kernel=None, leak: float = 0.0,
-                  map_bins: int = 0, map_range=(0.0, 0.0), bound: float = 1e9,
-                  trend: float = 0.0, speed_model: float = -1.0
+                  map_bins: int = 0, map_range=(0.0, 0.0), bound: float = 1e9
                   ) -> ControllerProgram:
     """Pack a controller's realizations and parameters into a :class:`ControllerProgram`.
 
@@ -114,10 +111,6 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         Largest magnitude of a learned component (a cos/sin pair, a table
         cell), Nm: anti-windup when the measurement is stuck or the loop is
         broken.
-    trend : float
-        Trend gain kappa of the type-2 update (``dob-rlc-pc``).
-    speed_model : float
-        2 zeta w_r of the ripple's speed model, rad/s (``dob-rlc-pc``); < 0: off.
     map_bins, map_range : int, (float, float)
         Speed-indexed map of learned weights (number of bins, |speed| range rad/s).
     """
@@ -140,8 +133,6 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     fixed[P_GAIN] = gain
     fixed[P_LEAK] = leak
     fixed[P_WMAX] = bound
-    fixed[P_TREND] = trend
-    fixed[P_SCALE] = speed_model
     fixed[P_MAP_LO], fixed[P_MAP_HI] = map_range
     if alpha_kernel is None:
         alpha_kernel = np.zeros(n_grid)
@@ -152,7 +143,7 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         raise ValueError(f"alpha_kernel must have length n_grid = {n_grid}")
     floats = np.concatenate([fixed, np.asarray(orders, float), speeds, kre.ravel(), kim.ravel(),
                              alpha_kernel])
-    n_state = N_FIXED_STATES + 6 * nord + 4 * n_grid + 2 * nord * map_bins + map_bins
+    n_state = N_FIXED_STATES + 4 * nord + 4 * n_grid + 2 * nord * map_bins + map_bins
     bank = make_bank(list(realizations))
     return ControllerProgram(name, bank, ints, floats, np.zeros(n_state), dt, orders)
 

@@ -51,7 +51,7 @@ class ControllerSettings:
                                    "memory form: cutoff of alpha, 1/(1+(m/m_c)^4) over order m "
                                    "(0: no cutoff; with memory_alpha = 0 that is alpha = 1)")
     leak: float = _f(0.0, "-", "leakage of the learned state per revolution (0: none)")
-    max_feedforward_nm: float = _f(10.0, "Nm", "bound of each learned component (anti-windup "
+    max_feedforward_nm: float = _f(40.0, "Nm", "bound of each learned component (anti-windup "
                                                "for a stuck sensor or a broken loop)")
     rlc_gain: float = _f(0.1, "-", "rlc-error: learning gain on the tracking error (tuned "
                                      "for 11.4 rps: rho = 0.76 at order 2)")
@@ -62,11 +62,11 @@ class ControllerSettings:
     afc_gain: float = _f(40.0, "1/s", "dob-afc: adaptation gain of the cos/sin weights")
     dob_feedback_cutoff_hz: float = _f(60.0, "Hz", "dob-feedback: cutoff of the feedback DOB "
                                                    "filter (lower than Q_do for robustness)")
-    pc_gamma: float = _f(0.5, "-", "dob-rlc-pc: fraction gamma of the inverse learning gain")
-    pc_trend: float = _f(0.5, "-", "dob-rlc-pc: trend gain kappa of the type-2 update "
-                                   "(follows a ripple that drifts with speed or load; 0: off)")
-    pc_speed_model: bool = _f(True, "-", "dob-rlc-pc: carry the weights to the next revolution's "
-                                         "speed with the ripple's speed model (from P_n)")
+    pc_gamma: float = _f(1.0, "-", "dob-rlc-pc: fraction gamma of the (robust) inverse "
+                                   "learning gain, in (0, 1]")
+    pc_resonance_uncertainty: float = _f(0.0, "-", "dob-rlc-pc: relative uncertainty of P_n's "
+                                                   "resonance frequency the gains are made "
+                                                   "robust to (0: nominal inverse)")
     pc_orders: tuple = _f((1.0, 2.0, 4.0), "cycles/rev", "dob-rlc-pc: learned orders")
     pc_speed_min_rps: float = _f(1.0, "rev/s", "dob-rlc-pc: lowest speed of the gain table/map")
     pc_speed_max_rps: float = _f(80.0, "rev/s", "dob-rlc-pc: highest speed of the gain table/map")
@@ -101,7 +101,7 @@ class ControllerSettings:
         _integer("rlc_lead_cells", self.rlc_lead_cells, 0, self.memory_cells - 1)
         nonnegative("afc_gain", self.afc_gain, "1/s")
         in_range("pc_gamma", self.pc_gamma, 0.0, 1.0, "", lo_open=True)
-        in_range("pc_trend", self.pc_trend, 0.0, 1.0)
+        in_range("pc_resonance_uncertainty", self.pc_resonance_uncertainty, 0.0, 2.0)
         positive("pc_speed_min_rps", self.pc_speed_min_rps, "rev/s")
         if self.pc_speed_max_rps <= self.pc_speed_min_rps:
             raise ParameterError(f"pc_speed_max_rps must be > pc_speed_min_rps = "

@@ -138,7 +138,7 @@ class ActuatorParams:
     electronics_damping: float = _f(PN_ELEC_ZETA, "-", "drive electronics damping (P_n)")
     ke_orders: tuple = _f((1.0, 2.0, 3.0, 4.0), "cycles/rev",
                           "orders of the kinematic error (order 2 dominant, catalog)")
-    ke_amplitudes: tuple = _f((0.3e-4, 1.3e-4, 0.03e-4, 0.12e-4), "rad",
+    ke_amplitudes: tuple = _f((0.6e-4, 1.3e-4, 0.03e-4, 0.12e-4), "rad",
                               "kinematic-error amplitudes, load side (peak within the "
                               "catalog's 1 arcmin = 2.9e-4 rad; assumption)")
     ke_phases: tuple = _f((0.4, 0.0, 1.3, 2.1), "rad", "kinematic-error phases (assumption)")
