@@ -2,9 +2,9 @@
 
 :func:`simulate_experiment` drives a plant with an excitation held by the
 D/A converter (one sample period ``dt``) and returns what the torque sensor
-would record. Today the plant is a linear discrete realization, such as the
-zero-order-hold discretization of P_n of eq. (1); the same call is the place
-where the physical actuator model will plug in.
+would record. The plant is a linear discrete realization (such as the
+zero-order-hold discretization of P_n of eq. (1)) or the physical actuator
+model, run open loop with its own sensor and D/A converter.
 """
 
 from __future__ import annotations
@@ -49,8 +49,11 @@ def simulate_experiment(plant_realization, excitation: Excitation, *, noise_std:
 
     Parameters
     ----------
-    plant_realization : DiscreteLTI or control.TransferFunction or control.StateSpace
+    plant_realization : DiscreteLTI, control system or PhysicalActuator
         The plant from command u (Nm) to transmitted torque y (Nm). A
+        :class:`~hdtorque.plant.PhysicalActuator` runs open loop at the
+        excitation's ``dt`` with its own sensor noise, resolution and D/A
+        converter (``noise_std`` is then added on top). A
         :class:`~hdtorque.lti.DiscreteLTI` must have the excitation's ``dt``;
         a continuous python-control system is discretized with a zero-order
         hold at that ``dt`` (exact for a command held by the D/A).
@@ -80,6 +83,13 @@ def simulate_experiment(plant_realization, excitation: Excitation, *, noise_std:
         raise ParameterError(f"excitation must be an Excitation, got {type(excitation).__name__}")
     noise_std = nonnegative("noise_std", noise_std, "Nm")
     dt = excitation.dt
+    if hasattr(plant_realization, "sim_arrays"):
+        from ..sim.open_loop import open_loop_response
+
+        y = open_loop_response(plant_realization, excitation.u, dt)
+        if noise_std > 0:
+            y = y + noise_std * np.random.default_rng(seed).standard_normal(y.size)
+        return TimeData(excitation.t, excitation.u, y, dt)
     if isinstance(plant_realization, control.TransferFunction | control.StateSpace):
         plant_realization = discretize(plant_realization, dt, method="zoh")
     if not isinstance(plant_realization, DiscreteLTI):
