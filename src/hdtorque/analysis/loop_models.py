@@ -1,0 +1,259 @@
+"""Actual plants and the loop's frequency responses for the stability analysis.
+
+The analysis compares the paper's continuous transfer functions (Q_im, Q_do,
+P_n, P and ``H = [Q_im + (1 - Q_im) P_n P^-1]^-1``) with the runtime's
+discrete realizations on the ZOH-sampled plant. Plants are given as
+python-control systems, (zeros, poles, gain) tuples, ActuatorParams (whose
+linearization for the configured scenario is used), lists of these, or ranges
+of ActuatorParams fields.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+
+import control
+import numpy as np
+
+from ..errors import DesignError, ParameterError
+from ..lti.realize import as_zpk, discretize
+from .loops import zpk_response
+
+__all__ = ["FOURIER_KINDS", "MEMORY_KINDS", "PlantCase", "scenario_plant", "plant_cases"]
+
+#: Controllers whose learning is the Fourier form, eqs. (13)-(17): condition (15).
+FOURIER_KINDS = ("dob-rlc", "dob-rlc-pc")
+#: Controllers whose learning is the memory form of eq. (6): condition (9).
+MEMORY_KINDS = ("dob-rlc-memory",)
+_TWO_PI = 2.0 * math.pi
+
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class PlantCase:
+    """One actual plant P of an analysis.
+
+    Attributes
+    ----------
+    label : str
+        Name used in tables and JSON.
+    sys : control system or (zeros, poles, gain)
+        Continuous P(s).
+    varied : dict
+        ActuatorParams fields that differ from the configuration (plant sets).
+    """
+
+    label: str
+    sys: object
+    varied: dict = dataclasses.field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        """Label and varied fields."""
+        return {"label": self.label, "varied": dict(self.varied)}
+
+
+def scenario_plant(config=None, params=None) -> control.StateSpace:
+    """The physical actuator's linearization for the configured scenario.
+
+    ``constant-speed`` drives the load with a dynamometer, so the plant is the
+    clamped linearization; ``quasi-constant`` and ``variable-speed`` run on the
+    free pendulum (one unstable rigid-body pole near the upper position, which
+    the IMC loop must stabilize, condition (8)).
+
+    Parameters
+    ----------
+    config : Config, optional
+        Default: ``Config()`` (quasi-constant scenario).
+    params : ActuatorParams, optional
+        Overrides ``config.plant``.
+
+    Returns
+    -------
+    control.StateSpace
+        u (Nm) -> y (Nm), continuous.
+
+    Examples
+    --------
+    >>> from hdtorque.config import load_config
+    >>> p = scenario_plant(load_config(overrides=["scenario.name=constant-speed"]))
+    >>> p.nstates, round(float(p.dcgain()), 6)
+    (4, 1.0)
+    """
+    from ..config import Config
+    from ..plant.physical import PhysicalActuator
+
+    cfg = config or Config()
+    sc = cfg.scenario
+    load = "clamped" if sc.name == "constant-speed" else "pendulum"
+    act = PhysicalActuator(params or cfg.plant, initial_speed_rps=-sc.initial_speed_rps,
+                           load="constant-speed" if load == "clamped" else "pendulum")
+    return act.linearize(load=load)
+
+
+def plant_cases(plant=None, *, config=None) -> list[PlantCase]:
+    """Turn a plant specification into a list of :class:`PlantCase`.
+
+    Parameters
+    ----------
+    plant : None, control system, (zeros, poles, gain), ActuatorParams, list or dict
+        ``None``: the linearization for the configured scenario
+        (:func:`scenario_plant`). A python-control system or a zpk tuple: that
+        plant. An ``ActuatorParams``: its linearization for the scenario. A
+        list: each element as above. A dict ``{field: (lo, hi, n)}`` of
+        ActuatorParams fields: the grid of ``n`` values from ``lo`` to ``hi``
+        (all combinations when several fields vary), each linearized.
+    config : Config, optional
+        Scenario and base actuator parameters.
+
+    Raises
+    ------
+    ParameterError
+        Unknown field, empty list or bad range.
+
+    Examples
+    --------
+    >>> cases = plant_cases({"motor_inertia": (0.2, 0.4, 3)})
+    >>> [c.label for c in cases]
+    ['motor_inertia=0.2', 'motor_inertia=0.3', 'motor_inertia=0.4']
+    """
+    from ..config import Config
+    from ..plant.physical import ActuatorParams
+
+    cfg = config or Config()
+    if plant is None:
+        return [PlantCase(f"linearized actuator ({cfg.scenario.name})", scenario_plant(cfg))]
+    if isinstance(plant, PlantCase):
+        return [plant]
+    if isinstance(plant, ActuatorParams):
+        return [PlantCase("linearized actuator", scenario_plant(cfg, plant))]
+    if isinstance(plant, dict):
+        return _plant_grid(plant, cfg)
+    if isinstance(plant, list):
+        if not plant:
+            raise ParameterError("plant set must hold at least one plant, got an empty list")
+        out = []
+        for i, p in enumerate(plant):
+            for c in plant_cases(p, config=cfg):
+                label = c.label if isinstance(p, PlantCase | dict) else f"P{i}"
+                out.append(dataclasses.replace(c, label=label))
+        return out
+    as_zpk(plant, name="plant")  # validate now, with a clear message
+    return [PlantCase(getattr(plant, "name", None) or "P", plant)]
+
+
+def _plant_grid(spec: dict, cfg) -> list[PlantCase]:
+    from ..plant.physical import ActuatorParams
+
+    fields = {f.name for f in dataclasses.fields(ActuatorParams)}
+    if not spec:
+        raise ParameterError("plant ranges must name at least one ActuatorParams field")
+    axes = []
+    for name, rng in spec.items():
+        key = name.split(".", 1)[1] if name.startswith("plant.") else name
+        if key not in fields:
+            raise ParameterError(f"unknown ActuatorParams field {name!r} in plant ranges")
+        try:
+            lo, hi, n = rng
+        except (TypeError, ValueError):
+            raise ParameterError(f"range of {name} must be (lo, hi, n), got {rng!r}") from None
+        if isinstance(n, bool) or not float(n).is_integer() or n < 1:
+            raise ParameterError(f"number of values of {name} must be an integer >= 1, "
+                                 f"got {n!r}")
+        if hi < lo:
+            raise ParameterError(f"range of {name} is reversed: hi {hi!r} < lo {lo!r}")
+        if n == 1 and hi != lo:
+            raise ParameterError(f"range of {name} with 1 value needs lo == hi, got {rng!r}")
+        axes.append((key, np.linspace(float(lo), float(hi), int(n))))
+    out = []
+    for values in itertools.product(*[a[1] for a in axes]):
+        changes = {k: float(v) for (k, _), v in zip(axes, values, strict=True)}
+        params = dataclasses.replace(cfg.plant, **changes)
+        label = ", ".join(f"{k}={v:.4g}" for k, v in changes.items())
+        out.append(PlantCase(label, scenario_plant(cfg, params), changes))
+    return out
+
+
+def _plant_zpk(plant):
+    z, p, k = as_zpk(plant, name="plant")
+    if k == 0:
+        raise DesignError("plant P has zero gain: H = [Q_im + (1 - Q_im) P_n P^-1]^-1 needs "
+                          "P^-1, which does not exist")
+    return z, p, k
+
+
+# ------------------------------------------------------------------- frequency responses
+
+
+def _imc(design):
+    """The ImcDesign of a ControllerDesign (or the ImcDesign itself)."""
+    return getattr(design, "imc", design)
+
+
+def _continuous_parts(design, pz, omega):
+    """Q_im, Q_do, P_n, P and H at s = j omega (omega rad/s); Q_do = 1 for IMC alone."""
+    s = 1j * np.asarray(omega, float)
+    imc = _imc(design)
+    q = zpk_response(imc.q_im_zpk(), s)
+    dob = getattr(design, "dob", None)
+    qdo = zpk_response(dob.q_do_zpk, s) if dob is not None else np.ones(s.shape, complex)
+    pn = zpk_response(imc.nominal, s)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        p = zpk_response(pz, s)
+        h = p / (q * p + (1.0 - q) * pn)
+        at_pole = ~np.isfinite(p)
+        if np.any(at_pole):  # a pole of P on j omega: H -> 1/Q_im there
+            h[at_pole] = 1.0 / q[at_pole]
+    return q, qdo, pn, p, h
+
+
+def _discrete_plant(pz, dt, method):
+    return discretize(pz, dt, method=method, name="P")
+
+
+def _discrete_parts(design, pd, omega):
+    """K, M (IMC), Q_u, Q_y (DOB) and P_d at z = exp(j omega dt); Q_u = 1, Q_y = 0 for IMC alone."""
+    z = np.exp(1j * np.asarray(omega, float) * design.dt)
+    imc = _imc(design)
+    dob = getattr(design, "dob", None)
+    try:
+        k = imc.k.frequency_response_z(z)
+        m = imc.model.frequency_response_z(z)
+        qu = dob.q_do.frequency_response_z(z) if dob is not None else np.ones(z.shape, complex)
+        qy = (dob.q_do_pinv.frequency_response_z(z) if dob is not None
+              else np.zeros(z.shape, complex))
+        p = pd.frequency_response_z(z)
+    except np.linalg.LinAlgError:
+        raise DesignError("the sampled plant has a pole on the unit circle at an evaluated "
+                          "frequency; evaluate away from it") from None
+    return k, m, qu, qy, p
+
+
+def _g_discrete(k, m, qu, qy, p):
+    """G_d = P_d (Q_u C_d + Q_y)/(1 + P_d C_d), C_d = K/(1 - K M), without dividing by 1 - K M."""
+    one_km = 1.0 - k * m
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return p * (qu * k + qy * one_km) / (one_km + p * k)
+
+
+def _learning_gains(design, pz, omega, pd):
+    """Continuous Q_do H and discrete G_d at omega (rad/s)."""
+    _, qdo, _, _, h = _continuous_parts(design, pz, omega)
+    return qdo * h, _g_discrete(*_discrete_parts(design, pd, omega))
+
+
+def _table_factor(omega, cells, speed):
+    """Cell averaging (sinc) times linear-interpolation readout (sinc^2) at order omega/speed."""
+    x = np.asarray(omega, float) * math.pi / (cells * speed)
+    return np.sinc(x / math.pi) ** 3
+
+
+
+def _fourier_gain(design, speed_rad, j):
+    """K of order index j at |speed| (rad/s), linear in the table, clamped (as the kernel)."""
+    sp = np.asarray(design.gain_speeds, float)
+    g = np.asarray(design.gain)[:, j]
+    if sp.size == 1:
+        return np.full(np.shape(speed_rad), g[0], complex)
+    return np.interp(speed_rad, sp, g.real) + 1j * np.interp(speed_rad, sp, g.imag)

@@ -1,0 +1,185 @@
+"""``hdtorque stability``: conditions (8), (9) and (15) for a design and the actuator."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from . import app
+from .options import CONFIG, SET, config_from
+
+__all__ = ["stability_command", "parse_speed_range", "parse_vary"]
+
+
+def parse_speed_range(text: str):
+    """``LO:HI:STEP`` (rev/s) -> speed grid; ``LO:HI`` needs LO == HI, ``V`` is one speed.
+
+    Examples
+    --------
+    >>> parse_speed_range("10:12:1").tolist()
+    [10.0, 11.0, 12.0]
+    >>> parse_speed_range("20:20:1").tolist()
+    [20.0]
+    """
+    from ..analysis.stability import speed_grid
+    from ..errors import ParameterError
+
+    parts = text.split(":")
+    try:
+        vals = [float(p) for p in parts]
+    except ValueError:
+        raise ParameterError(f"--speed-rps expects LO:HI:STEP in rev/s, got {text!r}") from None
+    if len(vals) == 1:
+        return speed_grid(vals[0], vals[0])
+    if len(vals) == 2:
+        return speed_grid(vals[0], vals[1])
+    if len(vals) == 3:
+        return speed_grid(*vals)
+    raise ParameterError(f"--speed-rps expects LO:HI:STEP in rev/s, got {text!r}")
+
+
+def parse_vary(items) -> dict:
+    """``plant.FIELD=LO:HI:N`` items -> ``{FIELD: (LO, HI, N)}`` for the plant set.
+
+    Examples
+    --------
+    >>> parse_vary(["plant.motor_inertia=0.2:0.4:5"])
+    {'motor_inertia': (0.2, 0.4, 5)}
+    """
+    from ..errors import ParameterError
+
+    out = {}
+    for item in items or []:
+        key, sep, rng = item.partition("=")
+        if not sep or not key.startswith("plant."):
+            raise ParameterError(f"--vary expects plant.FIELD=LO:HI:N, got {item!r}")
+        parts = rng.split(":")
+        try:
+            lo, hi, n = float(parts[0]), float(parts[1]), float(parts[2])
+        except (IndexError, ValueError):
+            raise ParameterError(f"--vary expects plant.FIELD=LO:HI:N, got {item!r}") from None
+        if len(parts) != 3 or not n.is_integer():
+            raise ParameterError(f"--vary expects plant.FIELD=LO:HI:N with an integer N, "
+                                 f"got {item!r}")
+        out[key[len("plant."):]] = (lo, hi, int(n))
+    return out
+
+
+@app.command("stability")
+def stability_command(
+    controller: str = typer.Option(None, "--controller", "-c",
+                                   help="Controller (default: the configuration's, dob-rlc)."),
+    config: Path = CONFIG,
+    set_: list[str] = SET,
+    speed_rps: str = typer.Option("1:100:1", "--speed-rps",
+                                  help="Motor speeds LO:HI:STEP, rev/s (LO = HI: one speed)."),
+    vary: list[str] = typer.Option(None, "--vary",
+                                   help="Plant set: plant.FIELD=LO:HI:N (repeatable); the "
+                                        "worst case over the set is reported."),
+    lifted: bool = typer.Option(False, "--lifted",
+                                help="Also the exact per-revolution map with the transients "
+                                     "of the weight updates (Fourier forms)."),
+    json_out: bool = typer.Option(False, "--json", help="Print only a JSON object."),
+    plot: bool = typer.Option(False, "--plot", help="Write stability plots (to --out, "
+                                                    "default out/)."),
+    out: Path = typer.Option(None, "--out", help="Directory for stability.json and plots."),
+) -> None:
+    """Robust stability conditions (8), (9), (15) of the paper on the linearized actuator."""
+    from ..analysis.stability import FOURIER_KINDS, rigid_body_note, stability_report
+    from ..controllers.design import design_controller
+
+    extra = {}
+    if controller is not None:
+        extra["controller.name"] = json.dumps(controller)
+    cfg = config_from(config, set_, **extra)
+    speeds = parse_speed_range(speed_rps)
+    plants = parse_vary(vary) or None
+    design = design_controller(cfg.controller, cfg.nominal.plant())
+    report = stability_report(design, plants, speeds_rps=speeds, config=cfg)
+    data = report.to_dict()
+    data["scenario"] = cfg.scenario.name
+    note = rigid_body_note(cfg)
+    if note and not report.worst_8.holds:
+        data["note"] = note
+    lifted_rho = None
+    if lifted and design.name in FOURIER_KINDS:
+        lifted_rho = _lifted(design, report)
+        for row, x in zip(data["condition_15"], lifted_rho.ravel(), strict=True):
+            row["rho_lifted"] = float(x)
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "stability.json").write_text(json.dumps(data, indent=1))
+    if plot:
+        from ..plots.stability import plot_stability
+
+        target = (out or Path("out")) / f"stability-{design.name}.png"
+        plot_stability(report, target, lifted=lifted_rho)
+        if not json_out:
+            typer.echo(f"wrote {target}")
+    if json_out:
+        typer.echo(json.dumps(data))
+        return
+    _print_text(report, data, lifted_rho)
+
+
+def _lifted(design, report):
+    import numpy as np
+
+    from ..analysis.revolution_map import revolution_map
+
+    rows = [revolution_map(design, p, speeds_rps=report.speeds_rps, revolutions=2).rho
+            for p in report.plants]
+    worst = np.max(rows, axis=0)
+    return np.repeat(worst[:, None], len(report.condition_15[0].orders), axis=1)
+
+
+def _print_text(report, data, lifted_rho) -> None:
+    plants = report.plants
+    head = plants[0].label if len(plants) == 1 else f"{len(plants)} plants (worst case)"
+    typer.echo(f"stability of {report.controller} on {head}, scenario {data['scenario']}")
+    if len(plants) > 1:
+        for p, c8, c15 in zip(plants, report.condition_8,
+                              report.condition_15 or [None] * len(plants), strict=True):
+            line = f"  {p.label}: (8) {'holds' if c8.holds and c8.holds_discrete else 'FAILS'}"
+            if c15 is not None:
+                line += "".join(f", (15) order {m:g} converges {_ranges_text(r)}"
+                                for m, r in c15.converging_speed_ranges.items())
+            typer.echo(line)
+    w8 = report.worst_8
+    typer.echo(w8.message())
+    typer.echo(f"  continuous vs discrete: largest root shift {w8.max_root_shift:.3g} rad/s")
+    if "note" in data:
+        typer.echo(f"  note: {data['note']}")
+    w9 = report.worst_9
+    if w9 is not None:
+        extra = (" (law (6) without filter; the Fourier form needs only (15))"
+                 if report.condition_15 else "")
+        typer.echo(w9.message() + extra)
+    if report.condition_15:
+        rows = data["condition_15"]
+        typer.echo("condition (15): rho_m = |1 - K Q_do H(j m |v|)| per revolution "
+                   "(discrete realizations; continuous in brackets)")
+        typer.echo(" speed(rps)  order  freq(Hz)      rho  (contin.)  holds  revs(-20dB)"
+                   + ("  rho_lifted" if lifted_rho is not None else ""))
+        for row in rows:
+            revs = row["revolutions_20db"]
+            line = (f" {row['speed_rps']:10.3f}  {row['order']:5g}  {row['frequency_hz']:8.2f}  "
+                    f"{row['rho']:7.4f}  ({row['rho_continuous']:7.4f})  "
+                    f"{'yes' if row['holds'] else 'NO':>5s}  {revs if revs else '-':>11}")
+            if "rho_lifted" in row:
+                line += f"  {row['rho_lifted']:10.4f}"
+            typer.echo(line)
+        typer.echo(f"  continuous vs discrete: max |rho - rho_cont| = "
+                   f"{data['condition_15_max_difference']:.4f}")
+        for m, r in report.worst_ranges().items():
+            typer.echo(f"converging speed range, order {m:g}: {_ranges_text(r)}")
+    typer.echo("verdict: " + ("all applicable conditions hold" if report.holds
+                              else "a condition FAILS (see above)"))
+
+
+def _ranges_text(ranges) -> str:
+    if not ranges:
+        return "nowhere in the range"
+    return ", ".join(f"{lo:.4g}-{hi:.4g} rps" for lo, hi in ranges)
