@@ -44,12 +44,14 @@ class ScenarioSettings:
     max_revolutions: int = _f(15, "rev", "variable-speed: stop after this many revolutions "
                                          "at the latest")
     torque_nm: float = _f(0.0, "Nm", "constant-speed: constant torque reference")
+    cycles: int = _f(1, "-", "variable-speed: repetitions of eq. (18)'s acceleration and "
+                             "deceleration (5 revolutions each after the first)")
 
     def __post_init__(self):
         if self.name not in SCENARIOS:
             raise ParameterError(f"name must be one of {', '.join(SCENARIOS)}, got {self.name!r}")
         nonnegative("initial_speed_rps", self.initial_speed_rps, "rev/s")
-        for n in ("revolutions", "max_revolutions"):
+        for n in ("revolutions", "max_revolutions", "cycles"):
             v = getattr(self, n)
             if isinstance(v, bool) or not float(v).is_integer() or v < 1:
                 raise ParameterError(f"{n} must be an integer >= 1, got {v!r}")

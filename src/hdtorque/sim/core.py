@@ -38,6 +38,7 @@ from .layout import (
     R_AMP_Q,
     R_AMP_T,
     R_CONST,
+    R_CYCLES,
     R_FREQ_T,
     R_GEAR,
     R_OFF_HI,
@@ -62,7 +63,12 @@ TWO_PI = 2.0 * math.pi
 @nb.njit(cache=True)
 def reference(rp, t, q):
     """r(t, q_m), Nm: the paper's references (section 3.3, eq. (18)) and time sinusoids."""
-    r = rp[R_OFF_HI] if q >= rp[R_Q_SWITCH] else rp[R_OFF_LO]
+    if rp[R_CYCLES] > 1.0 and rp[R_Q_SWITCH] < 0.0 and q <= 0.0:
+        seg = math.floor(q / rp[R_Q_SWITCH])  # segments of |q_switch| travelled
+        hi = seg % 2 == 0 and seg < 2.0 * rp[R_CYCLES]
+        r = rp[R_OFF_HI] if hi else rp[R_OFF_LO]
+    else:
+        r = rp[R_OFF_HI] if q >= rp[R_Q_SWITCH] else rp[R_OFF_LO]
     r += rp[R_CONST]
     if rp[R_AMP_Q] != 0.0:
         r += rp[R_AMP_Q] * math.sin(q / rp[R_GEAR])

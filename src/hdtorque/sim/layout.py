@@ -3,7 +3,7 @@
 __all__ = [
     "PLANT_LINEAR", "PLANT_PHYSICAL",
     "R_AMP_Q", "R_GEAR", "R_OFF_HI", "R_OFF_LO", "R_Q_SWITCH", "R_AMP_T", "R_FREQ_T",
-    "R_PHASE_T", "R_CONST", "N_REF",
+    "R_PHASE_T", "R_CONST", "R_CYCLES", "N_REF",
     "IO_NOISE_STD", "IO_RESOLUTION", "IO_DAC_BITS", "IO_DAC_RANGE", "IO_DELAY", "IO_SEED",
     "IO_IDEAL_TRACKING", "N_IO",
     "ST_MODE", "ST_REVS", "ST_MAX_REVS", "ST_SPEED0", "ST_Q_SWITCH", "ST_Y_LIMIT", "N_STOP",
@@ -26,7 +26,8 @@ R_AMP_T = 5
 R_FREQ_T = 6
 R_PHASE_T = 7
 R_CONST = 8
-N_REF = 9
+R_CYCLES = 9   # > 1: the offset alternates every |q_switch| of travel, that many cycles
+N_REF = 10
 
 # sensor, D/A converter and computation delay
 IO_NOISE_STD = 0     # torque-sensor noise, Nm rms

@@ -14,6 +14,7 @@ from .layout import (
     R_AMP_Q,
     R_AMP_T,
     R_CONST,
+    R_CYCLES,
     R_FREQ_T,
     R_GEAR,
     R_OFF_HI,
@@ -29,7 +30,10 @@ __all__ = ["Reference"]
 class Reference:
     """r = amp_q sin(q_m/N) + offset(q_m) + amp_t sin(2 pi f t + phase_t) + const, Nm.
 
-    ``offset`` is ``offset_hi`` while q_m >= ``q_switch`` and ``offset_lo`` below.
+    ``offset`` is ``offset_hi`` while q_m >= ``q_switch`` and ``offset_lo`` below;
+    with ``cycles`` > 1 (and q_switch < 0) it alternates every |q_switch| of
+    travel, hi-lo-hi-lo..., ``cycles`` times, then stays ``offset_lo``: eq. (18)
+    repeated.
 
     Examples
     --------
@@ -46,6 +50,7 @@ class Reference:
     freq_t_hz: float = 0.0
     phase_t: float = 0.0
     const: float = 0.0
+    cycles: int = 1
 
     def __post_init__(self):
         positive("gear_ratio", self.gear_ratio)
@@ -53,6 +58,10 @@ class Reference:
             finite(f, getattr(self, f))
         if math.isnan(self.q_switch):
             finite("q_switch", self.q_switch, "rad")
+        if isinstance(self.cycles, bool) or int(self.cycles) != self.cycles or self.cycles < 1:
+            from ..errors import ParameterError
+
+            raise ParameterError(f"cycles must be an integer >= 1, got {self.cycles!r}")
 
     @classmethod
     def quasi_constant(cls, gear_ratio: float = paper.GEAR_RATIO) -> Reference:
@@ -60,12 +69,12 @@ class Reference:
         return cls(amp_q=-paper.RIPPLE_AMPLITUDE_REFERENCE_NM, gear_ratio=gear_ratio)
 
     @classmethod
-    def variable_speed(cls, gear_ratio: float = paper.GEAR_RATIO) -> Reference:
-        """Eq. (18) (Fig. 6)."""
+    def variable_speed(cls, gear_ratio: float = paper.GEAR_RATIO, cycles: int = 1) -> Reference:
+        """Eq. (18) (Fig. 6); ``cycles`` > 1 repeats its acceleration and deceleration."""
         return cls(amp_q=-paper.RIPPLE_AMPLITUDE_REFERENCE_NM, gear_ratio=gear_ratio,
                    offset_hi=-paper.VARIABLE_SPEED_OFFSET_NM,
                    offset_lo=paper.VARIABLE_SPEED_OFFSET_NM,
-                   q_switch=paper.VARIABLE_SPEED_SWITCH_RAD)
+                   q_switch=paper.VARIABLE_SPEED_SWITCH_RAD, cycles=cycles)
 
     def array(self) -> np.ndarray:
         """Parameters for the compiled core."""
@@ -79,12 +88,19 @@ class Reference:
         a[R_FREQ_T] = self.freq_t_hz
         a[R_PHASE_T] = self.phase_t
         a[R_CONST] = self.const
+        a[R_CYCLES] = self.cycles
         return a
 
     def value(self, t, q_m):
         """r at time t (s) and motor angle q_m (rad), vectorized."""
         q = np.asarray(q_m, float)
-        off = np.where(q >= self.q_switch, self.offset_hi, self.offset_lo)
+        if self.cycles > 1 and self.q_switch < 0:
+            seg = np.floor(np.where(q <= 0, q / self.q_switch, 0.0))
+            hi = (seg % 2 == 0) & (seg < 2 * self.cycles)
+            off = np.where(q <= 0, np.where(hi, self.offset_hi, self.offset_lo),
+                           np.where(q >= self.q_switch, self.offset_hi, self.offset_lo))
+        else:
+            off = np.where(q >= self.q_switch, self.offset_hi, self.offset_lo)
         r = (self.amp_q * np.sin(q / self.gear_ratio) + off
              + self.amp_t * np.sin(2 * math.pi * self.freq_t_hz * np.asarray(t) + self.phase_t)
              + self.const)

@@ -86,7 +86,7 @@ def build_reference(config: Config) -> Reference:
     if name == "quasi-constant":
         return Reference.quasi_constant(n)
     if name == "variable-speed":
-        return Reference.variable_speed(n)
+        return Reference.variable_speed(n, cycles=config.scenario.cycles)
     return Reference(const=config.scenario.torque_nm, gear_ratio=n)
 
 
@@ -106,9 +106,9 @@ def run_scenario(config: Config, *, design: ControllerDesign | None = None) -> S
     act = build_actuator(config)
     ref = build_reference(config)
     if sc.name == "variable-speed":
-        res = simulate(act, design, ref, variable_speed_stop=(
-            abs(act.initial_speed), paper.VARIABLE_SPEED_SWITCH_RAD),
-            max_revolutions=sc.max_revolutions)
+        last_switch = paper.VARIABLE_SPEED_SWITCH_RAD * (2 * sc.cycles - 1)
+        res = simulate(act, design, ref, variable_speed_stop=(abs(act.initial_speed), last_switch),
+                       max_revolutions=sc.max_revolutions)
     else:
         res = simulate(act, design, ref, revolutions=sc.revolutions)
     metrics = revolution_metrics(res.t, res.q_m, res.e)
