@@ -60,8 +60,8 @@ class ControllerSettings:
     rlc_alpha_order: float = _f(4.0, "cycles/rev", "rlc-error: cutoff of its alpha low-pass "
                                                    "(as memory_alpha_order)")
     afc_gain: float = _f(40.0, "1/s", "dob-afc: adaptation gain of the cos/sin weights")
-    dob_feedback_cutoff_hz: float = _f(60.0, "Hz", "dob-feedback: cutoff of the feedback DOB "
-                                                   "filter (lower than Q_do for robustness)")
+    dob_feedback_cutoff_hz: float = _f(180.0, "Hz", "dob-feedback: cutoff of the feedback DOB's "
+                                                    "Butterworth Q (default: the paper's Q_do)")
     pc_gamma: float = _f(1.0, "-", "dob-rlc-pc: fraction gamma of the (robust) inverse "
                                    "learning gain, in (0, 1]")
     pc_resonance_uncertainty: float = _f(0.0, "-", "dob-rlc-pc: relative uncertainty of P_n's "
