@@ -1,0 +1,43 @@
+"""dob-rlc-pc, beyond the paper: speed sweep and several orders at once."""
+
+import math
+
+import pytest
+
+from hdtorque.analysis import mean_order_amplitude
+from hdtorque.config import load_config
+from hdtorque.sim.scenarios import run_scenario
+
+pytestmark = pytest.mark.slow
+
+
+def _reduction(scenario, name, *extra, first=4):
+    base = run_scenario(load_config(overrides=[f'scenario.name="{scenario}"',
+                                               'controller.name="imc"', *extra]))
+    run = run_scenario(load_config(overrides=[f'scenario.name="{scenario}"',
+                                              f'controller.name="{name}"', *extra]))
+    return {m: 20 * math.log10(mean_order_amplitude(run.revolutions, m, first)
+                               / mean_order_amplitude(base.revolutions, m, first))
+            for m in (1, 2, 4)}
+
+
+@pytest.mark.parametrize("speed", [5, 10, 20, 30, 40, 50, 60])
+def test_constant_speed_sweep_pc_reduces_order_2_by_20db(speed):
+    revs = int(max(16, 1.2 * speed))
+    extra = [f"scenario.initial_speed_rps={speed}", f"scenario.revolutions={revs}"]
+    assert _reduction("constant-speed", "dob-rlc-pc", *extra, first=revs // 2)[2] <= -20.0
+
+
+@pytest.mark.parametrize("speed,converges", [(20, True), (25, True), (40, False), (50, False)])
+def test_paper_learning_stops_converging_at_high_speed(speed, converges):
+    revs = int(max(16, 1.2 * speed))
+    extra = [f"scenario.initial_speed_rps={speed}", f"scenario.revolutions={revs}"]
+    red = _reduction("constant-speed", "dob-rlc", *extra, first=revs // 2)[2]
+    assert (red <= -20.0) if converges else (red > 0.0)
+
+
+def test_orders_1_and_4_reduced_with_order_2_kept():
+    pc = _reduction("quasi-constant", "dob-rlc-pc")
+    only2 = _reduction("quasi-constant", "dob-rlc-pc", "controller.pc_orders=[2]")
+    assert pc[1] <= -10.0 and pc[4] <= -10.0
+    assert pc[2] <= only2[2] + 0.5
