@@ -31,7 +31,10 @@ def max_pole_error(poles):
 
 
 def test_simulate_json(capsys):
-    res = run_json(capsys, ["identify", "--simulate", "--json"])
+    # P_n with the former defaults (--simulate now runs the actuator model and picks the
+    # numerator order: see test_ident_actuator.py)
+    res = run_json(capsys, ["identify", "--simulate", "--plant", "nominal", "--num-order", "3",
+                            "--json"])
     for key in ("num", "den", "poles", "dc_gain", "max_error", "rms_error", "error"):
         assert key in res
     assert len(res["den"]) == 5 and len(res["num"]) == 4
@@ -60,7 +63,7 @@ def test_time_file_text_output(tmp_path, capsys):
     csv = write_csv(tmp_path / "run.csv", data)
     assert main(["identify", str(csv), "--period-samples", "8192", "--f-hi-hz", "500"]) == 0
     out = capsys.readouterr().out
-    assert "Identified 4 poles, numerator order 3" in out
+    assert "Identified 4 poles, numerator order 0" in out  # P_n's form, chosen by default
     assert "32.5" in out and "171" in out  # the two pairs of P_n, Hz
     res = run_json(capsys, ["identify", str(csv), "--json"])  # H1 with Welch averaging
     assert res["source"]["estimator"] == "h1"

@@ -10,8 +10,12 @@ from typing import Annotated
 import typer
 
 from . import app
+from .options import CONFIG, SET, config_from
 
-__all__ = ["identify"]
+__all__ = ["identify", "PLANTS"]
+
+#: Values of ``--plant``.
+PLANTS = ("actuator", "nominal")
 
 
 @app.command()
@@ -23,21 +27,42 @@ def identify(
     order: Annotated[int, typer.Option("--order", help="Number of poles N.")] = 4,
     num_order: Annotated[int | None, typer.Option(
         "--num-order", show_default=False,
-        help="Numerator order M (default N - 1: strictly proper).")] = None,
+        help="Numerator order M, 0 to N (default: the lowest of 0 to N - 1 whose fit is "
+             "within 25 % of the best weighted error and minimum phase, a model IMC can "
+             "invert).")] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print only a JSON object.")] = False,
     out: Annotated[Path | None, typer.Option(
-        "--out", show_default=False, help="Write the fitted model to this TOML file.")] = None,
+        "--out", show_default=False,
+        help="Write the fitted model to this TOML file (use it with "
+             "--set nominal.model_file=FILE).")] = None,
     plot: Annotated[bool, typer.Option(
         "--plot", help="Write a Bode plot of data vs fit (PNG).")] = False,
     plot_dir: Annotated[Path, typer.Option("--plot-dir", help="Folder of the plot.")] = Path("."),
     simulate: Annotated[bool, typer.Option(
         "--simulate",
-        help="Run the experiment on the simulated plant P_n (multisine, sensor noise) "
-             "instead of reading FILE.")] = False,
+        help="Run the experiment on a simulated plant (see --plant) instead of reading FILE."
+    )] = False,
+    plant: Annotated[str, typer.Option(
+        "--plant",
+        help="--simulate: 'actuator' (the physical actuator model of the configuration, on a "
+             "dynamometer at scenario.initial_speed_rps) or 'nominal' (P_n of eq. (1)).")
+    ] = "actuator",
+    config: Path = CONFIG,
+    set_: list[str] = SET,
+    amplitude: Annotated[float | None, typer.Option(
+        "--amplitude", show_default=False,
+        help="--simulate: peak of the multisine, Nm (actuator 20, nominal 5).")] = None,
+    min_coherence: Annotated[float | None, typer.Option(
+        "--min-coherence", show_default=False,
+        help="Exclude the lines whose coherence is below this from the fit (--simulate "
+             "--plant actuator: 0.8; time data and FILEs: none).")] = None,
     noise_std: Annotated[float | None, typer.Option(
         "--noise-std", show_default=False,
-        help="--simulate: sensor noise std, Nm (default 0.01).")] = None,
-    seed: Annotated[int, typer.Option("--seed", help="--simulate: seed of the sensor noise.")] = 0,
+        help="--simulate: sensor noise std added, Nm (nominal 0.01; actuator 0, it has its "
+             "own, plant.sensor_noise).")] = None,
+    seed: Annotated[int, typer.Option(
+        "--seed", help="--simulate: seed of the added noise (the actuator's own: "
+                       "plant.seed).")] = 0,
     f_lo_hz: Annotated[float | None, typer.Option(
         "--f-lo-hz", show_default=False,
         help="Lowest frequency identified, Hz (--simulate: 1).")] = None,
@@ -54,36 +79,41 @@ def identify(
 ) -> None:
     """Identify P(s) = y(s)/u(s) (eq. (1)) by a weighted rational fit with stable poles.
 
-    Examples: hdtorque identify --simulate --json;
+    With --simulate the experiment runs on the physical actuator model
+    (--config/--set plant.* and scenario.initial_speed_rps, the dynamometer's
+    speed): a log-spaced multisine shaped against P_n, a command offset that
+    cancels the drag torque, the periodic FRF estimate over 16 periods, and
+    the lines where the kinematic-error ripple makes the data non-coherent
+    left out of the fit. --plant nominal runs it on P_n of eq. (1) instead.
+
+    The fitted model replaces P_n in every design, simulation and stability
+    command: write it with --out model.toml and pass
+    --set nominal.model_file=model.toml (or the key model_file of the
+    nominal section of a --config file) to hdtorque simulate, stability or
+    demo; every controller is then designed on it instead of eq. (1).
+
+    Examples: hdtorque identify --simulate --out model.toml;
+    hdtorque simulate quasi-constant --set nominal.model_file=model.toml;
+    hdtorque identify --simulate --plant nominal --json;
     hdtorque identify frf.csv --order 4 --out model.toml --plot.
     """
-    import dataclasses
-
-    from .. import ident, paper
+    from .. import ident
     from ..errors import ParameterError
 
     if simulate == (file is not None):
         raise ParameterError("give either a CSV FILE or --simulate, got "
                              + ("both" if simulate else "neither"))
-    n_params = order + 1 + (order - 1 if num_order is None else num_order)
-    reference = None
+    if plant not in PLANTS:
+        raise ParameterError(f"--plant must be one of {', '.join(PLANTS)}, got {plant!r}")
+    reference = linearization = experiment = None
     if simulate:
-        params = dataclasses.replace(
-            ident.DEFAULT_MULTISINE,
-            **{k: v for k, v in (("f_lo_hz", f_lo_hz), ("f_hi_hz", f_hi_hz)) if v is not None})
-        noise = ident.DEFAULT_NOISE_STD if noise_std is None else noise_std
-        excitation = ident.multisine(params)
-        data = ident.simulate_experiment(ident.nominal_realization(params.dt), excitation,
-                                         noise_std=noise, seed=seed)
-        frf = ident.estimate_frf_periodic(data.u, data.y, dt=data.dt,
-                                          period_samples=excitation.period_samples,
-                                          lines=excitation.lines, hold=hold)
-        reference = paper.nominal_plant()
-        source = {"kind": "simulate", "plant": "P_n (eq. (1)), zoh at dt", "dt": data.dt,
-                  "excitation": "multisine", "amplitude_nm": params.amplitude,
-                  "noise_std_nm": noise, "seed": seed, "periods": params.periods,
-                  "period_samples": params.period_samples}
+        experiment, source, reference, linearization = _simulate(
+            plant, config, set_, order=order, num_order=num_order, amplitude=amplitude,
+            min_coherence=min_coherence, noise_std=noise_std, seed=seed, f_lo_hz=f_lo_hz,
+            f_hi_hz=f_hi_hz, hold=hold)
+        frf, fit = experiment.frf, experiment.fit
     else:
+        n_params = order + 1 + (order - 1 if num_order is None else num_order)
         loaded = ident.read_csv(file, min_points=n_params)
         if isinstance(loaded, ident.TimeData):
             if period_samples is not None:
@@ -96,29 +126,121 @@ def identify(
         if f_lo_hz is not None or f_hi_hz is not None:
             frf = frf.select(f_lo_hz, f_hi_hz)
         source = {"kind": "file", "path": str(file), "estimator": frf.method}
-    fit = ident.fit_rational(frf, order, num_order=num_order)
+        if min_coherence is not None:
+            frf, source["excluded"] = _coherent(frf, min_coherence)
+            source["min_coherence"] = min_coherence
+        if num_order is None:
+            from ..ident.experiment import select_num_order
+
+            fit = select_num_order(frf, order)
+        else:
+            fit = ident.fit_rational(frf, order, num_order=num_order)
 
     result = fit.to_dict()
     result["source"] = source
+    if experiment is not None:
+        result["experiment"] = experiment.to_dict()
+        frf = experiment.used
     if frf.std is not None:
         noise = frf.std / abs(frf.response)
         result["data_noise_rms"] = float(math.sqrt(sum(noise**2) / noise.size))
     if reference is not None:
         result["reference"] = _compare(fit, reference)
+    if linearization is not None:
+        result["linearization"] = _compare(fit, linearization)
     if out is not None:
         ident.save_model(out, fit, metadata={"created_by": "hdtorque identify",
-                                             "source": source["kind"]})
+                                             "source": source["kind"]
+                                             + (f" {plant}" if simulate else "")})
         result["model_file"] = str(out)
     if plot:
         from ..plots.ident import plot_fit_bode
 
-        name = "identify_simulated_bode.png" if simulate else f"{Path(file).stem}_bode.png"
+        name = (f"identify_simulated_{plant}_bode.png" if simulate
+                else f"{Path(file).stem}_bode.png")
         result["plot"] = str(plot_fit_bode(fit, Path(plot_dir) / name, reference=reference,
                                            reference_label="P_n, eq. (1)"))
     if json_out:
         typer.echo(json.dumps(result))
         return
     _print_text(fit, result, source)
+
+
+def _simulate(plant, config, set_, *, order, num_order, amplitude, min_coherence, noise_std,
+              seed, f_lo_hz, f_hi_hz, hold):
+    """Run :func:`hdtorque.ident.experiment.identify_actuator` on the chosen simulated plant."""
+    import dataclasses
+
+    from .. import ident, paper
+    from ..ident.experiment import (
+        DEFAULT_ACTUATOR_MULTISINE,
+        DEFAULT_MIN_COHERENCE,
+        identify_actuator,
+    )
+
+    band = {k: v for k, v in (("f_lo_hz", f_lo_hz), ("f_hi_hz", f_hi_hz)) if v is not None}
+    if amplitude is not None:
+        band["amplitude"] = amplitude
+    if plant == "nominal":
+        params = dataclasses.replace(ident.DEFAULT_MULTISINE, **band)
+        noise = ident.DEFAULT_NOISE_STD if noise_std is None else noise_std
+        res = identify_actuator(ident.nominal_realization(params.dt), params, order=order,
+                                num_order=num_order, boost=1.0, offset_nm=0.0,
+                                min_coherence=min_coherence, drop_periods=1, hold=hold,
+                                noise_std=noise, seed=seed)
+        source = {"kind": "simulate", "plant": "P_n (eq. (1)), zoh at dt", "dt": params.dt,
+                  "excitation": "multisine", "amplitude_nm": params.amplitude,
+                  "noise_std_nm": noise, "seed": seed, "periods": params.periods,
+                  "period_samples": params.period_samples}
+        return res, source, paper.nominal_plant(), None
+    from ..plant import PhysicalActuator
+
+    cfg = config_from(config, set_)
+    speed = -cfg.scenario.initial_speed_rps
+    act = PhysicalActuator(cfg.plant, initial_speed_rps=speed, load="constant-speed")
+    params = dataclasses.replace(DEFAULT_ACTUATOR_MULTISINE, dt=paper.TS, **band)
+    noise = 0.0 if noise_std is None else noise_std
+    res = identify_actuator(act, params, order=order, num_order=num_order,
+                            min_coherence=(DEFAULT_MIN_COHERENCE if min_coherence is None
+                                           else min_coherence),
+                            hold=hold, noise_std=noise, seed=seed)
+    linearization = act.linearize(load="clamped", operating_speed_rps=speed,
+                                  operating_torque=float(_mean_torque(res)))
+    source = {"kind": "simulate", "plant": "physical actuator, load on a dynamometer",
+              "dynamometer_speed_rps": speed, "dt": params.dt,
+              "excitation": "log-spaced multisine shaped against P_n",
+              "amplitude_nm": params.amplitude, "offset_nm": res.offset_nm,
+              "sensor_noise_nm": cfg.plant.sensor_noise, "noise_std_nm": noise, "seed": seed,
+              "periods": params.periods, "period_samples": params.period_samples}
+    return res, source, paper.nominal_plant(), linearization
+
+
+def _mean_torque(res) -> float:
+    import numpy as np
+
+    return float(np.mean(res.data.y[res.drop_periods * res.excitation.period_samples:]))
+
+
+def _coherent(frf, min_coherence):
+    """The lines of ``frf`` with coherence >= ``min_coherence``, and the excluded ones."""
+    import dataclasses
+
+    from .._validate import in_range
+    from ..errors import DataError
+
+    min_coherence = in_range("min_coherence", min_coherence, 0.0, 1.0, hi_open=True)
+    if frf.coherence is None:
+        raise DataError("--min-coherence needs data with a coherence (time data), the file "
+                        "holds a frequency response")
+    keep = frf.coherence >= min_coherence
+    if not keep.any():
+        raise DataError(f"no line has coherence >= {min_coherence:g}")
+    excluded = [{"freq_hz": float(f), "coherence": float(c)}
+                for f, c in zip(frf.freq_hz[~keep], frf.coherence[~keep], strict=True)]
+    kept = dataclasses.replace(
+        frf, freq_hz=frf.freq_hz[keep], response=frf.response[keep],
+        coherence=frf.coherence[keep], std=None if frf.std is None else frf.std[keep])
+    return kept, excluded
 
 
 def _compare(fit, reference) -> dict:
@@ -141,19 +263,45 @@ def _compare(fit, reference) -> dict:
 
 
 def _print_text(fit, result, source) -> None:
-    where = (f"simulated P_n, noise {source['noise_std_nm']:g} Nm" if source["kind"] == "simulate"
-             else source["path"])
+    if source["kind"] == "simulate" and "dynamometer_speed_rps" in source:
+        where = (f"simulated actuator on a dynamometer at {source['dynamometer_speed_rps']:g} "
+                 f"rps, sensor noise {source['sensor_noise_nm']:g} Nm")
+    elif source["kind"] == "simulate":
+        where = f"simulated P_n, noise {source['noise_std_nm']:g} Nm"
+    else:
+        where = source["path"]
     typer.echo(f"Identified {fit.order} poles, numerator order {fit.num_order}, from "
                f"{fit.freq_hz.size} points ({fit.freq_hz[0]:.4g} to {fit.freq_hz[-1]:.4g} Hz, "
                f"{where})")
+    ex = result.get("experiment")
+    if ex is not None and "dynamometer_speed_rps" in source:
+        e = ex["excitation"]
+        lo, hi = ex["output_range_nm"]
+        typer.echo(f"  multisine: {e['lines']} lines {e['f_lo_hz']:.3g}-{e['f_hi_hz']:.4g} Hz, "
+                   f"{e['peak_nm']:g} Nm peak, offset {ex['offset_nm']:.3g} Nm (cancels the drag "
+                   f"torque), {e['periods'] - e['drop_periods']} of {e['periods']} periods "
+                   f"averaged; measured torque {lo:.3g} to {hi:.3g} Nm")
+    excluded = (ex or {}).get("excluded", source.get("excluded", []))
+    if excluded:
+        lines = ", ".join(f"{x['freq_hz']:.4g} Hz ({x['coherence']:.2f})" for x in excluded)
+        threshold = ex["min_coherence"] if ex else source["min_coherence"]
+        typer.echo(f"  excluded {len(excluded)} non-coherent lines (coherence < {threshold}): "
+                   f"{lines}")
     for p, fn, z in zip(fit.poles, fit.natural_freq_hz, fit.damping, strict=True):
         if p.imag < 0:
             continue
         pole = f"{p.real:.6g} +/- {p.imag:.6g}j" if p.imag > 0 else f"{p.real:.6g}"
         typer.echo(f"  pole {pole} rad/s: {fn:.4g} Hz, damping {z:.3g}")
+    for z in fit.zeros:
+        if z.imag >= 0:
+            typer.echo(f"  zero {z.real:.6g}" + (f" +/- {z.imag:.6g}j" if z.imag > 0 else "")
+                       + f" rad/s ({abs(z) / (2 * math.pi):.4g} Hz)")
     typer.echo(f"  DC gain {fit.dc_gain:.6g}")
     typer.echo(f"  fit error relative to the data: max {100 * fit.max_error:.3g} %, rms "
                f"{100 * fit.rms_error:.3g} %")
+    if ex is not None and ex.get("max_error_db_2_300_hz") is not None:
+        typer.echo(f"  fit vs the measured (coherent) lines, 2-300 Hz: within "
+                   f"{ex['max_error_db_2_300_hz']:.3g} dB")
     if "data_noise_rms" in result:
         typer.echo(f"  the data's own noise: rms {100 * result['data_noise_rms']:.3g} % of |y/u|; "
                    f"weighted rms of the fit {fit.weighted_rms:.3g} (about 1: within the noise)")
@@ -161,7 +309,13 @@ def _print_text(fit, result, source) -> None:
     if ref and ref["max_pole_error_pct"] is not None:
         typer.echo(f"  against P_n of eq. (1): poles within {ref['max_pole_error_pct']:.3g} %, "
                    f"DC gain within {ref['dc_gain_error_pct']:.3g} %")
+    lin = result.get("linearization")
+    if lin and lin["max_pole_error_pct"] is not None:
+        typer.echo(f"  against the actuator's linearization (output held): poles within "
+                   f"{lin['max_pole_error_pct']:.3g} %, DC gain within "
+                   f"{lin['dc_gain_error_pct']:.3g} %")
     if "model_file" in result:
-        typer.echo(f"  model written to {result['model_file']}")
+        typer.echo(f"  model written to {result['model_file']}; use it with "
+                   f"--set nominal.model_file={result['model_file']}")
     if "plot" in result:
         typer.echo(f"  Bode plot written to {result['plot']}")
