@@ -9,8 +9,8 @@ Measured with this file (linear plant P = P_n with the 32.6 Hz pair at
 * eq. (10), memory form with alpha = 1 (memory_alpha = 0, no cutoff), 32 cells,
   at 2 rev/s, r = 2 sin(2 pi 2 t) (one period per revolution) and d = 1 Nm at
   order 2: the order-1 error settles at (1 - Q_im) r = 0.3981 Nm within
-  0.02 %, the order-2 error (0.403 Nm with IMC alone) falls below 1e-3 Nm, and
-  the waveform matches (1 - Q_im) r within 1.2 % rms (the table's linear
+  0.01 %, the order-2 error (0.403 Nm with IMC alone) falls to 3e-4 Nm, and
+  the waveform matches (1 - Q_im) r within 1.0 % rms (the table's linear
   interpolation);
 * condition (9) with the memory table: with 64 cells at 2 rev/s it fails
   (1.22 at 37 Hz) and the same run diverges; with 32 cells it holds (0.87).
