@@ -1,5 +1,18 @@
 """Stability conditions, steady-state predictions, order spectra and metrics."""
 
+from .comparison import ComparisonRow, compare_runs
+from .conditions import (
+    Condition8Result,
+    Condition9Result,
+    Condition15Result,
+    condition_8,
+    condition_9,
+    condition_15,
+    convergence_limit_rps,
+    revolutions_for_reduction,
+    speed_grid,
+)
+from .loops import learning_gain, learning_gain_discrete, zpk_response
 from .orders import (
     OrderSpectrum,
     RevolutionMetrics,
@@ -10,6 +23,18 @@ from .orders import (
     revolution_metrics,
     time_spectrum,
 )
+from .revolution_map import RevolutionMapResult, revolution_map
+from .stability import StabilityReport, scenario_warnings, stability_report
+from .steady_state import SteadyStateResult, imc_steady_state, learning_steady_state
 
-__all__ = ["OrderSpectrum", "RevolutionMetrics", "mean_order_amplitude", "order_amplitudes",
-           "order_spectrum", "revolution_bounds", "revolution_metrics", "time_spectrum"]
+__all__ = [
+    "ComparisonRow", "compare_runs",
+    "Condition8Result", "Condition9Result", "Condition15Result", "condition_8", "condition_9",
+    "condition_15", "convergence_limit_rps", "revolutions_for_reduction", "speed_grid",
+    "learning_gain", "learning_gain_discrete", "zpk_response",
+    "OrderSpectrum", "RevolutionMetrics", "mean_order_amplitude", "order_amplitudes",
+    "order_spectrum", "revolution_bounds", "revolution_metrics", "time_spectrum",
+    "RevolutionMapResult", "revolution_map",
+    "StabilityReport", "scenario_warnings", "stability_report",
+    "SteadyStateResult", "imc_steady_state", "learning_steady_state",
+]

@@ -30,9 +30,14 @@ True
 from .csv_data import HEADERS, read_csv, write_csv
 from .excitation import ChirpParams, Excitation, MultisineParams, log_chirp, multisine
 from .experiment import (
+    DEFAULT_ACTUATOR_MULTISINE,
     DEFAULT_MULTISINE,
     DEFAULT_NOISE_STD,
+    Identification,
+    identify_actuator,
     nominal_realization,
+    select_num_order,
+    shaped_multisine,
     simulate_experiment,
 )
 from .fit import WEIGHTINGS, RationalFit, fit_rational
@@ -40,6 +45,8 @@ from .frf import HOLDS, FrfData, TimeData, estimate_frf_h1, estimate_frf_periodi
 from .model_file import FORMAT, StoredModel, load_model, read_model, save_model
 
 __all__ = [
+    "DEFAULT_ACTUATOR_MULTISINE", "Identification", "identify_actuator", "select_num_order",
+    "shaped_multisine",
     "MultisineParams", "ChirpParams", "Excitation", "multisine", "log_chirp",
     "TimeData", "FrfData", "HOLDS", "estimate_frf_h1", "estimate_frf_periodic", "hold_response",
     "WEIGHTINGS", "RationalFit", "fit_rational",

@@ -414,8 +414,8 @@ def identify_actuator(actuator, params: MultisineParams = DEFAULT_ACTUATOR_MULTI
     >>> res = identify_actuator(act)
     >>> res.max_error_db() < 2.0, res.fit.num_order
     (True, 1)
-    >>> res.excluded_freq_hz.round(1).tolist()  # next to the 23.5 Hz ripple; gain ~1e-3
-    [23.2, 445.8, 499.5]
+    >>> res.excluded_freq_hz.round(1).tolist()  # next to the 22.8, 45.6 Hz ripple; gain ~1e-3
+    [23.2, 45.9, 499.5]
     """
     from .fit import _order
     from .frf import _hold

@@ -284,7 +284,12 @@ class PhysicalActuator:
         return pp
 
     def initial_state(self) -> np.ndarray:
-        """Zero twist and zero twist rate at q0 with the initial speed."""
+        """Zero twist and zero twist rate at q0 with the initial speed.
+
+        With the pendulum the motor starts at the initial speed; with a
+        dynamometer the output turns at initial speed / N, so that the motor's
+        mean speed is the initial speed.
+        """
         pp = self.parameter_array()
         x = np.zeros(N_X)
         n = self.params.gear_ratio
@@ -292,7 +297,11 @@ class PhysicalActuator:
         x[X_WM] = self.initial_speed / n
         e, de = kinematic_error(pp, self.q0)
         x[X_THL] = x[X_THM] + e
-        x[X_WL] = (1.0 + n * de) * x[X_WM]
+        if self.load == "pendulum":
+            x[X_WL] = (1.0 + n * de) * x[X_WM]
+        else:  # the dynamometer holds the output: the motor averages exactly N times its speed
+            x[X_WL] = x[X_WM]
+            x[X_WM] = x[X_WL] / (1.0 + n * de)
         return x
 
     def sim_arrays(self, dt: float):
