@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._mpl import pyplot
+from ._mpl import pyplot, save_figure
 
 __all__ = ["plot_bode"]
 
@@ -41,9 +41,4 @@ def plot_bode(freq_hz, responses: dict, path: str | Path, *, title: str = "",
         ax.legend(fontsize=8)
     if title:
         am.set_title(title)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

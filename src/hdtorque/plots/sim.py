@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._mpl import pyplot
+from ._mpl import pyplot, save_figure
 
 __all__ = ["plot_tracking", "plot_error_spectra", "plot_order_history"]
 
@@ -43,12 +43,7 @@ def plot_tracking(runs: dict, path: str | Path, *, title: str = "") -> Path:
         ax.legend(loc="best", fontsize=8)
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def plot_error_spectra(runs: dict, path: str | Path, *, f_max_hz: float = 200.0,
@@ -73,12 +68,7 @@ def plot_error_spectra(runs: dict, path: str | Path, *, f_max_hz: float = 200.0,
         ax.legend(fontsize=8)
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def plot_order_history(runs: dict, path: str | Path, *, order: int = 2,
@@ -95,9 +85,4 @@ def plot_order_history(runs: dict, path: str | Path, *, order: int = 2,
     ax.legend(fontsize=8)
     if title:
         ax.set_title(title)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

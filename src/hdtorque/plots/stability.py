@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._mpl import pyplot
+from ._mpl import pyplot, save_figure
 
 __all__ = ["plot_stability"]
 
@@ -71,9 +71,4 @@ def plot_stability(report, path: str | Path, *, lifted=None, title: str = "") ->
         ax.legend(fontsize=7)
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
