@@ -211,8 +211,10 @@ def load_config(path: str | Path | None = None, overrides=()) -> Config:
             data = tomllib.loads(p.read_text())
         except FileNotFoundError:
             raise ConfigError(f"config file {str(p)!r} does not exist") from None
-        except tomllib.TOMLDecodeError as exc:
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
             raise ConfigError(f"config file {str(p)!r} is not valid TOML: {exc}") from None
+        except OSError as exc:
+            raise ConfigError(f"config file {str(p)!r} cannot be read: {exc.strerror}") from None
     for section in data:
         if section not in _SECTIONS:
             raise ConfigError(f"unknown section [{section}] (known: {', '.join(_SECTIONS)})")

@@ -32,6 +32,8 @@ __all__ = ["Condition8Result", "Condition9Result", "Condition15Result", "conditi
            "convergence_limit_rps"]
 
 _TWO_PI = 2.0 * math.pi
+#: Largest speed grid a stability evaluation accepts.
+MAX_SPEED_POINTS = 100_000
 
 
 # ----------------------------------------------------------------------- condition (8)
@@ -453,6 +455,9 @@ def speed_grid(lo_rps: float, hi_rps: float, step_rps: float | None = None) -> n
     if step <= 0:
         raise ParameterError(f"speed range step must be > 0 rev/s, got {step_rps!r}")
     n = int(math.floor((hi - lo) / step + 1e-9)) + 1
+    if n > MAX_SPEED_POINTS:
+        raise ParameterError(f"speed range {lo:g}:{hi:g}:{step:g} rev/s has {n} points, "
+                             f"more than {MAX_SPEED_POINTS}; use a larger step")
     v = lo + step * np.arange(n)
     if v[-1] < hi - 1e-9 * step:
         v = np.append(v, hi)

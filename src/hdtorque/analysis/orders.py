@@ -65,7 +65,8 @@ def revolution_bounds(q_m) -> list[tuple[int, int]]:
     cell = np.floor(q / TWO_PI)
     idx = np.nonzero(np.diff(cell))[0] + 1
     bounds = []
-    boundaries = np.maximum(cell[idx], cell[idx - 1])
+    # the last boundary crossed: cell when moving up, cell + 1 when moving down
+    boundaries = np.where(cell[idx] > cell[idx - 1], cell[idx], cell[idx] + 1)
     for i in range(len(idx) - 1):
         if boundaries[i] != boundaries[i + 1] and abs(cell[idx[i + 1]] - cell[idx[i]]) == 1:
             bounds.append((int(idx[i]), int(idx[i + 1])))

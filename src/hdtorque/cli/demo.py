@@ -10,7 +10,7 @@ from pathlib import Path
 import typer
 
 from . import app
-from .options import CONFIG, SET, config_from
+from .options import CONFIG, SET, config_from, output_dir, to_json
 
 __all__ = ["demo", "DEFAULT_CONTROLLERS"]
 
@@ -34,7 +34,7 @@ def demo(
     names = [c.strip() for c in controllers.split(",") if c.strip()]
     if "imc" not in names:
         names.insert(0, "imc")
-    out.mkdir(parents=True, exist_ok=True)
+    output_dir(out)
     results: dict = {}
     t0 = time.perf_counter()
     for scenario in SCENARIOS:
@@ -54,7 +54,7 @@ def demo(
         typer.echo(format_table(scenario, rows))
     files = _figures(results, out)
     report = _report(results, tables, files, out)
-    (out / "demo.json").write_text(json.dumps(
+    (out / "demo.json").write_text(to_json(
         {s: [r.to_dict() for r in rows] for s, rows in tables.items()}, indent=1))
     typer.echo(f"\nwrote {report} and {len(files)} figures to {out}/")
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Annotated
@@ -10,7 +9,7 @@ from typing import Annotated
 import typer
 
 from . import app
-from .options import CONFIG, SET, config_from
+from .options import CONFIG, SET, config_from, to_json
 
 __all__ = ["identify", "PLANTS"]
 
@@ -161,7 +160,7 @@ def identify(
         result["plot"] = str(plot_fit_bode(fit, Path(plot_dir) / name, reference=reference,
                                            reference_label="P_n, eq. (1)"))
     if json_out:
-        typer.echo(json.dumps(result))
+        typer.echo(to_json(result))
         return
     _print_text(fit, result, source)
 

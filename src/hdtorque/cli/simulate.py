@@ -9,7 +9,7 @@ from pathlib import Path
 import typer
 
 from . import app
-from .options import CONFIG, SET, config_from
+from .options import CONFIG, SET, config_from, output_dir, to_json
 
 __all__ = ["simulate_command"]
 
@@ -38,8 +38,8 @@ def simulate_command(
     run = run_scenario(cfg)
     data = run.to_dict()
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "result.json").write_text(json.dumps(data, indent=1))
+        output_dir(out)
+        (out / "result.json").write_text(to_json(data, indent=1))
     if plot:
         from ..plots.sim import plot_tracking
 
@@ -49,7 +49,7 @@ def simulate_command(
         if not json_out:
             typer.echo(f"wrote {target}")
     if json_out:
-        typer.echo(json.dumps(data))
+        typer.echo(to_json(data))
         return
     typer.echo(f"{scenario} with {run.design.name}: {len(run.revolutions)} revolutions, "
                f"{run.result.sim_time_s:.3f} s simulated in {run.result.wall_s * 1e3:.1f} ms "

@@ -8,7 +8,7 @@ from pathlib import Path
 import typer
 
 from . import app
-from .options import CONFIG, SET, config_from
+from .options import CONFIG, SET, config_from, output_dir, to_json
 
 __all__ = ["stability_command", "parse_speed_range", "parse_vary"]
 
@@ -109,8 +109,8 @@ def stability_command(
         for row, x in zip(data["condition_15"], lifted_rho.ravel(), strict=True):
             row["rho_lifted"] = float(x)
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "stability.json").write_text(json.dumps(data, indent=1))
+        output_dir(out)
+        (out / "stability.json").write_text(to_json(data, indent=1))
     if plot:
         from ..plots.stability import plot_stability
 
@@ -119,7 +119,7 @@ def stability_command(
         if not json_out:
             typer.echo(f"wrote {target}")
     if json_out:
-        typer.echo(json.dumps(data))
+        typer.echo(to_json(data))
         return
     _print_text(report, data, lifted_rho)
 

@@ -133,7 +133,7 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
         qyx = bank_output(A, B, C, D, order, X, F_QY, y)
         qux = bank_output(A, B, C, D, order, X, F_QU, 0.0)
         u = (u_fb - qyx + qux) / (1.0 - D[F_QU])
-        work[W_DHAT] = qyx - qux - D[F_QU] * u
+        work[W_DHAT] = qux + D[F_QU] * u - qyx  # the sign of eq. (6): Q u - Q P_n^-1 y
     elif kind == KIND_DOB_RLC or kind == KIND_DOB_AFC or kind == KIND_DOB_RLC_PC:
         u_ff = _fourier_synthesis(pf, pi, s, q)
         u = u_fb + u_ff
@@ -249,7 +249,7 @@ def _table_accumulate(pi, s, sig, q, dq):
     n = pi[I_NGRID]
     off = _table_offset(pi)
     j = int((q / TWO_PI - math.floor(q / TWO_PI)) * n)
-    if j >= n:
+    if j < 0 or j >= n:  # q exactly on the period's end (or not finite: never stored)
         j = n - 1
     s[off + n + j] += sig * dq
     s[off + 2 * n + j] += dq
@@ -319,6 +319,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     bank_update(A, B, C, D, order, X, F_QU, u_fb, tmp)
     bank_update(A, B, C, D, order, X, F_QY, y, tmp)
     work[W_DHAT] = d_hat
+    if not abs(q) < 1e300:  # a non-finite angle (encoder fault) is never learned from
+        return 0
     if s[S_INIT] == 0.0:
         s[S_INIT] = 1.0
         s[S_QPREV] = q
@@ -348,7 +350,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     cell = math.floor(q / TWO_PI)
     if cell == s[S_CELL]:
         return 0
-    boundary = max(cell, s[S_CELL])
+    boundary = cell if cell > s[S_CELL] else cell + 1.0  # the last boundary crossed
     complete = (s[S_ENTRY_VALID] == 1.0 and s[S_ENTRY] != boundary
                 and abs(cell - s[S_CELL]) == 1.0)
     event = 0

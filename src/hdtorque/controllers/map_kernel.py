@@ -41,7 +41,9 @@ def _position(pf, pi, speed):
     nb_ = pi[I_NMAP]
     width = (pf[P_MAP_HI] - pf[P_MAP_LO]) / nb_
     x = (abs(speed) - pf[P_MAP_LO]) / width - 0.5
-    return min(max(x, 0.0), nb_ - 1.0)
+    if not x > 0.0:  # also NaN
+        return 0.0
+    return min(x, nb_ - 1.0)
 
 
 @nb.njit(cache=True, inline="always")

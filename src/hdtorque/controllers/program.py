@@ -11,6 +11,8 @@ import dataclasses
 
 import numpy as np
 
+from .._validate import positive
+from ..errors import ParameterError
 from ..lti.kernels import make_bank
 from .kernels import controller_step
 from .layout import (
@@ -71,9 +73,9 @@ class ControllerProgram:
     @property
     def n_weights(self) -> int:
         """Length of the learned-state block recorded after each revolution."""
-        ni = int(self.ints[I_NORD])
-        ng = int(self.ints[I_NGRID])
-        return 2 * ni if ni else ng
+        if self.name in MEMORY_KINDS:
+            return int(self.ints[I_NGRID])
+        return 2 * int(self.ints[I_NORD])
 
 
 def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=(0.0,),
@@ -114,8 +116,11 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     map_bins, map_range : int, (float, float)
         Speed-indexed map of learned weights (number of bins, |speed| range rad/s).
     """
+    if name not in KIND_NAMES:
+        raise ParameterError(f"name must be one of {', '.join(KIND_NAMES)}, got {name!r}")
     kind = KIND_NAMES[name]
     orders = tuple(float(m) for m in orders)
+    _check_program(name, orders, gain_speeds, n_grid, map_bins, map_range, dt)
     nord = len(orders)
     speeds = np.asarray(gain_speeds, float)
     ns = speeds.size
@@ -146,6 +151,32 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     n_state = N_FIXED_STATES + 4 * nord + 4 * n_grid + 2 * nord * map_bins + map_bins
     bank = make_bank(list(realizations))
     return ControllerProgram(name, bank, ints, floats, np.zeros(n_state), dt, orders)
+
+
+MEMORY_KINDS = ("dob-rlc-memory", "rlc-error")
+FOURIER_KINDS = ("dob-rlc", "dob-rlc-pc", "dob-afc")
+
+
+def _check_program(name, orders, gain_speeds, n_grid, map_bins, map_range, dt):
+    """Refuse arrays the kernels cannot run on (they are compiled without bounds checks)."""
+    positive("dt", dt, "s")
+    speeds = np.asarray(gain_speeds, float)
+    if speeds.ndim != 1 or speeds.size == 0 or not np.all(np.isfinite(speeds)):
+        raise ParameterError(f"gain_speeds must be a non-empty list of finite speeds, "
+                             f"got {gain_speeds!r}")
+    if np.any(np.diff(speeds) <= 0):
+        raise ParameterError("gain_speeds must be increasing")
+    if name in FOURIER_KINDS and not orders:
+        raise ParameterError(f"{name} needs at least one order, got none")
+    if any(not (m > 0 and np.isfinite(m)) for m in orders):
+        raise ParameterError(f"orders must be finite and > 0, got {orders!r}")
+    if name in MEMORY_KINDS and n_grid < 1:
+        raise ParameterError(f"{name} needs n_grid >= 1 cells, got {n_grid!r}")
+    if map_bins:
+        lo, hi = map_range
+        if not (np.isfinite(lo) and np.isfinite(hi) and 0 <= lo < hi):
+            raise ParameterError(f"map_range must be finite with 0 <= lo < hi rad/s, "
+                                 f"got {map_range!r}")
 
 
 class Controller:
@@ -229,11 +260,15 @@ class Controller:
         try:
             with np.load(path) as f:
                 name, dt, state = str(f["name"]), float(f["dt"]), f["state"]
+                orders = [float(m) for m in f["orders"]]
         except (OSError, KeyError, ValueError) as exc:
             raise DataError(f"cannot read a learned state from {str(path)!r}: {exc}") from None
         if name != self.program.name or dt != self.program.dt:
             raise DataError(f"{str(path)!r} holds the state of {name!r} at dt = {dt} s, not of "
                             f"{self.program.name!r} at dt = {self.program.dt} s")
+        if tuple(orders) != tuple(self.program.orders):
+            raise DataError(f"{str(path)!r} holds weights of orders {tuple(orders)}, the "
+                            f"controller learns orders {tuple(self.program.orders)}")
         self.load_state(state)
 
     def load_state(self, state) -> None:

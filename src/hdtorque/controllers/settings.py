@@ -103,6 +103,7 @@ class ControllerSettings:
         in_range("pc_gamma", self.pc_gamma, 0.0, 1.0, "", lo_open=True)
         in_range("pc_resonance_uncertainty", self.pc_resonance_uncertainty, 0.0, 2.0)
         positive("pc_speed_min_rps", self.pc_speed_min_rps, "rev/s")
+        positive("pc_speed_max_rps", self.pc_speed_max_rps, "rev/s")
         if self.pc_speed_max_rps <= self.pc_speed_min_rps:
             raise ParameterError(f"pc_speed_max_rps must be > pc_speed_min_rps = "
                                  f"{self.pc_speed_min_rps} rev/s, got {self.pc_speed_max_rps}")

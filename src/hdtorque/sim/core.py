@@ -153,6 +153,8 @@ def run_loop(n_max, dt, plant_kind, pA, pB, pC, pD, porder, pX, lp, pp, px,
             q, speed, load_speed = physical_motion(pp, px)
             d = 0.0
             y_free = physical_measure(pp, px)
+        if ideal:  # the sensed torque is imposed equal to the reference
+            y_free = reference(rp, t, q)
         if k == 0:
             q_start = q
         r = reference(rp, t, q)
@@ -217,4 +219,4 @@ def _first_boundary_gap(q_start, q):
     c = q_start / TWO_PI
     if q < q_start:
         return c - math.floor(c)
-    return math.ceil(c) - c
+    return math.floor(c) + 1.0 - c  # cells are [k, k+1): moving up, the next boundary is above

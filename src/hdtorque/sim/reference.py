@@ -58,7 +58,9 @@ class Reference:
             finite(f, getattr(self, f))
         if math.isnan(self.q_switch):
             finite("q_switch", self.q_switch, "rad")
-        if isinstance(self.cycles, bool) or int(self.cycles) != self.cycles or self.cycles < 1:
+        c = self.cycles
+        if (isinstance(c, bool) or not isinstance(c, int | float) or not math.isfinite(c)
+                or int(c) != c or c < 1):
             from ..errors import ParameterError
 
             raise ParameterError(f"cycles must be an integer >= 1, got {self.cycles!r}")
