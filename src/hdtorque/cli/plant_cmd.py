@@ -22,7 +22,10 @@ def bode(
     set_: list[str] = SET,
     out: Path = typer.Option(Path("out"), "--out", help="Directory for plant-bode.png."),
 ) -> None:
-    """Linearized model (load clamped) against P_n(s) of eq. (1): table and Bode plot."""
+    """Linearized model (load clamped) against the nominal plant: table and Bode plot.
+
+    The nominal plant is P_n(s) of eq. (1), or the model in ``nominal.model_file``.
+    """
     from .. import paper
     from ..analysis.loops import zpk_response
     from ..plant.physical import PhysicalActuator
@@ -33,14 +36,17 @@ def bode(
     f = np.logspace(np.log10(0.5), np.log10(1000), 400)
     s = 2j * np.pi * f
     h_lin = np.array([lin(x) for x in s])
-    h_pn = zpk_response(paper.nominal_plant_zpk(), s)
+    nominal = cfg.nominal.plant()
+    label = "P_n, eq. (1)" if nominal is None else f"P_n, {cfg.nominal.model_file}"
+    h_pn = (zpk_response(paper.nominal_plant_zpk(), s) if nominal is None
+            else np.array([nominal(x) for x in s]))
     band = (f >= 2) & (f <= 300)
     ratio = h_lin[band] / h_pn[band]
     db = np.max(np.abs(20 * np.log10(np.abs(ratio))))
     deg = np.max(np.abs(np.angle(ratio, deg=True)))
-    path = plot_bode(f, {"model, load clamped": h_lin, "P_n, eq. (1)": h_pn},
+    path = plot_bode(f, {"model, load clamped": h_lin, label: h_pn},
                      out / "plant-bode.png", title="actuator model vs P_n", band_hz=(2, 300))
-    typer.echo(f"linearized model (load clamped) vs P_n over 2-300 Hz: max |error| "
+    typer.echo(f"linearized model (load clamped) vs {label} over 2-300 Hz: max |error| "
                f"{db:.3f} dB, {deg:.2f} deg; wrote {path}")
     for fr in (2, 10, 20, 32.6, 50, 100, 171, 300):
         i = int(np.argmin(np.abs(f - fr)))
