@@ -16,6 +16,8 @@ from pathlib import Path
 import tomli_w
 
 from . import paper
+from ._fields import Documented
+from ._fields import documented as _f
 from ._validate import finite, nonnegative
 from .controllers.settings import ControllerSettings
 from .errors import ConfigError, HdtorqueError, ParameterError
@@ -27,12 +29,9 @@ __all__ = ["ScenarioSettings", "NominalSettings", "Config", "load_config", "pars
 SCENARIOS = ("quasi-constant", "variable-speed", "constant-speed")
 
 
-def _f(default, unit, doc):
-    return dataclasses.field(default=default, metadata={"unit": unit, "doc": doc})
-
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
-class ScenarioSettings:
+class ScenarioSettings(Documented):
     """The experiment: which reference, which load, how long (section 3.3)."""
 
     name: str = _f("quasi-constant", "-", "scenario: " + ", ".join(SCENARIOS))
@@ -57,23 +56,15 @@ class ScenarioSettings:
                 raise ParameterError(f"{n} must be an integer >= 1, got {v!r}")
         finite("torque_nm", self.torque_nm, "Nm")
 
-    @classmethod
-    def unit(cls, name: str) -> str:
-        """Unit of a field."""
-        return {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(cls)}[name]
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
-class NominalSettings:
+class NominalSettings(Documented):
     """The nominal plant P_n every controller is designed on."""
 
     model_file: str = _f("", "-", "TOML model from `hdtorque identify --out`; empty: the "
                                   "paper's eq. (1)")
 
-    @classmethod
-    def unit(cls, name: str) -> str:
-        """Unit of a field."""
-        return ""
 
     def plant(self):
         """P_n as a python-control system, or None for eq. (1)."""

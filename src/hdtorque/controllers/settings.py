@@ -10,6 +10,8 @@ import dataclasses
 import math
 
 from .. import paper
+from .._fields import Documented
+from .._fields import documented as _f
 from .._validate import below_nyquist, in_range, nonnegative, positive
 from ..errors import ParameterError
 from ..lti.realize import METHODS
@@ -21,12 +23,9 @@ __all__ = ["ControllerSettings", "CONTROLLER_NAMES"]
 CONTROLLER_NAMES = tuple(KIND_NAMES)
 
 
-def _f(default, unit, doc):
-    return dataclasses.field(default=default, metadata={"unit": unit, "doc": doc})
-
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
-class ControllerSettings:
+class ControllerSettings(Documented):
     """Parameters of IMC, DOB-RLC (both forms) and the baselines (SI units).
 
     Examples
@@ -110,10 +109,6 @@ class ControllerSettings:
         _integer("pc_speed_points", self.pc_speed_points, 2, 10000)
         _integer("pc_map_bins", self.pc_map_bins, 0, 10000)
 
-    @classmethod
-    def unit(cls, name: str) -> str:
-        """Unit of a field."""
-        return {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(cls)}[name]
 
 
 def _integer(name, value, lo, hi):

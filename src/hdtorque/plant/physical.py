@@ -19,6 +19,8 @@ import control
 import numpy as np
 
 from .. import paper
+from .._fields import Documented
+from .._fields import documented as _f
 from .._validate import finite, in_range, nonnegative, positive
 from ..errors import ParameterError
 from .layout import (
@@ -92,12 +94,9 @@ _DEFAULT_DAMP_TOTAL = 2 * PN_MECH_ZETA * math.sqrt(PN_MECH_WN**2 * _DEFAULT_JM *
 _DEFAULT_C = 2 * _STRUCTURAL_ZETA * math.sqrt(PN_MECH_WN**2 * _DEFAULT_JM * _DEFAULT_JM)
 
 
-def _f(default, unit, doc):
-    return dataclasses.field(default=default, metadata={"unit": unit, "doc": doc})
-
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
-class ActuatorParams:
+class ActuatorParams(Documented):
     """Parameters of the physical actuator (load-side SI units; sources in each doc).
 
     Examples
@@ -183,10 +182,6 @@ class ActuatorParams:
         in_range("delay_samples", self.delay_samples, 0, 1, "samples")
         in_range("substeps", self.substeps, 1, 64)
 
-    @classmethod
-    def unit(cls, name: str) -> str:
-        """Unit of a field."""
-        return {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(cls)}[name]
 
     def stiffness_segments(self):
         """Series stiffnesses (Nm/rad) and the twist breakpoints (rad) of gear + sensor."""
