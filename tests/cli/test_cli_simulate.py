@@ -101,3 +101,27 @@ def test_plant_bode(tmp_path, capsys):
     code, out, _ = run(capsys, "plant", "bode", "--out", str(tmp_path))
     assert code == 0 and (tmp_path / "plant-bode.png").exists()
     assert "max |error|" in out
+
+
+@pytest.mark.parametrize("name", ["dob-rlc-memory", "rlc-error", "dob-afc", "dob-rlc-pc"])
+def test_every_learning_controller_reports_its_weights(capsys, name):
+    code, out, _ = run(capsys, "simulate", "quasi-constant", "-c", name, "--json",
+                       "--set", "scenario.revolutions=3")
+    weights = json.loads(out)["learned_weights"]
+    assert "2" in weights and len(weights["2"]) >= 2
+    last = weights["2"][-1]
+    assert abs(last["cos"]) + abs(last["sin"]) > 0.05  # it learned something at order 2
+
+
+def test_memory_table_coefficients_match_the_feedforward(capsys):
+    """The reported order-2 weights of the memory form reproduce its u_ff's order 2."""
+    from hdtorque.analysis import order_amplitudes, revolution_bounds
+    from hdtorque.config import load_config
+    from hdtorque.sim.scenarios import learned_weights, run_scenario
+
+    run = run_scenario(load_config(overrides=['controller.name="dob-rlc-memory"',
+                                              "scenario.revolutions=4"]))
+    last = learned_weights(run)["2"][-2]  # the weights applied during the last revolution
+    a, b = revolution_bounds(run.result.q_m)[-1]
+    amp = order_amplitudes(run.result.q_m[a:b + 1], run.result.u_ff[a:b + 1], [2])[0]
+    assert amp == pytest.approx((last["cos"] ** 2 + last["sin"] ** 2) ** 0.5, rel=0.05)

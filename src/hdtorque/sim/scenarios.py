@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
+
 from .. import paper
 from ..analysis.orders import RevolutionMetrics, revolution_metrics
 from ..config import Config
@@ -55,20 +57,32 @@ class ScenarioRun:
              "diverged": res.diverged, "diverged_at_revolution": self.diverged_at_revolution,
              "sim_time_s": res.sim_time_s, "wall_s": res.wall_s,
              "real_time_factor": res.real_time_factor}
-        if self.design.orders and self.design.name != "dob-afc":
+        if self.design.name not in ("imc", "dob-feedback"):
             d["learned_weights"] = learned_weights(self)
-        elif self.design.name == "dob-afc":
-            d["learned_weights"] = {}
         return d
 
 
 def learned_weights(run: ScenarioRun) -> dict:
-    """Per order: the cosine and sine weight after each revolution."""
+    """Per order: the cosine and sine weight of u_ff after each revolution.
+
+    The Fourier forms store these weights (eqs. (13), (16)); for the memory
+    forms they are the table's Fourier coefficients at orders 1 to 6, taken
+    over the cell centres.
+    """
     w = run.result.weights
+    if run.design.orders:
+        orders = run.design.orders
+        coeffs = [[(row[2 * j], row[2 * j + 1]) for j in range(len(orders))] for row in w]
+    else:
+        orders = tuple(float(m) for m in range(1, 7))
+        n = w.shape[1] if w.ndim == 2 else 0
+        phi = 2 * np.pi * (np.arange(n) + 0.5) / max(n, 1)
+        coeffs = [[(2.0 / n * float(row @ np.cos(m * phi)), 2.0 / n * float(row @ np.sin(m * phi)))
+                   for m in orders] for row in w]
     out = {}
-    for j, m in enumerate(run.design.orders):
+    for j, m in enumerate(orders):
         key = str(int(m)) if float(m).is_integer() else str(m)
-        out[key] = [{"cos": float(row[2 * j]), "sin": float(row[2 * j + 1])} for row in w]
+        out[key] = [{"cos": float(c[j][0]), "sin": float(c[j][1])} for c in coeffs]
     return out
 
 
