@@ -57,12 +57,18 @@ def map_clear(pi, s):
 
 
 @nb.njit(cache=True, inline="always")
-def map_store(pf, pi, s, speed, w_off):
-    """Store the live weights ``s[w_off:w_off+2M]`` as the value of the map at ``speed``."""
+def _map_layout(pi):
+    """Bins, weights per bin, start of the weights and of the fill flags."""
     nbins = pi[I_NMAP]
     nw = 2 * pi[I_NORD]
     off = map_offset(pi)
-    flags = off + nbins * nw
+    return nbins, nw, off, off + nbins * nw
+
+
+@nb.njit(cache=True, inline="always")
+def map_store(pf, pi, s, speed, w_off):
+    """Store the live weights ``s[w_off:w_off+2M]`` as the value of the map at ``speed``."""
+    nbins, nw, off, flags = _map_layout(pi)
     sign = 1.0 if speed >= 0.0 else -1.0
     if s[S_MAP_SIGN] != sign:
         map_clear(pi, s)
@@ -88,10 +94,7 @@ def map_store(pf, pi, s, speed, w_off):
 @nb.njit(cache=True, inline="always")
 def map_lookup(pf, pi, s, speed, w_off):
     """Write the map's prediction at ``speed`` into the live weights; False if empty."""
-    nbins = pi[I_NMAP]
-    nw = 2 * pi[I_NORD]
-    off = map_offset(pi)
-    flags = off + nbins * nw
+    nbins, nw, off, flags = _map_layout(pi)
     sign = 1.0 if speed >= 0.0 else -1.0
     if s[S_MAP_SIGN] != sign:
         return False

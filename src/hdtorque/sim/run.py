@@ -7,7 +7,6 @@ import time
 
 import numpy as np
 
-from .. import paper
 from .._validate import positive
 from ..controllers.program import ControllerProgram
 from ..errors import ParameterError
@@ -25,13 +24,7 @@ from .layout import (
     CH_UFF,
     CH_Y,
     CH_YTRUE,
-    IO_DAC_BITS,
-    IO_DAC_RANGE,
-    IO_DELAY,
     IO_IDEAL_TRACKING,
-    IO_NOISE_STD,
-    IO_RESOLUTION,
-    IO_SEED,
     N_CH,
     N_IO,
     N_STOP,
@@ -150,5 +143,3 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         weights=weights[:n_upd, : program.n_weights].copy(), dt=dt, controller=program.name,
         diverged_at=None if div < 0 else int(div), wall_s=wall)
 
-
-_ = (paper, IO_DAC_BITS, IO_DAC_RANGE, IO_DELAY, IO_NOISE_STD, IO_RESOLUTION, IO_SEED)
