@@ -41,3 +41,19 @@ def test_orders_1_and_4_reduced_with_order_2_kept():
     only2 = _reduction("quasi-constant", "dob-rlc-pc", "controller.pc_orders=[2]")
     assert pc[1] <= -10.0 and pc[4] <= -10.0
     assert pc[2] <= only2[2] + 0.5
+
+
+def test_variable_speed_reduces_order_2_by_20db_from_revolution_3():
+    assert _reduction("variable-speed", "dob-rlc-pc", first=2)[2] <= -20.0
+
+
+def test_second_cycle_of_a_repeated_eq_18_reduced_by_20db_from_its_first_revolution():
+    extra = ("scenario.cycles=2", "scenario.max_revolutions=20")
+    assert _reduction("variable-speed", "dob-rlc-pc", *extra, first=10)[2] <= -20.0
+
+
+def test_schedule_is_what_carries_the_variable_speed_run():
+    on = _reduction("variable-speed", "dob-rlc-pc", first=2)[2]
+    off = _reduction("variable-speed", "dob-rlc-pc", "controller.pc_schedule_forgetting=0",
+                     first=2)[2]
+    assert on <= off - 3.0

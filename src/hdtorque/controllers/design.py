@@ -23,7 +23,7 @@ import numpy as np
 from .. import paper
 from .dob import DobDesign, design_dob
 from .imc import ImcDesign, ImcParams, check_invertible, design_imc
-from .program import Controller, ControllerProgram, build_program
+from .program import Controller, ControllerProgram, Schedule, build_program
 from .settings import ControllerSettings
 
 __all__ = ["ControllerDesign", "design_controller"]
@@ -84,6 +84,12 @@ class ControllerDesign:
             kw = {"orders": self.orders, "gain_speeds": self.gain_speeds,
                   "gain_re": self.gain.real, "gain_im": self.gain.imag,
                   "map_bins": map_bins, "map_range": (lo, hi)}
+            if name == "dob-rlc-pc" and s.pc_schedule_forgetting > 0:
+                kw["schedule"] = Schedule(forgetting=s.pc_schedule_forgetting,
+                                          ridge=s.pc_schedule_ridge,
+                                          speed_scale=2 * math.pi * s.pc_schedule_speed_rps,
+                                          torque_scale=s.pc_schedule_torque_nm,
+                                          speed_filter_s=s.pc_speed_filter_ms * 1e-3)
         elif name == "dob-afc":
             kw = {"orders": self.orders, "gain": s.afc_gain}
         elif name == "dob-rlc-memory":

@@ -27,6 +27,7 @@ import math
 import numba as nb
 
 from ..lti.kernels import bank_output, bank_update
+from .blocks import schedule_offset, table_offset
 from .layout import (
     F_K,
     F_MODEL,
@@ -38,6 +39,7 @@ from .layout import (
     I_NMAP,
     I_NORD,
     I_NSPEED,
+    I_SCHED,
     KIND_DOB_AFC,
     KIND_DOB_FEEDBACK,
     KIND_DOB_RLC,
@@ -50,8 +52,15 @@ from .layout import (
     P_DT,
     P_GAIN,
     P_LEAK,
+    P_MAP_HI,
+    P_MAP_LO,
+    P_SCHED_SPEED,
     P_WMAX,
     S_ACC_LEN,
+    S_ACC_R,
+    S_ACC_V,
+    S_ANCHOR_V,
+    S_ANCHOR_X,
     S_CELL,
     S_ENTRY,
     S_ENTRY_VALID,
@@ -70,6 +79,7 @@ from .layout import (
     W_YM,
 )
 from .map_kernel import map_lookup, map_store
+from .schedule_kernel import schedule_deviation, schedule_track, schedule_update
 
 __all__ = ["controller_output", "controller_update", "controller_step", "controller_run"]
 
@@ -93,27 +103,37 @@ def _imc_output(A, B, C, D, order, X, r, y, work):
 
 
 @nb.njit(cache=True, inline="always")
-def _fourier_synthesis(pf, pi, s, q):
-    """CTFS: u_ff = sum_m w_a cos(m q) + w_b sin(m q), eqs. (13), (16)."""
+def _fourier_synthesis(pf, pi, s, q, r):
+    """CTFS: u_ff = sum_m w_a cos(m q) + w_b sin(m q), eqs. (13), (16).
+
+    Scheduled weights (``dob-rlc-pc``) add their speed and torque slopes times
+    this sample's features' deviation from the anchor (:mod:`.schedule_kernel`).
+    """
     nord = pi[I_NORD]
     u = 0.0
+    dv = 0.0
+    dx = 0.0
+    so = N_FIXED_STATES
+    if pi[I_SCHED]:
+        dv, dx = schedule_deviation(pf, s, r)
+        so = schedule_offset(pi)
+    n2 = 2 * nord
     for j in range(nord):
         m = pf[N_FIXED_FLOATS + j]
-        u += s[N_FIXED_STATES + 2 * j] * math.cos(m * q) + s[N_FIXED_STATES + 2 * j + 1] * math.sin(
-            m * q)
+        wa = s[N_FIXED_STATES + 2 * j]
+        wb = s[N_FIXED_STATES + 2 * j + 1]
+        if pi[I_SCHED]:
+            wa += s[so + 2 * j] * dv + s[so + n2 + 2 * j] * dx
+            wb += s[so + 2 * j + 1] * dv + s[so + n2 + 2 * j + 1] * dx
+        u += wa * math.cos(m * q) + wb * math.sin(m * q)
     return u
-
-
-@nb.njit(cache=True, inline="always")
-def _table_offset(pi):
-    return N_FIXED_STATES + 4 * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
 def _table_readout(pi, s, q):
     """Periodic linear interpolation of the memory table between cell centres."""
     n = pi[I_NGRID]
-    off = _table_offset(pi)
+    off = table_offset(pi)
     x = (q / TWO_PI - math.floor(q / TWO_PI)) * n - 0.5
     j0 = int(math.floor(x))
     frac = x - j0
@@ -135,7 +155,7 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
         u = (u_fb - qyx + qux) / (1.0 - D[F_QU])
         work[W_DHAT] = qux + D[F_QU] * u - qyx  # the sign of eq. (6): Q u - Q P_n^-1 y
     elif kind == KIND_DOB_RLC or kind == KIND_DOB_AFC or kind == KIND_DOB_RLC_PC:
-        u_ff = _fourier_synthesis(pf, pi, s, q)
+        u_ff = _fourier_synthesis(pf, pi, s, q, r)
         u = u_fb + u_ff
     elif kind == KIND_DOB_RLC_MEMORY or kind == KIND_RLC_ERROR:
         u_ff = _table_readout(pi, s, q)
@@ -228,13 +248,27 @@ def _map_step(pf, pi, s, speed):
     learned both neighbouring bins; elsewhere the updated weights are kept."""
     if pi[I_NMAP] == 0:
         return
-    _, w, _ = _fourier_offsets(pi)
+    nord, w, _ = _fourier_offsets(pi)
     prev = s[S_PREV_SPEED]
     predicted = speed + (speed - prev) if prev * speed > 0.0 else speed
+    # scheduled weights are stored for zero torque (the torque slope is not speed-indexed)
+    sched = pi[I_SCHED] != 0
+    so = schedule_offset(pi) + 2 * nord
+    ax = s[S_ANCHOR_X]
+    if sched:
+        for k in range(2 * nord):
+            s[w + k] -= s[so + k] * ax
     map_store(pf, pi, s, speed, w)
-    if map_lookup(pf, pi, s, predicted, w):
-        for j in range(pi[I_NORD]):
+    width = (pf[P_MAP_HI] - pf[P_MAP_LO]) / pi[I_NMAP]
+    if abs(abs(predicted) - abs(speed)) > width and map_lookup(pf, pi, s, predicted, w):
+        for j in range(nord):
             _bound_pair(pf, s, w + 2 * j)
+        if sched:
+            s[S_ANCHOR_X] = 0.0
+            s[S_ANCHOR_V] = abs(predicted) / pf[P_SCHED_SPEED] if pf[P_SCHED_SPEED] > 0.0 else 0.0
+    elif sched:
+        for k in range(2 * nord):
+            s[w + k] += s[so + k] * ax
 
 
 @nb.njit(cache=True, inline="always")
@@ -247,7 +281,7 @@ def _fourier_reset_acc(pi, s):
 @nb.njit(cache=True, inline="always")
 def _table_accumulate(pi, s, sig, q, dq):
     n = pi[I_NGRID]
-    off = _table_offset(pi)
+    off = table_offset(pi)
     j = int((q / TWO_PI - math.floor(q / TWO_PI)) * n)
     if j < 0 or j >= n:  # q exactly on the period's end (or not finite: never stored)
         j = n - 1
@@ -270,7 +304,7 @@ def _table_update(pf, pi, s, gain, lead):
     convolution with the kernel stored in ``pf`` (see ``alpha_kernel``).
     """
     n = pi[I_NGRID]
-    off = _table_offset(pi)
+    off = table_offset(pi)
     ko = _alpha_offset(pi)
     leak = pf[P_LEAK]
     for j in range(n):
@@ -291,7 +325,7 @@ def _table_update(pf, pi, s, gain, lead):
 @nb.njit(cache=True, inline="always")
 def _table_reset_acc(pi, s):
     n = pi[I_NGRID]
-    off = _table_offset(pi)
+    off = table_offset(pi)
     for j in range(n, 3 * n):
         s[off + j] = 0.0
 
@@ -328,6 +362,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         return 0
     dq = abs(q - s[S_QPREV])
     dt = pf[P_DT]
+    if pi[I_SCHED]:
+        schedule_track(pf, s, r, dq, q - s[S_QPREV])
     if kind == KIND_DOB_AFC:
         # Lu and Lin [5]: weights adapted continuously from the DOB output
         nord, w, _ = _fourier_offsets(pi)
@@ -360,6 +396,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         s[S_LAST_SPEED] = speed
         if kind == KIND_DOB_RLC or kind == KIND_DOB_RLC_PC:
             _fourier_update(pf, pi, s, speed)
+            if pi[I_SCHED]:
+                schedule_update(pf, pi, s, speed)
             if kind == KIND_DOB_RLC_PC:
                 _map_step(pf, pi, s, speed)
         elif kind == KIND_DOB_RLC_MEMORY:
@@ -378,6 +416,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     s[S_ENTRY_VALID] = 1.0
     s[S_CELL] = cell
     s[S_ACC_LEN] = 0.0
+    s[S_ACC_V] = 0.0
+    s[S_ACC_R] = 0.0
     s[S_NSAMP] = 0.0
     work[W_EVENT] = float(event)
     return event

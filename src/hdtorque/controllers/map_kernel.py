@@ -10,30 +10,23 @@ Where the map has not learned both sides of that speed it gives no value
 (the caller then keeps its updated weights). The map belongs to
 one direction of rotation; a reversal clears it.
 
-Layout in the state array, after the fixed states, weights, accumulators and
-tables: ``B x 2M`` weights, then ``B`` fill flags (B bins, M orders).
+Layout in the state array: see :mod:`hdtorque.controllers.blocks`.
 """
 
 import math
 
 import numba as nb
 
+from .blocks import map_offset
 from .layout import (
-    I_NGRID,
     I_NMAP,
     I_NORD,
-    N_FIXED_STATES,
     P_MAP_HI,
     P_MAP_LO,
     S_MAP_SIGN,
 )
 
-__all__ = ["map_offset", "map_store", "map_lookup", "map_clear"]
-
-@nb.njit(cache=True, inline="always")
-def map_offset(pi):
-    """Start of the map in the state array."""
-    return N_FIXED_STATES + 4 * pi[I_NORD] + 4 * pi[I_NGRID]
+__all__ = ["map_store", "map_lookup", "map_clear"]
 
 
 @nb.njit(cache=True, inline="always")
@@ -77,18 +70,16 @@ def map_store(pf, pi, s, speed, w_off):
     b0 = min(int(math.floor(x)), nbins - 2) if nbins > 1 else 0
     frac = x - b0 if nbins > 1 else 0.0
     b1 = b0 + 1 if nbins > 1 else 0
-    for b in (b0, b1):
+    for b, h in ((b0, 1.0 - frac), (b1, frac)):
         if s[flags + b] == 0.0:
             for k in range(nw):
                 s[off + b * nw + k] = s[w_off + k]
             s[flags + b] = 1.0
-    denom = (1.0 - frac) ** 2 + frac**2
-    for k in range(nw):
-        interp = (1.0 - frac) * s[off + b0 * nw + k] + frac * s[off + b1 * nw + k]
-        delta = (s[w_off + k] - interp) / denom
-        s[off + b0 * nw + k] += delta * (1.0 - frac)
-        if b1 != b0:
-            s[off + b1 * nw + k] += delta * frac
+        elif h > 0.0:
+            for k in range(nw):
+                s[off + b * nw + k] += h * (s[w_off + k] - s[off + b * nw + k])
+        if b1 == b0:
+            break
 
 
 @nb.njit(cache=True, inline="always")

@@ -11,9 +11,10 @@ import dataclasses
 
 import numpy as np
 
-from .._validate import positive
+from .._validate import in_range, nonnegative, positive
 from ..errors import ParameterError
 from ..lti.kernels import make_bank
+from .blocks import state_size
 from .kernels import controller_step
 from .layout import (
     I_KIND,
@@ -22,9 +23,9 @@ from .layout import (
     I_NMAP,
     I_NORD,
     I_NSPEED,
+    I_SCHED,
     KIND_NAMES,
     N_FIXED_FLOATS,
-    N_FIXED_STATES,
     N_INTS,
     N_WORK,
     P_DT,
@@ -32,6 +33,11 @@ from .layout import (
     P_LEAK,
     P_MAP_HI,
     P_MAP_LO,
+    P_SCHED_FORGET,
+    P_SCHED_RIDGE,
+    P_SCHED_SPEED,
+    P_SCHED_TORQUE,
+    P_SPEED_TAU,
     P_WMAX,
     S_NUPD,
     W_DHAT,
@@ -39,7 +45,7 @@ from .layout import (
     W_UFF,
 )
 
-__all__ = ["ControllerProgram", "Controller", "build_program"]
+__all__ = ["ControllerProgram", "Controller", "Schedule", "build_program"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -81,8 +87,8 @@ class ControllerProgram:
 def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=(0.0,),
                   gain_re=None, gain_im=None, n_grid: int = 0, lead_cells: int = 0,
                   gain: float = 0.0, alpha_kernel=None, leak: float = 0.0,
-                  map_bins: int = 0, map_range=(0.0, 0.0), bound: float = 1e9
-                  ) -> ControllerProgram:
+                  map_bins: int = 0, map_range=(0.0, 0.0), bound: float = 1e9,
+                  schedule: Schedule | None = None) -> ControllerProgram:
     """Pack a controller's realizations and parameters into a :class:`ControllerProgram`.
 
     Parameters
@@ -115,12 +121,16 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         broken.
     map_bins, map_range : int, (float, float)
         Speed-indexed map of learned weights (number of bins, |speed| range rad/s).
+    schedule : Schedule, optional
+        Speed and torque schedule of the Fourier weights (``dob-rlc-pc``).
     """
     if name not in KIND_NAMES:
         raise ParameterError(f"name must be one of {', '.join(KIND_NAMES)}, got {name!r}")
     kind = KIND_NAMES[name]
     orders = tuple(float(m) for m in orders)
     _check_program(name, orders, gain_speeds, n_grid, map_bins, map_range, dt)
+    if schedule is not None and name != "dob-rlc-pc":
+        raise ParameterError(f"only dob-rlc-pc schedules its weights, not {name}")
     nord = len(orders)
     speeds = np.asarray(gain_speeds, float)
     ns = speeds.size
@@ -133,12 +143,19 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     ints[I_NGRID] = n_grid
     ints[I_LEAD] = lead_cells
     ints[I_NMAP] = map_bins
+    ints[I_SCHED] = schedule is not None
     fixed = np.zeros(N_FIXED_FLOATS)
     fixed[P_DT] = dt
     fixed[P_GAIN] = gain
     fixed[P_LEAK] = leak
     fixed[P_WMAX] = bound
     fixed[P_MAP_LO], fixed[P_MAP_HI] = map_range
+    if schedule is not None:
+        fixed[P_SCHED_FORGET] = schedule.forgetting
+        fixed[P_SCHED_RIDGE] = schedule.ridge
+        fixed[P_SCHED_SPEED] = schedule.speed_scale
+        fixed[P_SCHED_TORQUE] = schedule.torque_scale
+        fixed[P_SPEED_TAU] = schedule.speed_filter_s
     if alpha_kernel is None:
         alpha_kernel = np.zeros(n_grid)
         if n_grid:
@@ -148,9 +165,41 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         raise ValueError(f"alpha_kernel must have length n_grid = {n_grid}")
     floats = np.concatenate([fixed, np.asarray(orders, float), speeds, kre.ravel(), kim.ravel(),
                              alpha_kernel])
-    n_state = N_FIXED_STATES + 4 * nord + 4 * n_grid + 2 * nord * map_bins + map_bins
+    n_state = state_size(ints)
     bank = make_bank(list(realizations))
     return ControllerProgram(name, bank, ints, floats, np.zeros(n_state), dt, orders)
+
+
+@dataclasses.dataclass(frozen=True)
+class Schedule:
+    """Speed and torque schedule of the learned weights (:mod:`.schedule_kernel`).
+
+    Attributes
+    ----------
+    forgetting : float
+        Forgetting factor of the slopes' least squares, per revolution, in (0, 1].
+    ridge : float
+        Ridge of the slopes' least squares, > 0 (feature units squared).
+    speed_scale : float
+        Speed feature scale V, rad/s (0: no speed feature).
+    torque_scale : float
+        Torque feature scale T, Nm (0: no torque feature).
+    speed_filter_s : float
+        Time constant of the low-passed speed, s (0: the raw angle difference).
+    """
+
+    forgetting: float = 0.8
+    ridge: float = 3e-4
+    speed_scale: float = 2 * np.pi * 10.0
+    torque_scale: float = 10.0
+    speed_filter_s: float = 0.005
+
+    def __post_init__(self):
+        in_range("forgetting", self.forgetting, 0.0, 1.0, lo_open=True)
+        positive("ridge", self.ridge)
+        nonnegative("speed_scale", self.speed_scale, "rad/s")
+        nonnegative("torque_scale", self.torque_scale, "Nm")
+        nonnegative("speed_filter_s", self.speed_filter_s, "s")
 
 
 MEMORY_KINDS = ("dob-rlc-memory", "rlc-error")

@@ -71,6 +71,17 @@ class ControllerSettings(Documented):
     pc_speed_max_rps: float = _f(80.0, "rev/s", "dob-rlc-pc: highest speed of the gain table/map")
     pc_speed_points: int = _f(80, "-", "dob-rlc-pc: speed points of the gain table")
     pc_map_bins: int = _f(40, "-", "dob-rlc-pc: speed bins of the learned-weight map (0: off)")
+    pc_schedule_forgetting: float = _f(0.8, "-", "dob-rlc-pc: forgetting factor per revolution "
+                                       "of the speed/torque slopes' least squares (0: weights "
+                                       "not scheduled)")
+    pc_schedule_ridge: float = _f(3e-4, "-", "dob-rlc-pc: ridge of the slopes' least squares "
+                                  "(feature units squared)")
+    pc_schedule_speed_rps: float = _f(10.0, "rev/s", "dob-rlc-pc: speed that is one unit of "
+                                      "the speed feature (0: no speed slope)")
+    pc_schedule_torque_nm: float = _f(10.0, "Nm", "dob-rlc-pc: torque that is one unit of "
+                                      "the torque feature (0: no torque slope)")
+    pc_speed_filter_ms: float = _f(5.0, "ms", "dob-rlc-pc: time constant of the low-passed "
+                                   "speed the schedule reads")
 
     def __post_init__(self):
         if self.name not in KIND_NAMES:
@@ -108,6 +119,11 @@ class ControllerSettings(Documented):
                                  f"{self.pc_speed_min_rps} rev/s, got {self.pc_speed_max_rps}")
         _integer("pc_speed_points", self.pc_speed_points, 2, 10000)
         _integer("pc_map_bins", self.pc_map_bins, 0, 10000)
+        in_range("pc_schedule_forgetting", self.pc_schedule_forgetting, 0.0, 1.0)
+        positive("pc_schedule_ridge", self.pc_schedule_ridge)
+        nonnegative("pc_schedule_speed_rps", self.pc_schedule_speed_rps, "rev/s")
+        nonnegative("pc_schedule_torque_nm", self.pc_schedule_torque_nm, "Nm")
+        nonnegative("pc_speed_filter_ms", self.pc_speed_filter_ms, "ms")
 
 
 

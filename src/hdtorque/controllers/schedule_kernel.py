@@ -1,0 +1,162 @@
+"""Compiled speed and torque schedule of the learned Fourier weights (``dob-rlc-pc``).
+
+The ripple a harmonic drive makes is not one periodic signal: its order-m
+component changes with the motor speed (the order's frequency moves along the
+compliance and the drive's response) and with the transmitted torque (the
+kinematic error modulates the gear ratio, so the torque it transmits). A
+revolution's update ``w + K theta`` is the weight that would have cancelled
+*that* revolution's ripple, at that revolution's speed and torque; used as it
+is for the next revolution, it lags behind a changing operating point.
+
+The schedule makes the weights affine in two features, the speed
+``z_v = |v| / V`` and the torque ``z_x = r / T``, about an anchor ``a``:
+
+``w(t) = w + b_v (z_v(t) - a_v) + b_x (z_x(t) - a_x)``
+
+evaluated at every sample with the low-passed measured speed and the known
+reference torque, so the compensation follows the operating point within
+the revolution. After each revolution:
+
+* the target is the revolution's mean applied weight plus ``K theta``, anchored
+  at the revolution's mean features;
+* the slopes ``b`` are the recursive least-squares fit (forgetting ``lam``,
+  ridge ``eps``) of the targets' changes over the features' changes between
+  successive revolutions;
+* the live weights become the target, the anchor its features.
+
+At a constant operating point the features do not move, and the update is
+the plain phase-compensated ``w <- w + K theta`` of eq. (14) with K of
+``phase_compensating_gain``: its convergence analysis holds unchanged.
+
+Layout: see :mod:`hdtorque.controllers.blocks`.
+"""
+
+import math
+
+import numba as nb
+
+from .blocks import WEIGHTS, schedule_offset
+from .layout import (
+    I_NORD,
+    P_DT,
+    P_SCHED_FORGET,
+    P_SCHED_RIDGE,
+    P_SCHED_SPEED,
+    P_SCHED_TORQUE,
+    P_SPEED_TAU,
+    P_WMAX,
+    S_ACC_LEN,
+    S_ACC_R,
+    S_ACC_V,
+    S_ANCHOR_V,
+    S_ANCHOR_X,
+    S_PREV_X,
+    S_PREV_ZV,
+    S_R11,
+    S_R12,
+    S_R22,
+    S_SCHED_HAVE,
+    S_SCHED_SIGN,
+    S_SPEED_EST,
+)
+
+__all__ = ["schedule_deviation", "schedule_track", "schedule_update", "torque_feature"]
+
+
+@nb.njit(cache=True, inline="always")
+def torque_feature(pf, r):
+    """z_x = r / T (0 without a torque feature)."""
+    scale = pf[P_SCHED_TORQUE]
+    return r / scale if scale > 0.0 else 0.0
+
+
+@nb.njit(cache=True, inline="always")
+def _speed_feature(pf, speed):
+    scale = pf[P_SCHED_SPEED]
+    return abs(speed) / scale if scale > 0.0 else 0.0
+
+
+@nb.njit(cache=True, inline="always")
+def schedule_deviation(pf, s, r):
+    """Features of this sample minus the anchor: (dz_v, dz_x)."""
+    return (_speed_feature(pf, s[S_SPEED_EST]) - s[S_ANCHOR_V],
+            torque_feature(pf, r) - s[S_ANCHOR_X])
+
+
+@nb.njit(cache=True, inline="always")
+def schedule_track(pf, s, r, dq, signed_dq):
+    """Per sample: low-pass the speed, accumulate the revolution's mean features."""
+    a = min(pf[P_DT] / pf[P_SPEED_TAU], 1.0) if pf[P_SPEED_TAU] > 0.0 else 1.0
+    s[S_SPEED_EST] += a * (signed_dq / pf[P_DT] - s[S_SPEED_EST])
+    s[S_ACC_V] += abs(s[S_SPEED_EST]) * dq
+    s[S_ACC_R] += r * dq
+
+
+@nb.njit(cache=True, inline="always")
+def _bound(pf, s, i):
+    mag = math.sqrt(s[i] * s[i] + s[i + 1] * s[i + 1])
+    if mag > pf[P_WMAX]:
+        f = pf[P_WMAX] / mag
+        s[i] *= f
+        s[i + 1] *= f
+
+
+@nb.njit(cache=True, inline="always")
+def schedule_update(pf, pi, s, speed):
+    """After ``w += K theta`` of a complete revolution: targets, slopes, new anchor.
+
+    ``speed`` is the revolution's signed mean speed; a reversal restarts the
+    slopes (the sine weights change sign with the direction of rotation).
+    """
+    nord = pi[I_NORD]
+    n2 = 2 * nord
+    so = schedule_offset(pi)
+    length = s[S_ACC_LEN]
+    zv = _speed_feature(pf, s[S_ACC_V] / length)
+    zx = s[S_ACC_R] / length / pf[P_SCHED_TORQUE] if pf[P_SCHED_TORQUE] > 0.0 else 0.0
+    sign = 1.0 if speed >= 0.0 else -1.0
+    if s[S_SCHED_SIGN] != sign:
+        for k in range(10 * nord):
+            s[so + k] = 0.0
+        s[S_SCHED_HAVE] = 0.0
+        s[S_R11] = 0.0
+        s[S_R12] = 0.0
+        s[S_R22] = 0.0
+        s[S_SCHED_SIGN] = sign
+    dv0 = zv - s[S_ANCHOR_V]
+    dx0 = zx - s[S_ANCHOR_X]
+    have = s[S_SCHED_HAVE] > 0.0
+    lam = pf[P_SCHED_FORGET]
+    dv = zv - s[S_PREV_ZV]
+    dx = zx - s[S_PREV_X]
+    if have:
+        s[S_R11] = lam * s[S_R11] + dv * dv
+        s[S_R12] = lam * s[S_R12] + dv * dx
+        s[S_R22] = lam * s[S_R22] + dx * dx
+    eps = pf[P_SCHED_RIDGE]
+    r11 = s[S_R11] + eps
+    r12 = s[S_R12]
+    r22 = s[S_R22] + eps
+    det = r11 * r22 - r12 * r12
+    for k in range(n2):
+        # the revolution ran with w + b (z(t) - a); its mean weight plus K theta:
+        target = s[WEIGHTS + k] + s[so + k] * dv0 + s[so + n2 + k] * dx0
+        if have:
+            change = target - s[so + 2 * n2 + k]
+            s[so + 3 * n2 + k] = lam * s[so + 3 * n2 + k] + dv * change
+            s[so + 4 * n2 + k] = lam * s[so + 4 * n2 + k] + dx * change
+            cv = s[so + 3 * n2 + k]
+            cx = s[so + 4 * n2 + k]
+            s[so + k] = (r22 * cv - r12 * cx) / det
+            s[so + n2 + k] = (r11 * cx - r12 * cv) / det
+        s[so + 2 * n2 + k] = target
+        s[WEIGHTS + k] = target
+    for j in range(nord):
+        _bound(pf, s, WEIGHTS + 2 * j)
+        _bound(pf, s, so + 2 * j)
+        _bound(pf, s, so + n2 + 2 * j)
+    s[S_ANCHOR_V] = zv
+    s[S_ANCHOR_X] = zx
+    s[S_PREV_ZV] = zv
+    s[S_PREV_X] = zx
+    s[S_SCHED_HAVE] = 1.0
