@@ -103,7 +103,9 @@ def plant_cases(plant=None, *, config=None) -> list[PlantCase]:
         plant. An ``ActuatorParams``: its linearization for the scenario. A
         list: each element as above. A dict ``{field: (lo, hi, n)}`` of
         ActuatorParams fields: the grid of ``n`` values from ``lo`` to ``hi``
-        (all combinations when several fields vary), each linearized.
+        (all combinations when several fields vary), each linearized; the
+        pseudo-fields ``stiffness_scale`` and ``inertia_scale`` scale every
+        stiffness and both inertias.
     config : Config, optional
         Scenario and base actuator parameters.
 
@@ -143,10 +145,15 @@ def plant_cases(plant=None, *, config=None) -> list[PlantCase]:
     return [PlantCase(getattr(plant, "name", None) or "P", plant)]
 
 
+#: Pseudo-fields of a plant grid: factors on every stiffness (gear and sensor) and on
+#: both inertias (:meth:`ActuatorParams.scaled`).
+SCALE_FIELDS = ("stiffness_scale", "inertia_scale")
+
+
 def _plant_grid(spec: dict, cfg) -> list[PlantCase]:
     from ..plant.physical import ActuatorParams
 
-    fields = {f.name for f in dataclasses.fields(ActuatorParams)}
+    fields = {f.name for f in dataclasses.fields(ActuatorParams)} | set(SCALE_FIELDS)
     if not spec:
         raise ParameterError("plant ranges must name at least one ActuatorParams field")
     axes = []
@@ -169,7 +176,10 @@ def _plant_grid(spec: dict, cfg) -> list[PlantCase]:
     out = []
     for values in itertools.product(*[a[1] for a in axes]):
         changes = {k: float(v) for (k, _), v in zip(axes, values, strict=True)}
-        params = dataclasses.replace(cfg.plant, **changes)
+        params = dataclasses.replace(cfg.plant, **{k: v for k, v in changes.items()
+                                                   if k not in SCALE_FIELDS})
+        params = params.scaled(changes.get("stiffness_scale", 1.0),
+                               changes.get("inertia_scale", 1.0))
         label = ", ".join(f"{k}={v:.4g}" for k, v in changes.items())
         out.append(PlantCase(label, scenario_plant(cfg, params), changes))
     return out

@@ -26,7 +26,7 @@ from .imc import ImcDesign, ImcParams, check_invertible, design_imc
 from .program import Controller, ControllerProgram, Schedule, build_program
 from .settings import ControllerSettings
 
-__all__ = ["ControllerDesign", "design_controller"]
+__all__ = ["ControllerDesign", "design_controller", "actuator_family", "phase_compensating_gain"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -122,8 +122,8 @@ class ControllerDesign:
         return np.ones_like(m)
 
 
-def design_controller(settings: ControllerSettings | None = None, nominal=None
-                      ) -> ControllerDesign:
+def design_controller(settings: ControllerSettings | None = None, nominal=None,
+                      actuator=None) -> ControllerDesign:
     """Design the controller named in ``settings`` on a nominal plant.
 
     Parameters
@@ -134,6 +134,11 @@ def design_controller(settings: ControllerSettings | None = None, nominal=None
     nominal : control system or (zeros, poles, gain), optional
         Nominal plant P_n (default eq. (1)), e.g. a model fitted by
         :mod:`hdtorque.ident`.
+    actuator : ActuatorParams, optional
+        Centre of the uncertainty box of ``dob-rlc-pc``'s robust gains
+        (``pc_robust_stiffness``, ``pc_robust_inertia``): the actuator model
+        the design assumes; default the built-in actuator, the one P_n of
+        eq. (1) describes. The simulated plant may lie anywhere in the box.
 
     Returns
     -------
@@ -157,8 +162,12 @@ def design_controller(settings: ControllerSettings | None = None, nominal=None
     if s.name == "dob-rlc-pc":
         speeds = 2 * math.pi * np.linspace(s.pc_speed_min_rps, s.pc_speed_max_rps,
                                            s.pc_speed_points)
+        family = None
+        if s.pc_robust_stiffness > 0 or s.pc_robust_inertia > 0:
+            family = actuator_family(actuator, s.pc_robust_stiffness, s.pc_robust_inertia,
+                                     s.pc_robust_points)
         gain = phase_compensating_gain(design, speeds, s.pc_orders, s.pc_gamma,
-                                       s.pc_resonance_uncertainty)
+                                       s.pc_resonance_uncertainty, plants=family)
         design = dataclasses.replace(design, gain_speeds=speeds, gain=gain)
     return design
 
@@ -183,8 +192,33 @@ def alpha_kernel(n_cells: int, a: float, m_c: float) -> np.ndarray:
     return np.real(np.fft.ifft(alpha_of_order(m, n_cells, a, m_c)))
 
 
+def actuator_family(actuator, stiffness: float, inertia: float, points: int = 3) -> list:
+    """Linearized actuators over a box of stiffness and inertia factors.
+
+    Every stiffness (gear and sensor) is scaled by a factor in
+    [1 - stiffness, 1 + stiffness] and both inertias by one in
+    [1 - inertia, 1 + inertia], ``points`` values each; every plant is
+    linearized with the load clamped (the dynamometer) and free (the
+    pendulum), since the learning runs on either.
+
+    Returns
+    -------
+    list of control.StateSpace
+    """
+    from ..plant.physical import ActuatorParams, PhysicalActuator
+
+    base = actuator or ActuatorParams()
+    out = []
+    for ks in np.linspace(1 - stiffness, 1 + stiffness, points if stiffness > 0 else 1):
+        for js in np.linspace(1 - inertia, 1 + inertia, points if inertia > 0 else 1):
+            act = PhysicalActuator(base.scaled(ks, js), load="pendulum")
+            out += [act.linearize(load="clamped"), act.linearize(load="pendulum")]
+    return out
+
+
 def phase_compensating_gain(design: ControllerDesign, speeds, orders, gamma,
-                            uncertainty: float = 0.0, points: int = 9) -> np.ndarray:
+                            uncertainty: float = 0.0, points: int = 9,
+                            plants=None) -> np.ndarray:
     """Learning gain K_m per (speed, order) for the phase-compensated update.
 
     Without uncertainty, K_m = gamma / G_d,n(j omega_m), G_d,n the discrete
@@ -212,21 +246,24 @@ def phase_compensating_gain(design: ControllerDesign, speeds, orders, gamma,
         Relative uncertainty u of the resonance frequency (0: nominal design).
     points : int
         Plants sampled in the uncertainty set.
+    plants : list of control systems, optional
+        A plant set to be robust to instead (or, with ``uncertainty``, as
+        well), e.g. :func:`actuator_family`; the same minimax applies.
     """
     from ..analysis.loops import learning_gain_discrete
 
     speeds = np.asarray(speeds, float)
     out = np.empty((len(speeds), len(orders)), complex)
-    plants = [design.imc.nominal]
+    robust = list(plants or [])
     if uncertainty > 0:
-        plants = [_scale_resonance(design.imc.nominal, f)
-                  for f in np.geomspace(1 / (1 + uncertainty), 1 + uncertainty, points)]
+        robust += [_scale_resonance(design.imc.nominal, f)
+                   for f in np.geomspace(1 / (1 + uncertainty), 1 + uncertainty, points)]
     for j, m in enumerate(orders):
         g_nom = learning_gain_discrete(design, design.imc.nominal, m * speeds)
-        if uncertainty <= 0:
+        if not robust:
             out[:, j] = gamma / g_nom
             continue
-        g = np.array([learning_gain_discrete(design, p, m * speeds) for p in plants])
+        g = np.array([learning_gain_discrete(design, p, m * speeds) for p in robust])
         out[:, j] = gamma * _minimax_gain(g, g_nom)
     return out
 
@@ -250,8 +287,8 @@ def _minimax_gain(g, g_nom):
 
     Returns 0 where even the best K does not contract (worst case >= 1).
     """
-    phases = np.linspace(-np.pi, np.pi, 145)
-    mags = np.geomspace(0.05, 2.0, 60)
+    phases = np.linspace(-np.pi, np.pi, 181)
+    mags = np.geomspace(0.002, 2.0, 100)
     cand = (mags[:, None] * np.exp(1j * phases)[None, :]).ravel()  # K * g_nom
     out = np.zeros(g.shape[1], complex)
     for i in range(g.shape[1]):

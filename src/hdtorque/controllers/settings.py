@@ -66,6 +66,12 @@ class ControllerSettings(Documented):
     pc_resonance_uncertainty: float = _f(0.0, "-", "dob-rlc-pc: relative uncertainty of P_n's "
                                                    "resonance frequency the gains are made "
                                                    "robust to (0: nominal inverse)")
+    pc_robust_stiffness: float = _f(0.0, "-", "dob-rlc-pc: relative stiffness uncertainty of "
+                                    "the actuator model the gains are made robust to (0: none)")
+    pc_robust_inertia: float = _f(0.0, "-", "dob-rlc-pc: relative inertia uncertainty of the "
+                                  "actuator model the gains are made robust to (0: none)")
+    pc_robust_points: int = _f(3, "-", "dob-rlc-pc: plants per uncertain parameter in the "
+                               "robust design's grid")
     pc_orders: tuple = _f((1.0, 2.0, 4.0), "cycles/rev", "dob-rlc-pc: learned orders")
     pc_speed_min_rps: float = _f(1.0, "rev/s", "dob-rlc-pc: lowest speed of the gain table/map")
     pc_speed_max_rps: float = _f(80.0, "rev/s", "dob-rlc-pc: highest speed of the gain table/map")
@@ -112,6 +118,9 @@ class ControllerSettings(Documented):
         nonnegative("afc_gain", self.afc_gain, "1/s")
         in_range("pc_gamma", self.pc_gamma, 0.0, 1.0, "", lo_open=True)
         in_range("pc_resonance_uncertainty", self.pc_resonance_uncertainty, 0.0, 2.0)
+        in_range("pc_robust_stiffness", self.pc_robust_stiffness, 0.0, 0.9)
+        in_range("pc_robust_inertia", self.pc_robust_inertia, 0.0, 0.9)
+        _integer("pc_robust_points", self.pc_robust_points, 2, 15)
         positive("pc_speed_min_rps", self.pc_speed_min_rps, "rev/s")
         positive("pc_speed_max_rps", self.pc_speed_max_rps, "rev/s")
         if self.pc_speed_max_rps <= self.pc_speed_min_rps:

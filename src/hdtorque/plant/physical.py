@@ -182,6 +182,19 @@ class ActuatorParams(Documented):
         in_range("delay_samples", self.delay_samples, 0, 1, "samples")
         in_range("substeps", self.substeps, 1, 64)
 
+    def scaled(self, stiffness: float = 1.0, inertia: float = 1.0) -> ActuatorParams:
+        """These parameters with every stiffness (gear and sensor) and both inertias scaled.
+
+        Examples
+        --------
+        >>> p = ActuatorParams().scaled(stiffness=0.8, inertia=1.3)
+        >>> round(p.motor_inertia, 3), round(p.load_inertia, 3)
+        (0.39, 3.9)
+        """
+        return dataclasses.replace(
+            self, gear_k1=self.gear_k1 * stiffness, gear_k2=self.gear_k2 * stiffness,
+            gear_k3=self.gear_k3 * stiffness, sensor_stiffness=self.sensor_stiffness * stiffness,
+            motor_inertia=self.motor_inertia * inertia, load_inertia=self.load_inertia * inertia)
 
     def stiffness_segments(self):
         """Series stiffnesses (Nm/rad) and the twist breakpoints (rad) of gear + sensor."""
