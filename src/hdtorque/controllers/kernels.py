@@ -243,9 +243,10 @@ def _bound_pair(pf, s, i):
 
 @nb.njit(cache=True, inline="always")
 def _map_step(pf, pi, s, speed):
-    """After the update (``dob-rlc-pc``): store the weights at this revolution's speed and
-    load the next revolution's from the map at the predicted speed, where the map has
-    learned both neighbouring bins; elsewhere the updated weights are kept."""
+    """After the update (``dob-rlc-pc``): store the weights at this revolution's speed; when
+    the predicted speed of the next revolution is more than one bin away (a jump the local
+    schedule cannot follow), load its weights from the map there, where the map has learned
+    both neighbouring bins; otherwise the updated (scheduled) weights are kept."""
     if pi[I_NMAP] == 0:
         return
     nord, w, _ = _fourier_offsets(pi)

@@ -2,13 +2,14 @@
 
 The map holds, per speed bin, the cos/sin weights of every learned order,
 learned at that |motor speed|. After each revolution the freshly updated
-weights are stored at the revolution's mean speed (two neighbouring bins,
-so that their linear interpolation returns the stored value), and the weights
-for the next revolution are read at the predicted speed (last speed plus its
-last change), interpolated between the two nearest learned bins around it.
-Where the map has not learned both sides of that speed it gives no value
-(the caller then keeps its updated weights). The map belongs to
-one direction of rotation; a reversal clears it.
+weights are stored at the revolution's mean speed: each of the two
+neighbouring bins moves toward them by its interpolation weight (an empty bin
+takes them as they are). An exact fit through successive nearby speeds would
+amplify their differences into the bins and diverge; the weighted average
+cannot. Weights are read at a speed by interpolating between the two nearest
+learned bins around it; where the map has not learned both sides of that
+speed it gives no value. The map belongs to one direction of rotation; a
+reversal clears it.
 
 Layout in the state array: see :mod:`hdtorque.controllers.blocks`.
 """
