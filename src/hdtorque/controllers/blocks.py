@@ -17,10 +17,13 @@ import numba as nb
 
 from .layout import I_NGRID, I_NMAP, I_NORD, I_SCHED, N_FIXED_STATES
 
-__all__ = ["WEIGHTS", "table_offset", "map_offset", "schedule_offset", "state_size"]
+__all__ = ["WEIGHTS", "SCHEDULE_PER_ORDER", "table_offset", "map_offset", "schedule_offset",
+           "state_size"]
 
 #: Start of the learned weights.
 WEIGHTS = N_FIXED_STATES
+#: Length of the schedule block per learned order (:mod:`.schedule_kernel`).
+SCHEDULE_PER_ORDER = 10
 
 
 @nb.njit(cache=True, inline="always")
@@ -43,4 +46,5 @@ def schedule_offset(pi):
 
 def state_size(ints) -> int:
     """Length of the state array of a program with these ints."""
-    return int(schedule_offset(ints) + (10 * ints[I_NORD] if ints[I_SCHED] else 0))
+    sched = SCHEDULE_PER_ORDER * ints[I_NORD] if ints[I_SCHED] else 0
+    return int(schedule_offset(ints) + sched)

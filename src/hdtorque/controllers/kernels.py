@@ -27,7 +27,8 @@ import math
 import numba as nb
 
 from ..lti.kernels import bank_output, bank_update
-from .blocks import schedule_offset, table_offset
+from .blocks import table_offset
+from .bound_kernel import bound_pair
 from .layout import (
     F_K,
     F_MODEL,
@@ -52,9 +53,6 @@ from .layout import (
     P_DT,
     P_GAIN,
     P_LEAK,
-    P_MAP_HI,
-    P_MAP_LO,
-    P_SCHED_SPEED,
     P_WMAX,
     S_ACC_LEN,
     S_ACC_R,
@@ -78,8 +76,15 @@ from .layout import (
     W_UFF,
     W_YM,
 )
-from .map_kernel import map_lookup, map_store
-from .schedule_kernel import schedule_deviation, schedule_track, schedule_update
+from .map_kernel import map_bin_width, map_lookup, map_store
+from .schedule_kernel import (
+    schedule_deviation,
+    schedule_shift_torque,
+    schedule_track,
+    schedule_update,
+    slope_offsets,
+    speed_feature,
+)
 
 __all__ = ["controller_output", "controller_update", "controller_step", "controller_run"]
 
@@ -113,18 +118,18 @@ def _fourier_synthesis(pf, pi, s, q, r):
     u = 0.0
     dv = 0.0
     dx = 0.0
-    so = N_FIXED_STATES
+    sv = N_FIXED_STATES
+    sx = N_FIXED_STATES
     if pi[I_SCHED]:
         dv, dx = schedule_deviation(pf, s, r)
-        so = schedule_offset(pi)
-    n2 = 2 * nord
+        sv, sx = slope_offsets(pi)
     for j in range(nord):
         m = pf[N_FIXED_FLOATS + j]
         wa = s[N_FIXED_STATES + 2 * j]
         wb = s[N_FIXED_STATES + 2 * j + 1]
         if pi[I_SCHED]:
-            wa += s[so + 2 * j] * dv + s[so + n2 + 2 * j] * dx
-            wb += s[so + 2 * j + 1] * dv + s[so + n2 + 2 * j + 1] * dx
+            wa += s[sv + 2 * j] * dv + s[sx + 2 * j] * dx
+            wb += s[sv + 2 * j + 1] * dv + s[sx + 2 * j + 1] * dx
         u += wa * math.cos(m * q) + wb * math.sin(m * q)
     return u
 
@@ -228,17 +233,7 @@ def _fourier_update(pf, pi, s, speed):
         db = kre * b - kim * a
         s[w + 2 * j] = (1.0 - leak) * s[w + 2 * j] + da
         s[w + 2 * j + 1] = (1.0 - leak) * s[w + 2 * j + 1] + db
-        _bound_pair(pf, s, w + 2 * j)
-
-
-@nb.njit(cache=True, inline="always")
-def _bound_pair(pf, s, i):
-    """Scale the (cos, sin) pair at s[i], s[i+1] back to magnitude pf[P_WMAX] if above."""
-    mag = math.sqrt(s[i] * s[i] + s[i + 1] * s[i + 1])
-    if mag > pf[P_WMAX]:
-        f = pf[P_WMAX] / mag
-        s[i] *= f
-        s[i + 1] *= f
+        bound_pair(pf, s, w + 2 * j)
 
 
 @nb.njit(cache=True, inline="always")
@@ -254,22 +249,18 @@ def _map_step(pf, pi, s, speed):
     predicted = speed + (speed - prev) if prev * speed > 0.0 else speed
     # scheduled weights are stored for zero torque (the torque slope is not speed-indexed)
     sched = pi[I_SCHED] != 0
-    so = schedule_offset(pi) + 2 * nord
-    ax = s[S_ANCHOR_X]
     if sched:
-        for k in range(2 * nord):
-            s[w + k] -= s[so + k] * ax
+        schedule_shift_torque(pi, s, -1.0)
     map_store(pf, pi, s, speed, w)
-    width = (pf[P_MAP_HI] - pf[P_MAP_LO]) / pi[I_NMAP]
-    if abs(abs(predicted) - abs(speed)) > width and map_lookup(pf, pi, s, predicted, w):
+    jump = abs(abs(predicted) - abs(speed)) > map_bin_width(pf, pi)
+    if jump and map_lookup(pf, pi, s, predicted, w):
         for j in range(nord):
-            _bound_pair(pf, s, w + 2 * j)
+            bound_pair(pf, s, w + 2 * j)
         if sched:
             s[S_ANCHOR_X] = 0.0
-            s[S_ANCHOR_V] = abs(predicted) / pf[P_SCHED_SPEED] if pf[P_SCHED_SPEED] > 0.0 else 0.0
+            s[S_ANCHOR_V] = speed_feature(pf, predicted)
     elif sched:
-        for k in range(2 * nord):
-            s[w + k] += s[so + k] * ax
+        schedule_shift_torque(pi, s, 1.0)
 
 
 @nb.njit(cache=True, inline="always")
@@ -373,7 +364,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
             m = pf[N_FIXED_FLOATS + j]
             s[w + 2 * j] += g * d_hat * math.cos(m * q)
             s[w + 2 * j + 1] += g * d_hat * math.sin(m * q)
-            _bound_pair(pf, s, w + 2 * j)
+            bound_pair(pf, s, w + 2 * j)
     elif kind == KIND_DOB_RLC or kind == KIND_DOB_RLC_PC:
         _fourier_accumulate(pf, pi, s, d_hat, q, dq)
     elif kind == KIND_DOB_RLC_MEMORY:

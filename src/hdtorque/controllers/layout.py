@@ -12,7 +12,7 @@ __all__ = [
     "F_K", "F_MODEL", "F_QU", "F_QY",
     "I_KIND", "I_NORD", "I_NSPEED", "I_NGRID", "I_LEAD", "I_NMAP", "I_SCHED", "N_INTS",
     "P_DT", "P_GAIN", "P_WMAX", "P_MAP_LO", "P_MAP_HI", "P_LEAK", "P_SCHED_FORGET",
-    "P_SCHED_RIDGE", "P_SCHED_SPEED", "P_SCHED_TORQUE", "P_SPEED_TAU", "N_FIXED_FLOATS",
+    "P_SCHED_RIDGE", "P_SCHED_SPEED", "P_SCHED_TORQUE", "P_SPEED_ALPHA", "N_FIXED_FLOATS",
     "S_ENTRY", "S_ENTRY_VALID", "S_CELL", "S_QPREV", "S_ACC_LEN", "S_NSAMP", "S_NUPD",
     "S_INIT", "S_LAST_SPEED", "S_PREV_SPEED", "S_MAP_SIGN", "S_SPEED_EST", "S_ACC_V",
     "S_ACC_R", "S_ANCHOR_V", "S_ANCHOR_X", "S_SCHED_HAVE", "S_PREV_ZV", "S_PREV_X",
@@ -65,7 +65,7 @@ P_SCHED_FORGET = 6  # schedule: forgetting factor of the slopes' least squares, 
 P_SCHED_RIDGE = 7   # schedule: ridge of the slopes' least squares (feature units squared)
 P_SCHED_SPEED = 8   # schedule: speed feature scale, rad/s (0: no speed feature)
 P_SCHED_TORQUE = 9  # schedule: torque feature scale, Nm (0: no torque feature)
-P_SPEED_TAU = 10    # time constant of the speed estimate, s
+P_SPEED_ALPHA = 10  # smoothing factor of the speed estimate per sample, min(dt/tau, 1)
 N_FIXED_FLOATS = 12
 
 # fixed states; learned weights, accumulators and tables follow

@@ -27,14 +27,19 @@ from .layout import (
     S_MAP_SIGN,
 )
 
-__all__ = ["map_store", "map_lookup", "map_clear"]
+__all__ = ["map_bin_width", "map_store", "map_lookup", "map_clear"]
+
+
+@nb.njit(cache=True, inline="always")
+def map_bin_width(pf, pi):
+    """Width of one speed bin, rad/s."""
+    return (pf[P_MAP_HI] - pf[P_MAP_LO]) / pi[I_NMAP]
 
 
 @nb.njit(cache=True, inline="always")
 def _position(pf, pi, speed):
     nb_ = pi[I_NMAP]
-    width = (pf[P_MAP_HI] - pf[P_MAP_LO]) / nb_
-    x = (abs(speed) - pf[P_MAP_LO]) / width - 0.5
+    x = (abs(speed) - pf[P_MAP_LO]) / map_bin_width(pf, pi) - 0.5
     if not x > 0.0:  # also NaN
         return 0.0
     return min(x, nb_ - 1.0)

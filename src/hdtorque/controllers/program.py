@@ -37,7 +37,7 @@ from .layout import (
     P_SCHED_RIDGE,
     P_SCHED_SPEED,
     P_SCHED_TORQUE,
-    P_SPEED_TAU,
+    P_SPEED_ALPHA,
     P_WMAX,
     S_NUPD,
     W_DHAT,
@@ -155,7 +155,8 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         fixed[P_SCHED_RIDGE] = schedule.ridge
         fixed[P_SCHED_SPEED] = schedule.speed_scale
         fixed[P_SCHED_TORQUE] = schedule.torque_scale
-        fixed[P_SPEED_TAU] = schedule.speed_filter_s
+        tau = schedule.speed_filter_s
+        fixed[P_SPEED_ALPHA] = min(dt / tau, 1.0) if tau > 0 else 1.0
     if alpha_kernel is None:
         alpha_kernel = np.zeros(n_grid)
         if n_grid:

@@ -31,11 +31,10 @@ the plain phase-compensated ``w <- w + K theta`` of eq. (14) with K of
 Layout: see :mod:`hdtorque.controllers.blocks`.
 """
 
-import math
-
 import numba as nb
 
-from .blocks import WEIGHTS, schedule_offset
+from .blocks import SCHEDULE_PER_ORDER, WEIGHTS, schedule_offset
+from .bound_kernel import bound_pair
 from .layout import (
     I_NORD,
     P_DT,
@@ -43,8 +42,7 @@ from .layout import (
     P_SCHED_RIDGE,
     P_SCHED_SPEED,
     P_SCHED_TORQUE,
-    P_SPEED_TAU,
-    P_WMAX,
+    P_SPEED_ALPHA,
     S_ACC_LEN,
     S_ACC_R,
     S_ACC_V,
@@ -60,7 +58,18 @@ from .layout import (
     S_SPEED_EST,
 )
 
-__all__ = ["schedule_deviation", "schedule_track", "schedule_update", "torque_feature"]
+__all__ = ["schedule_deviation", "schedule_shift_torque", "schedule_track", "schedule_update",
+           "slope_offsets", "speed_feature", "torque_feature"]
+
+
+@nb.njit(cache=True, inline="always")
+def slope_offsets(pi):
+    """Starts of the speed slopes and of the torque slopes (2M each) in the state array.
+
+    The last targets (2M) and the two slopes' cross terms (2M each) follow.
+    """
+    so = schedule_offset(pi)
+    return so, so + 2 * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -71,7 +80,8 @@ def torque_feature(pf, r):
 
 
 @nb.njit(cache=True, inline="always")
-def _speed_feature(pf, speed):
+def speed_feature(pf, speed):
+    """z_v = |speed| / V (0 without a speed feature)."""
     scale = pf[P_SCHED_SPEED]
     return abs(speed) / scale if scale > 0.0 else 0.0
 
@@ -79,26 +89,29 @@ def _speed_feature(pf, speed):
 @nb.njit(cache=True, inline="always")
 def schedule_deviation(pf, s, r):
     """Features of this sample minus the anchor: (dz_v, dz_x)."""
-    return (_speed_feature(pf, s[S_SPEED_EST]) - s[S_ANCHOR_V],
+    return (speed_feature(pf, s[S_SPEED_EST]) - s[S_ANCHOR_V],
             torque_feature(pf, r) - s[S_ANCHOR_X])
 
 
 @nb.njit(cache=True, inline="always")
 def schedule_track(pf, s, r, dq, signed_dq):
     """Per sample: low-pass the speed, accumulate the revolution's mean features."""
-    a = min(pf[P_DT] / pf[P_SPEED_TAU], 1.0) if pf[P_SPEED_TAU] > 0.0 else 1.0
-    s[S_SPEED_EST] += a * (signed_dq / pf[P_DT] - s[S_SPEED_EST])
+    s[S_SPEED_EST] += pf[P_SPEED_ALPHA] * (signed_dq / pf[P_DT] - s[S_SPEED_EST])
     s[S_ACC_V] += abs(s[S_SPEED_EST]) * dq
     s[S_ACC_R] += r * dq
 
 
 @nb.njit(cache=True, inline="always")
-def _bound(pf, s, i):
-    mag = math.sqrt(s[i] * s[i] + s[i + 1] * s[i + 1])
-    if mag > pf[P_WMAX]:
-        f = pf[P_WMAX] / mag
-        s[i] *= f
-        s[i + 1] *= f
+def schedule_shift_torque(pi, s, sign):
+    """Live weights += sign x torque slopes x the anchor's torque feature.
+
+    With ``sign = -1`` the weights hold for zero torque (as the speed map stores
+    them); ``+1`` undoes it.
+    """
+    _, sx = slope_offsets(pi)
+    ax = sign * s[S_ANCHOR_X]
+    for k in range(2 * pi[I_NORD]):
+        s[WEIGHTS + k] += s[sx + k] * ax
 
 
 @nb.njit(cache=True, inline="always")
@@ -110,13 +123,13 @@ def schedule_update(pf, pi, s, speed):
     """
     nord = pi[I_NORD]
     n2 = 2 * nord
-    so = schedule_offset(pi)
+    so, sx = slope_offsets(pi)
     length = s[S_ACC_LEN]
-    zv = _speed_feature(pf, s[S_ACC_V] / length)
-    zx = s[S_ACC_R] / length / pf[P_SCHED_TORQUE] if pf[P_SCHED_TORQUE] > 0.0 else 0.0
+    zv = speed_feature(pf, s[S_ACC_V] / length)
+    zx = torque_feature(pf, s[S_ACC_R] / length)
     sign = 1.0 if speed >= 0.0 else -1.0
     if s[S_SCHED_SIGN] != sign:
-        for k in range(10 * nord):
+        for k in range(SCHEDULE_PER_ORDER * nord):
             s[so + k] = 0.0
         s[S_SCHED_HAVE] = 0.0
         s[S_R11] = 0.0
@@ -140,7 +153,7 @@ def schedule_update(pf, pi, s, speed):
     det = r11 * r22 - r12 * r12
     for k in range(n2):
         # the revolution ran with w + b (z(t) - a); its mean weight plus K theta:
-        target = s[WEIGHTS + k] + s[so + k] * dv0 + s[so + n2 + k] * dx0
+        target = s[WEIGHTS + k] + s[so + k] * dv0 + s[sx + k] * dx0
         if have:
             change = target - s[so + 2 * n2 + k]
             s[so + 3 * n2 + k] = lam * s[so + 3 * n2 + k] + dv * change
@@ -148,13 +161,13 @@ def schedule_update(pf, pi, s, speed):
             cv = s[so + 3 * n2 + k]
             cx = s[so + 4 * n2 + k]
             s[so + k] = (r22 * cv - r12 * cx) / det
-            s[so + n2 + k] = (r11 * cx - r12 * cv) / det
+            s[sx + k] = (r11 * cx - r12 * cv) / det
         s[so + 2 * n2 + k] = target
         s[WEIGHTS + k] = target
     for j in range(nord):
-        _bound(pf, s, WEIGHTS + 2 * j)
-        _bound(pf, s, so + 2 * j)
-        _bound(pf, s, so + n2 + 2 * j)
+        bound_pair(pf, s, WEIGHTS + 2 * j)
+        bound_pair(pf, s, so + 2 * j)
+        bound_pair(pf, s, sx + 2 * j)
     s[S_ANCHOR_V] = zv
     s[S_ANCHOR_X] = zx
     s[S_PREV_ZV] = zv
