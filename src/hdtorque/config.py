@@ -60,19 +60,14 @@ class ScenarioSettings(Documented):
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class NominalSettings(Documented):
-    """The nominal plant P_n every controller is designed on."""
+    """The nominal plant P_n every controller is designed on.
+
+    The file is read by :func:`hdtorque.app.scenario.nominal_model`; this
+    record only names it.
+    """
 
     model_file: str = _f("", "-", "TOML model from `hdtorque identify --out`; empty: the "
                                   "paper's eq. (1)")
-
-
-    def plant(self):
-        """P_n as a python-control system, or None for eq. (1)."""
-        if not self.model_file:
-            return None
-        from .ident.model_file import load_model
-
-        return load_model(self.model_file)
 
 
 _SECTIONS = {"plant": ActuatorParams, "controller": ControllerSettings,

@@ -1,17 +1,10 @@
 """Stability conditions, steady-state predictions, order spectra and metrics."""
 
 from .comparison import ComparisonRow, compare_runs
-from .conditions import (
-    Condition8Result,
-    Condition9Result,
-    Condition15Result,
-    condition_8,
-    condition_9,
-    condition_15,
-    convergence_limit_rps,
-    revolutions_for_reduction,
-    speed_grid,
-)
+from .condition_8 import Condition8Result, condition_8
+from .condition_9 import Condition9Result, condition_9
+from .condition_15 import Condition15Result, condition_15, convergence_limit_rps
+from .loop_models import PlantCase, linearized_plant, plant_cases
 from .loops import learning_gain, learning_gain_discrete, zpk_response
 from .orders import (
     OrderSpectrum,
@@ -24,17 +17,19 @@ from .orders import (
     time_spectrum,
 )
 from .revolution_map import RevolutionMapResult, revolution_map
-from .stability import StabilityReport, scenario_warnings, stability_report
+from .speeds import revolutions_for_reduction, speed_grid
+from .stability import StabilityReport, condition_warnings, stability_report
 from .steady_state import SteadyStateResult, imc_steady_state, learning_steady_state
 
 __all__ = [
     "ComparisonRow", "compare_runs",
     "Condition8Result", "Condition9Result", "Condition15Result", "condition_8", "condition_9",
     "condition_15", "convergence_limit_rps", "revolutions_for_reduction", "speed_grid",
+    "PlantCase", "linearized_plant", "plant_cases",
     "learning_gain", "learning_gain_discrete", "zpk_response",
     "OrderSpectrum", "RevolutionMetrics", "mean_order_amplitude", "order_amplitudes",
     "order_spectrum", "revolution_bounds", "revolution_metrics", "time_spectrum",
     "RevolutionMapResult", "revolution_map",
-    "StabilityReport", "scenario_warnings", "stability_report",
+    "StabilityReport", "condition_warnings", "stability_report",
     "SteadyStateResult", "imc_steady_state", "learning_steady_state",
 ]

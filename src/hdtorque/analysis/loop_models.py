@@ -3,9 +3,10 @@
 The analysis compares the paper's continuous transfer functions (Q_im, Q_do,
 P_n, P and ``H = [Q_im + (1 - Q_im) P_n P^-1]^-1``) with the runtime's
 discrete realizations on the ZOH-sampled plant. Plants are given as
-python-control systems, (zeros, poles, gain) tuples, ActuatorParams (whose
-linearization for the configured scenario is used), lists of these, or ranges
-of ActuatorParams fields.
+python-control systems, (zeros, poles, gain) tuples, ActuatorParams (linearized
+on a given :class:`~hdtorque.plant.physical.PhysicalActuator`'s load and speed),
+lists of these, or ranges of ActuatorParams fields. Nothing here reads a
+configuration: :mod:`hdtorque.app` maps one to an actuator.
 """
 
 from __future__ import annotations
@@ -21,7 +22,9 @@ from ..errors import DesignError, ParameterError
 from ..lti.realize import as_zpk, discretize
 from .loops import zpk_response
 
-__all__ = ["FOURIER_KINDS", "MEMORY_KINDS", "PlantCase", "scenario_plant", "plant_cases"]
+__all__ = ["FOURIER_KINDS", "MEMORY_KINDS", "PlantCase", "linearized_plant", "plant_cases",
+           "plant_zpk", "discrete_plant", "imc_of", "continuous_parts", "discrete_parts",
+           "g_discrete", "learning_gains", "table_factor", "fourier_gain"]
 
 #: Controllers whose learning is the Fourier form, eqs. (13)-(17): condition (15).
 FOURIER_KINDS = ("dob-rlc", "dob-rlc-pc")
@@ -54,20 +57,18 @@ class PlantCase:
         return {"label": self.label, "varied": dict(self.varied)}
 
 
-def scenario_plant(config=None, params=None) -> control.StateSpace:
-    """The physical actuator's linearization for the configured scenario.
+def linearized_plant(actuator=None) -> control.StateSpace:
+    """The linearization u -> y of a physical actuator at its initial speed.
 
-    ``constant-speed`` drives the load with a dynamometer, so the plant is the
-    clamped linearization; ``quasi-constant`` and ``variable-speed`` run on the
-    free pendulum (one unstable rigid-body pole near the upper position, which
-    the IMC loop must stabilize, condition (8)).
+    An actuator driven by a dynamometer (``load="constant-speed"``) or held
+    (``"clamped"``) gives the clamped linearization; the free pendulum keeps
+    the load's rigid-body mode (one unstable pole near the upper position,
+    which the IMC loop must stabilize, condition (8)).
 
     Parameters
     ----------
-    config : Config, optional
-        Default: ``Config()`` (quasi-constant scenario).
-    params : ActuatorParams, optional
-        Overrides ``config.plant``.
+    actuator : PhysicalActuator, optional
+        Default: the paper's actuator on the pendulum at -11.4 rev/s.
 
     Returns
     -------
@@ -76,38 +77,34 @@ def scenario_plant(config=None, params=None) -> control.StateSpace:
 
     Examples
     --------
-    >>> from hdtorque.config import load_config
-    >>> p = scenario_plant(load_config(overrides=["scenario.name=constant-speed"]))
+    >>> from hdtorque.plant.physical import PhysicalActuator
+    >>> p = linearized_plant(PhysicalActuator(load="constant-speed"))
     >>> p.nstates, round(float(p.dcgain()), 6)
     (4, 1.0)
     """
-    from ..config import Config
     from ..plant.physical import PhysicalActuator
 
-    cfg = config or Config()
-    sc = cfg.scenario
-    load = "clamped" if sc.name == "constant-speed" else "pendulum"
-    act = PhysicalActuator(params or cfg.plant, initial_speed_rps=-sc.initial_speed_rps,
-                           load="constant-speed" if load == "clamped" else "pendulum")
-    return act.linearize(load=load)
+    act = PhysicalActuator() if actuator is None else actuator
+    return act.linearize(load="pendulum" if act.load == "pendulum" else "clamped")
 
 
-def plant_cases(plant=None, *, config=None) -> list[PlantCase]:
+def plant_cases(plant=None, *, actuator=None) -> list[PlantCase]:
     """Turn a plant specification into a list of :class:`PlantCase`.
 
     Parameters
     ----------
-    plant : None, control system, (zeros, poles, gain), ActuatorParams, list or dict
-        ``None``: the linearization for the configured scenario
-        (:func:`scenario_plant`). A python-control system or a zpk tuple: that
-        plant. An ``ActuatorParams``: its linearization for the scenario. A
+    plant : None, control system, (zeros, poles, gain), ActuatorParams, PlantCase, list or dict
+        ``None``: the linearization of ``actuator`` (:func:`linearized_plant`).
+        A python-control system or a zpk tuple: that plant. An
+        ``ActuatorParams``: ``actuator`` with these parameters, linearized. A
         list: each element as above. A dict ``{field: (lo, hi, n)}`` of
         ActuatorParams fields: the grid of ``n`` values from ``lo`` to ``hi``
-        (all combinations when several fields vary), each linearized; the
-        pseudo-fields ``stiffness_scale`` and ``inertia_scale`` scale every
-        stiffness and both inertias.
-    config : Config, optional
-        Scenario and base actuator parameters.
+        (all combinations when several fields vary) around ``actuator.params``,
+        each linearized; the pseudo-fields ``stiffness_scale`` and
+        ``inertia_scale`` scale every stiffness and both inertias.
+    actuator : PhysicalActuator, optional
+        Load, initial speed and base parameters of the linearized plants
+        (default: the paper's actuator on the pendulum at -11.4 rev/s).
 
     Raises
     ------
@@ -120,24 +117,23 @@ def plant_cases(plant=None, *, config=None) -> list[PlantCase]:
     >>> [c.label for c in cases]
     ['motor_inertia=0.2', 'motor_inertia=0.3', 'motor_inertia=0.4']
     """
-    from ..config import Config
-    from ..plant.physical import ActuatorParams
+    from ..plant.physical import ActuatorParams, PhysicalActuator
 
-    cfg = config or Config()
+    act = PhysicalActuator() if actuator is None else actuator
     if plant is None:
-        return [PlantCase(f"linearized actuator ({cfg.scenario.name})", scenario_plant(cfg))]
+        return [PlantCase(f"linearized actuator ({act.load})", linearized_plant(act))]
     if isinstance(plant, PlantCase):
         return [plant]
     if isinstance(plant, ActuatorParams):
-        return [PlantCase("linearized actuator", scenario_plant(cfg, plant))]
+        return [PlantCase("linearized actuator", linearized_plant(_with_params(act, plant)))]
     if isinstance(plant, dict):
-        return _plant_grid(plant, cfg)
+        return _plant_grid(plant, act)
     if isinstance(plant, list):
         if not plant:
             raise ParameterError("plant set must hold at least one plant, got an empty list")
         out = []
         for i, p in enumerate(plant):
-            for c in plant_cases(p, config=cfg):
+            for c in plant_cases(p, actuator=act):
                 label = c.label if isinstance(p, PlantCase | dict) else f"P{i}"
                 out.append(dataclasses.replace(c, label=label))
         return out
@@ -145,12 +141,20 @@ def plant_cases(plant=None, *, config=None) -> list[PlantCase]:
     return [PlantCase(getattr(plant, "name", None) or "P", plant)]
 
 
+def _with_params(act, params):
+    """``act`` with other ActuatorParams (same load, initial speed and angle)."""
+    from ..plant.physical import PhysicalActuator
+
+    return PhysicalActuator(params, initial_speed_rps=act.initial_speed_rps, q0=act.q0,
+                            load=act.load)
+
+
 #: Pseudo-fields of a plant grid: factors on every stiffness (gear and sensor) and on
 #: both inertias (:meth:`ActuatorParams.scaled`).
 SCALE_FIELDS = ("stiffness_scale", "inertia_scale")
 
 
-def _plant_grid(spec: dict, cfg) -> list[PlantCase]:
+def _plant_grid(spec: dict, act) -> list[PlantCase]:
     from ..plant.physical import ActuatorParams
 
     fields = {f.name for f in dataclasses.fields(ActuatorParams)} | set(SCALE_FIELDS)
@@ -176,16 +180,17 @@ def _plant_grid(spec: dict, cfg) -> list[PlantCase]:
     out = []
     for values in itertools.product(*[a[1] for a in axes]):
         changes = {k: float(v) for (k, _), v in zip(axes, values, strict=True)}
-        params = dataclasses.replace(cfg.plant, **{k: v for k, v in changes.items()
+        params = dataclasses.replace(act.params, **{k: v for k, v in changes.items()
                                                    if k not in SCALE_FIELDS})
         params = params.scaled(changes.get("stiffness_scale", 1.0),
                                changes.get("inertia_scale", 1.0))
         label = ", ".join(f"{k}={v:.4g}" for k, v in changes.items())
-        out.append(PlantCase(label, scenario_plant(cfg, params), changes))
+        out.append(PlantCase(label, linearized_plant(_with_params(act, params)), changes))
     return out
 
 
-def _plant_zpk(plant):
+def plant_zpk(plant):
+    """P as validated (zeros, poles, gain); DesignError when its gain is zero (no P^-1)."""
     z, p, k = as_zpk(plant, name="plant")
     if k == 0:
         raise DesignError("plant P has zero gain: H = [Q_im + (1 - Q_im) P_n P^-1]^-1 needs "
@@ -196,15 +201,15 @@ def _plant_zpk(plant):
 # ------------------------------------------------------------------- frequency responses
 
 
-def _imc(design):
+def imc_of(design):
     """The ImcDesign of a ControllerDesign (or the ImcDesign itself)."""
     return getattr(design, "imc", design)
 
 
-def _continuous_parts(design, pz, omega):
+def continuous_parts(design, pz, omega):
     """Q_im, Q_do, P_n, P and H at s = j omega (omega rad/s); Q_do = 1 for IMC alone."""
     s = 1j * np.asarray(omega, float)
-    imc = _imc(design)
+    imc = imc_of(design)
     q = zpk_response(imc.q_im_zpk(), s)
     dob = getattr(design, "dob", None)
     qdo = zpk_response(dob.q_do_zpk, s) if dob is not None else np.ones(s.shape, complex)
@@ -218,14 +223,15 @@ def _continuous_parts(design, pz, omega):
     return q, qdo, pn, p, h
 
 
-def _discrete_plant(pz, dt, method):
+def discrete_plant(pz, dt, method):
+    """P sampled with period ``dt`` by ``method`` (``"zoh"``: a D/A-driven plant)."""
     return discretize(pz, dt, method=method, name="P")
 
 
-def _discrete_parts(design, pd, omega):
+def discrete_parts(design, pd, omega):
     """K, M (IMC), Q_u, Q_y (DOB) and P_d at z = exp(j omega dt); Q_u = 1, Q_y = 0 for IMC alone."""
     z = np.exp(1j * np.asarray(omega, float) * design.dt)
-    imc = _imc(design)
+    imc = imc_of(design)
     dob = getattr(design, "dob", None)
     try:
         k = imc.k.frequency_response_z(z)
@@ -240,27 +246,27 @@ def _discrete_parts(design, pd, omega):
     return k, m, qu, qy, p
 
 
-def _g_discrete(k, m, qu, qy, p):
+def g_discrete(k, m, qu, qy, p):
     """G_d = P_d (Q_u C_d + Q_y)/(1 + P_d C_d), C_d = K/(1 - K M), without dividing by 1 - K M."""
     one_km = 1.0 - k * m
     with np.errstate(divide="ignore", invalid="ignore"):
         return p * (qu * k + qy * one_km) / (one_km + p * k)
 
 
-def _learning_gains(design, pz, omega, pd):
+def learning_gains(design, pz, omega, pd):
     """Continuous Q_do H and discrete G_d at omega (rad/s)."""
-    _, qdo, _, _, h = _continuous_parts(design, pz, omega)
-    return qdo * h, _g_discrete(*_discrete_parts(design, pd, omega))
+    _, qdo, _, _, h = continuous_parts(design, pz, omega)
+    return qdo * h, g_discrete(*discrete_parts(design, pd, omega))
 
 
-def _table_factor(omega, cells, speed):
+def table_factor(omega, cells, speed):
     """Cell averaging (sinc) times linear-interpolation readout (sinc^2) at order omega/speed."""
     x = np.asarray(omega, float) * math.pi / (cells * speed)
     return np.sinc(x / math.pi) ** 3
 
 
 
-def _fourier_gain(design, speed_rad, j):
+def fourier_gain(design, speed_rad, j):
     """K of order index j at |speed| (rad/s), linear in the table, clamped (as the kernel)."""
     sp = np.asarray(design.gain_speeds, float)
     g = np.asarray(design.gain)[:, j]

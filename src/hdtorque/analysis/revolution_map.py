@@ -23,8 +23,9 @@ import math
 import numpy as np
 
 from ..errors import DesignError, ParameterError
-from .conditions import _check_speeds, condition_15
-from .loop_models import FOURIER_KINDS, _discrete_plant, _fourier_gain, _plant_zpk, plant_cases
+from .condition_15 import condition_15
+from .loop_models import FOURIER_KINDS, discrete_plant, fourier_gain, plant_cases, plant_zpk
+from .speeds import check_speeds
 
 __all__ = ["RevolutionMapResult", "learning_loop_ss", "revolution_map"]
 
@@ -109,7 +110,7 @@ class RevolutionMapResult:
                 "rho_15": self.rho_15.tolist()}
 
 
-def revolution_map(design, plant=None, *, speeds_rps, revolutions: int = 4, config=None,
+def revolution_map(design, plant=None, *, speeds_rps, revolutions: int = 4, actuator=None,
                    plant_method: str = "zoh") -> RevolutionMapResult:
     """Spectral radius of the runtime's revolution-to-revolution learning map at constant speed.
 
@@ -118,14 +119,15 @@ def revolution_map(design, plant=None, *, speeds_rps, revolutions: int = 4, conf
     design : ControllerDesign
         Fourier form (``dob-rlc``, ``dob-rlc-pc``).
     plant : control system or (zeros, poles, gain), optional
-        Actual plant P (default: the configured scenario's linearization).
+        Actual plant P (default: the linearization of ``actuator``).
     speeds_rps : array_like
         Increasing |motor speeds|, rev/s.
     revolutions : int
         Consecutive revolutions whose maps are multiplied (the sample grid
         shifts by a fraction of a sample from one revolution to the next).
-    config : Config, optional
-        Scenario for the default plant.
+    actuator : PhysicalActuator, optional
+        Actuator whose linearization is the default plant (default: the paper's
+        actuator on the pendulum at its initial speed).
     plant_method : str
         Sampling of P.
 
@@ -157,13 +159,13 @@ def revolution_map(design, plant=None, *, speeds_rps, revolutions: int = 4, conf
                           f"({', '.join(FOURIER_KINDS)}), not for {s.name!r}")
     if isinstance(revolutions, bool) or int(revolutions) != revolutions or revolutions < 1:
         raise ParameterError(f"revolutions must be an integer >= 1, got {revolutions!r}")
-    v = _check_speeds(speeds_rps)
-    case = plant_cases(plant, config=config)
+    v = check_speeds(speeds_rps)
+    case = plant_cases(plant, actuator=actuator)
     if len(case) != 1:
         raise ParameterError("revolution_map takes one plant")
     case = case[0]
-    pz = _plant_zpk(case.sys)
-    pd = _discrete_plant(pz, design.dt, plant_method)
+    pz = plant_zpk(case.sys)
+    pd = discrete_plant(pz, design.dt, plant_method)
     a, b, c, d = learning_loop_ss(design, pd)
     orders = tuple(design.orders)
     rho = np.empty(v.size)
@@ -179,7 +181,7 @@ def _gain_matrix(design, speed_rad, orders):
     nj = len(orders)
     k = np.zeros((2 * nj, 2 * nj))
     for j in range(nj):
-        g = complex(_fourier_gain(design, np.array([speed_rad]), j)[0])
+        g = complex(fourier_gain(design, np.array([speed_rad]), j)[0])
         k[2 * j:2 * j + 2, 2 * j:2 * j + 2] = [[g.real, g.imag], [-g.imag, g.real]]
     return k
 

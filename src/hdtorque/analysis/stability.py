@@ -18,10 +18,11 @@ nominal plant, Q_im IMC filter (eq. (4)), Q_do DOB filter,
 Every condition is evaluated twice: with the continuous transfer functions of
 the paper, and with the discrete realizations the runtime kernels run on the
 ZOH-sampled plant (:func:`hdtorque.analysis.loops.learning_gain_discrete`).
-The conditions themselves are in :mod:`hdtorque.analysis.conditions`, the
+The conditions themselves are in :mod:`hdtorque.analysis.condition_8`,
+:mod:`~hdtorque.analysis.condition_9` and :mod:`~hdtorque.analysis.condition_15`, the
 plants and frequency responses in :mod:`hdtorque.analysis.loop_models`; this
-module adds the report over a plant set and the warnings of ``hdtorque
-simulate``. The steady-state results (10) and (11) are in
+module adds the report over a plant set and the warnings of failing
+conditions (``hdtorque simulate`` prints them, through :mod:`hdtorque.app`). The steady-state results (10) and (11) are in
 :mod:`hdtorque.analysis.steady_state`; the exact per-revolution map, which
 includes the transients (15) neglects, in :mod:`hdtorque.analysis.revolution_map`.
 
@@ -56,29 +57,25 @@ import math
 import numpy as np
 
 from ..errors import DesignError
-from .conditions import (
-    Condition8Result,
-    Condition9Result,
-    Condition15Result,
-    _intersect,
-    _order_key,
-    _ranges_json,
-    condition_8,
-    condition_9,
-    condition_15,
-    convergence_limit_rps,
-    revolutions_for_reduction,
-    speed_grid,
+from .condition_8 import Condition8Result, condition_8
+from .condition_9 import Condition9Result, condition_9
+from .condition_15 import Condition15Result, condition_15, convergence_limit_rps
+from .formatting import intersect_ranges, order_key, ranges_json
+from .loop_models import (
+    FOURIER_KINDS,
+    MEMORY_KINDS,
+    PlantCase,
+    linearized_plant,
+    plant_cases,
 )
-from .conditions import _check_speeds as _check_speeds
-from .loop_models import FOURIER_KINDS, MEMORY_KINDS, PlantCase, plant_cases, scenario_plant
+from .speeds import check_speeds, revolutions_for_reduction, speed_grid
 
 __all__ = [
     "PlantCase", "Condition8Result", "Condition9Result", "Condition15Result",
-    "StabilityReport", "FOURIER_KINDS", "MEMORY_KINDS", "speed_grid", "scenario_plant",
+    "StabilityReport", "FOURIER_KINDS", "MEMORY_KINDS", "speed_grid", "linearized_plant",
     "plant_cases", "condition_8", "condition_9", "condition_15",
     "revolutions_for_reduction", "convergence_limit_rps", "stability_report",
-    "scenario_warnings", "rigid_body_note",
+    "condition_warnings", "rigid_body_note",
 ]
 
 
@@ -138,7 +135,7 @@ class StabilityReport:
             for c in self.condition_15:
                 r = (c.converging_speed_ranges if discrete
                      else c.converging_speed_ranges_continuous)[m]
-                acc = r if acc is None else _intersect(acc, r)
+                acc = r if acc is None else intersect_ranges(acc, r)
             out[m] = acc
         return out
 
@@ -167,7 +164,7 @@ class StabilityReport:
             rows = []
             for i, v in enumerate(self.speeds_rps):
                 for j, m in enumerate(c0.orders):
-                    rows.append({"speed_rps": float(v), "order": _order_key(m, num=True),
+                    rows.append({"speed_rps": float(v), "order": order_key(m, num=True),
                                  "frequency_hz": float(c0.frequency_hz[i, j]),
                                  "rho": float(rho[i, j]), "holds": bool(rho[i, j] < 1.0),
                                  "rho_continuous": float(rho_c[i, j]),
@@ -175,8 +172,8 @@ class StabilityReport:
                                  "revolutions_20db": revolutions_for_reduction(rho[i, j])})
             d["condition_15"] = rows
             d["condition_15_max_difference"] = float(np.max(np.abs(rho - rho_c)))
-            d["converging_speed_range_rps"] = _ranges_json(self.worst_ranges())
-            d["converging_speed_range_rps_continuous"] = _ranges_json(
+            d["converging_speed_range_rps"] = ranges_json(self.worst_ranges())
+            d["converging_speed_range_rps_continuous"] = ranges_json(
                 self.worst_ranges(discrete=False))
         d["per_plant"] = [
             {"plant": p.label, "condition_8": c8.to_dict(),
@@ -187,7 +184,7 @@ class StabilityReport:
         return d
 
 
-def stability_report(design, plant=None, *, speeds_rps=None, config=None,
+def stability_report(design, plant=None, *, speeds_rps=None, actuator=None,
                      plant_method: str = "zoh") -> StabilityReport:
     """Conditions (8), (9) and (15) of a design on one plant or a set of plants.
 
@@ -198,8 +195,9 @@ def stability_report(design, plant=None, *, speeds_rps=None, config=None,
         One plant, a list, or ActuatorParams ranges ``{field: (lo, hi, n)}``.
     speeds_rps : array_like, optional
         Increasing speed grid, rev/s (default: 1 to 100 rev/s in 1 rev/s steps).
-    config : Config, optional
-        Scenario and base actuator parameters for linearized plants.
+    actuator : PhysicalActuator, optional
+        Load, initial speed and base parameters of the linearized plants
+        (default: the paper's actuator on the pendulum at -11.4 rev/s).
     plant_method : str
         Sampling of P for the discrete evaluations.
 
@@ -218,11 +216,11 @@ def stability_report(design, plant=None, *, speeds_rps=None, config=None,
 
     Examples
     --------
-    >>> from hdtorque.config import load_config
     >>> from hdtorque.controllers.design import design_controller
-    >>> cfg = load_config(overrides=["scenario.name=constant-speed"])
+    >>> from hdtorque.plant.physical import PhysicalActuator
+    >>> dyno = PhysicalActuator(load="constant-speed")
     >>> rep = stability_report(design_controller(), {"motor_inertia": (0.2, 0.3, 2)},
-    ...                        speeds_rps=[11.4, 20.0], config=cfg)
+    ...                        speeds_rps=[11.4, 20.0], actuator=dyno)
     >>> rep.holds, rep.worst_rho()[0][:, 0].round(3).tolist()
     (False, [0.435, 2.526])
     """
@@ -230,8 +228,8 @@ def stability_report(design, plant=None, *, speeds_rps=None, config=None,
     if name == "dob-feedback":
         raise DesignError("stability analysis covers IMC and the learning controllers; "
                           "dob-feedback has its DOB inside the real-time loop")
-    v = _check_speeds(speed_grid(1.0, 100.0, 1.0) if speeds_rps is None else speeds_rps)
-    cases = plant_cases(plant, config=config)
+    v = check_speeds(speed_grid(1.0, 100.0, 1.0) if speeds_rps is None else speeds_rps)
+    cases = plant_cases(plant, actuator=actuator)
     c8, c9, c15 = [], [], []
     for case in cases:
         c8.append(condition_8(design, case, plant_method=plant_method))
@@ -244,81 +242,75 @@ def stability_report(design, plant=None, *, speeds_rps=None, config=None,
     return StabilityReport(name, tuple(cases), tuple(c8), tuple(c9), tuple(c15), v)
 
 
-def scenario_warnings(cfg) -> list[str]:
-    """Warnings for ``hdtorque simulate``: failing conditions at the scenario's speeds.
+def condition_warnings(design, plant, *, speeds_rps, check_8: bool = False) -> list[str]:
+    """One message per failing condition of a design on a plant at some speeds.
 
-    Condition (15) (Fourier forms) at the initial speed, or for
-    ``variable-speed`` at 11 speeds from the initial speed to twice it; one
-    message per failing (order, speed) naming the order, the speed (rev/s) and
-    rho. Condition (9) likewise for the memory form. Condition (8) is checked
-    on the dynamometer-driven (clamped) plant of ``constant-speed``; on the free
-    pendulum it always fails through the load's rigid-body motion, which the
-    scenarios' gravity-compensating reference handles (see
-    :func:`rigid_body_note`), so it is not warned about there.
+    Condition (15) (Fourier forms) at each speed, one message per failing
+    (order, speed) naming the order, the speed (rev/s) and rho; condition (9)
+    likewise for the memory form; condition (8) when ``check_8`` (on the free
+    pendulum it always fails through the load's rigid-body motion, which a
+    gravity-compensating reference handles, see :func:`rigid_body_note`).
+
+    Parameters
+    ----------
+    design : ControllerDesign
+    plant : see :func:`plant_cases`
+        One plant.
+    speeds_rps : array_like
+        |Motor speeds|, rev/s.
+    check_8 : bool
+        Also check condition (8).
 
     Returns
     -------
     list of str
-        Empty when every checked condition holds, or when the configuration
-        cannot be analysed (the simulation reports its own errors).
+        Empty when every checked condition holds.
 
     Examples
     --------
-    >>> from hdtorque.config import load_config
-    >>> scenario_warnings(load_config())
-    []
-    >>> scenario_warnings(load_config(overrides=["scenario.initial_speed_rps=50",
-    ...                                          "scenario.name=constant-speed"]))
-    ['condition (15) fails for order 2 at 50 rps: rho = 1.36 >= 1, the order-2 learning diverges']
+    >>> from hdtorque import paper
+    >>> from hdtorque.controllers.design import design_controller
+    >>> condition_warnings(design_controller(), paper.nominal_plant(), speeds_rps=[50.0])
+    ['condition (15) fails for order 2 at 50 rps: rho = 1.49 >= 1, the order-2 learning diverges']
     """
-    from ..controllers.design import design_controller
-    from ..errors import HdtorqueError
-
-    name = cfg.controller.name
-    if name not in FOURIER_KINDS + MEMORY_KINDS + ("imc", "rlc-error", "dob-afc"):
-        return []
-    if cfg.scenario.initial_speed_rps <= 0:
-        return []
-    try:
-        design = design_controller(cfg.controller, cfg.nominal.plant())
-        plant = scenario_plant(cfg)
-        v0 = cfg.scenario.initial_speed_rps
-        speeds = (np.linspace(v0, 2 * v0, 11) if cfg.scenario.name == "variable-speed"
-                  else np.array([v0]))
-        out = []
-        if cfg.scenario.name == "constant-speed":
-            c8 = condition_8(design, plant)
-            if not (c8.holds and c8.holds_discrete):
-                out.append(c8.message())
-        if name in FOURIER_KINDS:
-            c15 = condition_15(design, plant, speeds_rps=speeds)
-            for m, v, rho in c15.failures():
-                out.append(f"condition (15) fails for order {m:g} at {v:.4g} rps: rho = "
-                           f"{rho:.3g} >= 1, the order-{m:g} learning diverges")
-        elif name in MEMORY_KINDS:
-            for v in speeds:
-                c9 = condition_9(design, plant, speed_rps=v, n_points=600)
-                if not c9.holds:
-                    out.append(f"condition (9) fails at {v:.4g} rps: max |alpha - Q_do H| = "
-                               f"{c9.max:.3g} >= 1 at {c9.at_hz:.4g} Hz, the memory-form "
-                               "learning diverges there")
-        return out
-    except HdtorqueError:
-        return []
+    name = design.settings.name
+    speeds = np.atleast_1d(np.asarray(speeds_rps, float))
+    out = []
+    if check_8:
+        c8 = condition_8(design, plant)
+        if not (c8.holds and c8.holds_discrete):
+            out.append(c8.message())
+    if name in FOURIER_KINDS:
+        c15 = condition_15(design, plant, speeds_rps=speeds)
+        for m, v, rho in c15.failures():
+            out.append(f"condition (15) fails for order {m:g} at {v:.4g} rps: rho = "
+                       f"{rho:.3g} >= 1, the order-{m:g} learning diverges")
+    elif name in MEMORY_KINDS:
+        for v in speeds:
+            c9 = condition_9(design, plant, speed_rps=v, n_points=600)
+            if not c9.holds:
+                out.append(f"condition (9) fails at {v:.4g} rps: max |alpha - Q_do H| = "
+                           f"{c9.max:.3g} >= 1 at {c9.at_hz:.4g} Hz, the memory-form "
+                           "learning diverges there")
+    return out
 
 
-def rigid_body_note(config) -> str | None:
+def rigid_body_note(actuator) -> str | None:
     """Why condition (8) fails on the free pendulum, with the numbers; None for other loads.
 
+    Parameters
+    ----------
+    actuator : PhysicalActuator
+
     Examples
     --------
-    >>> from hdtorque.config import load_config
-    >>> print(rigid_body_note(load_config()))  # doctest: +ELLIPSIS
+    >>> from hdtorque.plant.physical import PhysicalActuator
+    >>> print(rigid_body_note(PhysicalActuator()))  # doctest: +ELLIPSIS
     the free pendulum's load angle is not held by a torque loop: P has the zero +3.44 rad/s ...
     """
-    if config.scenario.name == "constant-speed":
+    if actuator.load != "pendulum":
         return None
-    p = config.plant
+    p = actuator.params
     z = math.sqrt(p.gravity_torque / p.load_inertia) if p.gravity_torque > 0 else 0.0
     return (f"the free pendulum's load angle is not held by a torque loop: P has the zero "
             f"+{z:.3g} rad/s = +sqrt(G/J_L), so one closed-loop root stays in the right "

@@ -16,17 +16,17 @@ import math
 import numpy as np
 
 from ..errors import DesignError, ParameterError
-from .conditions import condition_8
+from .condition_8 import condition_8
 from .loop_models import (
     FOURIER_KINDS,
     MEMORY_KINDS,
-    _continuous_parts,
-    _discrete_parts,
-    _discrete_plant,
-    _fourier_gain,
-    _plant_zpk,
-    _table_factor,
+    continuous_parts,
+    discrete_parts,
+    discrete_plant,
+    fourier_gain,
     plant_cases,
+    plant_zpk,
+    table_factor,
 )
 
 __all__ = ["ErrorComponent", "SteadyStateResult", "imc_steady_state", "learning_steady_state"]
@@ -145,7 +145,7 @@ def _phasors(signal, name) -> dict:
 def _loop_responses(design, pz, pd, f):
     """Continuous and discrete pieces at f (Hz): error responses and learning quantities."""
     w = np.array([_TWO_PI * f])
-    q, qdo, pn, p, _ = _continuous_parts(design, pz, w)
+    q, qdo, pn, p, _ = continuous_parts(design, pz, w)
     with np.errstate(divide="ignore", invalid="ignore"):
         one_q = 1.0 - q
         den = one_q * pn + q * p
@@ -158,7 +158,7 @@ def _loop_responses(design, pz, pd, f):
         # d_hat = (Q_u C + Q_y) e - Q_y r with C = Q/(P_n (1 - Q)), Q_u = Q_do, Q_y = Q_do/P_n
         qc_c = qdo * q / (pn * one_q) + qdo / pn if one_q[0] != 0 else np.array([np.inf + 0j])
         qy_c = qdo / pn
-    k, m, qu, qy, pdz = _discrete_parts(design, pd, w)
+    k, m, qu, qy, pdz = discrete_parts(design, pd, w)
     one_km = 1.0 - k * m
     den_d = one_km + k * pdz
     er_d = one_km / den_d
@@ -211,7 +211,7 @@ def _make(f, ec, ed, e0d, learned):
                           float(abs(e0d)), learned)
 
 
-def imc_steady_state(design, plant=None, *, r=(), d=(), config=None,
+def imc_steady_state(design, plant=None, *, r=(), d=(), actuator=None,
                      plant_method: str = "zoh") -> SteadyStateResult:
     """Eq. (11): steady-state error of IMC alone for sinusoidal r and input disturbance d.
 
@@ -220,12 +220,13 @@ def imc_steady_state(design, plant=None, *, r=(), d=(), config=None,
     design : ControllerDesign or ImcDesign
         Only the IMC part is used.
     plant : control system or (zeros, poles, gain), optional
-        Actual plant P (default: the configured scenario's linearization).
+        Actual plant P (default: the linearization of ``actuator``).
     r, d : sequence of (amplitude Nm, frequency Hz[, phase rad])
         ``r = sum A sin(2 pi f t + phase)``; d enters at the plant input,
         ``y = P (u + d)``, eq. (2). Frequency 0: a constant A.
-    config : Config, optional
-        Scenario for the default plant.
+    actuator : PhysicalActuator, optional
+        Actuator whose linearization is the default plant (default: the paper's
+        actuator on the pendulum at its initial speed).
     plant_method : str
         Sampling of P for the discrete prediction.
 
@@ -254,13 +255,13 @@ def imc_steady_state(design, plant=None, *, r=(), d=(), config=None,
     >>> round(ss.amplitude(10.0), 3), abs(ss.amplitude(0.0)) < 1e-12  # integral action at DC
     (0.808, True)
     """
-    case = plant_cases(plant, config=config)
+    case = plant_cases(plant, actuator=actuator)
     if len(case) != 1:
         raise ParameterError("imc_steady_state takes one plant")
     case = case[0]
-    pz = _plant_zpk(case.sys)
+    pz = plant_zpk(case.sys)
     _check_loop(design, case, "11")
-    pd = _discrete_plant(pz, design.dt, plant_method)
+    pd = discrete_plant(pz, design.dt, plant_method)
     rp, dp = _phasors(r, "r"), _phasors(d, "d")
     comps = []
     for f in sorted(set(rp) | set(dp)):
@@ -270,7 +271,7 @@ def imc_steady_state(design, plant=None, *, r=(), d=(), config=None,
     return SteadyStateResult("11", tuple(comps), case.label, None)
 
 
-def learning_steady_state(design, plant=None, *, speed_rps: float, r=(), d=(), config=None,
+def learning_steady_state(design, plant=None, *, speed_rps: float, r=(), d=(), actuator=None,
                           plant_method: str = "zoh", tol_order: float = 1e-6
                           ) -> SteadyStateResult:
     """Eq. (10): steady-state error with the learning, at constant motor speed.
@@ -285,14 +286,15 @@ def learning_steady_state(design, plant=None, *, speed_rps: float, r=(), d=(), c
         ``dob-rlc``/``dob-rlc-pc`` (learned frequencies: its orders x speed) or
         ``dob-rlc-memory`` (every integer order up to memory_cells/2).
     plant : control system or (zeros, poles, gain), optional
-        Actual plant P (default: the configured scenario's linearization).
+        Actual plant P (default: the linearization of ``actuator``).
     speed_rps : float
         |Motor speed|, rev/s (> 0).
     r, d : sequence of (amplitude Nm, frequency Hz[, phase rad])
         As in :func:`imc_steady_state`; to be learned, a component must be
         periodic in the motor angle: f = m x speed, m an integer order.
-    config : Config, optional
-        Scenario for the default plant.
+    actuator : PhysicalActuator, optional
+        Actuator whose linearization is the default plant (default: the paper's
+        actuator on the pendulum at its initial speed).
     plant_method : str
         Sampling of P.
     tol_order : float
@@ -342,13 +344,13 @@ def learning_steady_state(design, plant=None, *, speed_rps: float, r=(), d=(), c
         raise ParameterError(f"speed_rps must be a number, got {speed_rps!r}") from None
     if not (math.isfinite(v) and v > 0):
         raise ParameterError(f"speed_rps must be > 0 rev/s, got {speed_rps!r}")
-    case = plant_cases(plant, config=config)
+    case = plant_cases(plant, actuator=actuator)
     if len(case) != 1:
         raise ParameterError("learning_steady_state takes one plant")
     case = case[0]
-    pz = _plant_zpk(case.sys)
+    pz = plant_zpk(case.sys)
     _check_loop(design, case, "10")
-    pd = _discrete_plant(pz, design.dt, plant_method)
+    pd = discrete_plant(pz, design.dt, plant_method)
     s = design.settings
     beta = 1.0 - s.leak
     rp, dp = _phasors(r, "r"), _phasors(d, "d")
@@ -375,14 +377,14 @@ def _learning_terms(design, m, v, beta):
             return None
         alpha = float(design.alpha_response([m])[0])
         speed = _TWO_PI * v
-        return beta * alpha, 1.0, float(_table_factor(np.array([m * speed]), s.memory_cells,
+        return beta * alpha, 1.0, float(table_factor(np.array([m * speed]), s.memory_cells,
                                                       speed)[0])
     if m == 0:
         return None
     orders = [float(x) for x in design.orders]
     if m not in orders:
         return None
-    k = complex(_fourier_gain(design, np.array([_TWO_PI * v]), orders.index(m))[0])
+    k = complex(fourier_gain(design, np.array([_TWO_PI * v]), orders.index(m))[0])
     return beta, k, k
 
 

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import typer
 
+from ..app.output import output_dir, to_json
+
 __all__ = ["CONFIG", "SET", "config_from", "output_dir", "to_json"]
 
 CONFIG = typer.Option(None, "--config",
@@ -20,33 +22,3 @@ def config_from(config_file: Path | None, overrides: list[str] | None, **extra):
     items = list(overrides or [])
     items += [f"{k}={v}" for k, v in extra.items() if v is not None]
     return load_config(config_file, items)
-
-
-def output_dir(path: Path) -> Path:
-    """Create the output folder ``path``; a clear error if a file stands there."""
-    from ..errors import ParameterError
-
-    if path.exists() and not path.is_dir():
-        raise ParameterError(f"--out must be a folder, but {str(path)!r} is a file")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ParameterError(f"cannot create the folder {str(path)!r}: {exc.strerror}") from None
-    return path
-
-
-def to_json(data, *, indent: int | None = None) -> str:
-    """Strict JSON: non-finite numbers (NaN, inf) become ``null``."""
-    import json
-    import math
-
-    def clean(x):
-        if isinstance(x, float) and not math.isfinite(x):
-            return None
-        if isinstance(x, dict):
-            return {k: clean(v) for k, v in x.items()}
-        if isinstance(x, list | tuple):
-            return [clean(v) for v in x]
-        return x
-
-    return json.dumps(clean(data), indent=indent, allow_nan=False)

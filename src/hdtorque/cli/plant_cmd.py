@@ -28,6 +28,7 @@ def bode(
     """
     from .. import paper
     from ..analysis.loops import zpk_response
+    from ..app.scenario import nominal_model
     from ..plant.physical import PhysicalActuator
     from ..plots.bode import plot_bode
 
@@ -36,7 +37,7 @@ def bode(
     f = np.logspace(np.log10(0.5), np.log10(1000), 400)
     s = 2j * np.pi * f
     h_lin = np.array([lin(x) for x in s])
-    nominal = cfg.nominal.plant()
+    nominal = nominal_model(cfg)
     label = "P_n, eq. (1)" if nominal is None else f"P_n, {cfg.nominal.model_file}"
     h_pn = (zpk_response(paper.nominal_plant_zpk(), s) if nominal is None
             else np.array([nominal(x) for x in s]))

@@ -28,14 +28,17 @@ def simulate_command(
                                                     "default out/)."),
 ) -> None:
     """Simulate a scenario on the physical actuator model."""
-    from ..sim.scenarios import run_scenario
+    from ..app.checks import scenario_warnings
+    from ..app.scenario import build_scenario, run_scenario
 
     extra = {"scenario.name": json.dumps(scenario)}
     if controller is not None:
         extra["controller.name"] = json.dumps(controller)
     cfg = config_from(config, set_, **extra)
-    _warn_condition_15(cfg)
-    run = run_scenario(cfg)
+    built = build_scenario(cfg)
+    for line in scenario_warnings(built):
+        print(f"hdtorque: warning: {line}", file=sys.stderr)
+    run = run_scenario(built)
     data = run.to_dict()
     if out is not None:
         output_dir(out)
@@ -62,12 +65,3 @@ def simulate_command(
         amps = "  ".join(f"{m.order_amplitude_nm[k]:10.4f}" for k in range(1, 7))
         typer.echo(f"{m.index + 1:4d}  {m.mean_speed_rps:9.3f}  {amps}  {m.rms_error_nm:7.4f}")
 
-
-def _warn_condition_15(cfg) -> None:
-    """Warn on stderr when condition (15) fails at the scenario's speeds (if available)."""
-    try:
-        from ..analysis.stability import scenario_warnings
-    except ImportError:
-        return
-    for line in scenario_warnings(cfg):
-        print(f"hdtorque: warning: {line}", file=sys.stderr)

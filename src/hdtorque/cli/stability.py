@@ -87,34 +87,22 @@ def stability_command(
     out: Path = typer.Option(None, "--out", help="Directory for stability.json and plots."),
 ) -> None:
     """Robust stability conditions (8), (9), (15) of the paper on the linearized actuator."""
-    from ..analysis.stability import FOURIER_KINDS, rigid_body_note, stability_report
-    from ..controllers.design import design_controller
+    from ..app.stability import scenario_stability
 
     extra = {}
     if controller is not None:
         extra["controller.name"] = json.dumps(controller)
     cfg = config_from(config, set_, **extra)
-    speeds = parse_speed_range(speed_rps)
-    plants = parse_vary(vary) or None
-    design = design_controller(cfg.controller, cfg.nominal.plant())
-    report = stability_report(design, plants, speeds_rps=speeds, config=cfg)
-    data = report.to_dict()
-    data["scenario"] = cfg.scenario.name
-    note = rigid_body_note(cfg)
-    if note and not report.worst_8.holds:
-        data["note"] = note
-    lifted_rho = None
-    if lifted and design.name in FOURIER_KINDS:
-        lifted_rho = _lifted(design, report)
-        for row, x in zip(data["condition_15"], lifted_rho.ravel(), strict=True):
-            row["rho_lifted"] = float(x)
+    result = scenario_stability(cfg, speeds_rps=parse_speed_range(speed_rps),
+                                vary=parse_vary(vary) or None, lifted=lifted)
+    report, data, lifted_rho = result.report, result.data, result.lifted
     if out is not None:
         output_dir(out)
         (out / "stability.json").write_text(to_json(data, indent=1))
     if plot:
         from ..plots.stability import plot_stability
 
-        target = (out or Path("out")) / f"stability-{design.name}.png"
+        target = (out or Path("out")) / f"stability-{report.controller}.png"
         plot_stability(report, target, lifted=lifted_rho)
         if not json_out:
             typer.echo(f"wrote {target}")
@@ -122,17 +110,6 @@ def stability_command(
         typer.echo(to_json(data))
         return
     _print_text(report, data, lifted_rho)
-
-
-def _lifted(design, report):
-    import numpy as np
-
-    from ..analysis.revolution_map import revolution_map
-
-    rows = [revolution_map(design, p, speeds_rps=report.speeds_rps, revolutions=2).rho
-            for p in report.plants]
-    worst = np.max(rows, axis=0)
-    return np.repeat(worst[:, None], len(report.condition_15[0].orders), axis=1)
 
 
 def _print_text(report, data, lifted_rho) -> None:

@@ -1,0 +1,43 @@
+"""Output folders and strict JSON, shared by the reports and the command line."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from ..errors import ParameterError
+
+__all__ = ["output_dir", "to_json"]
+
+
+def output_dir(path: Path) -> Path:
+    """Create the output folder ``path``; a clear error if a file stands there."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise ParameterError(f"--out must be a folder, but {str(path)!r} is a file")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ParameterError(f"cannot create the folder {str(path)!r}: {exc.strerror}") from None
+    return path
+
+
+def to_json(data, *, indent: int | None = None) -> str:
+    """Strict JSON: non-finite numbers (NaN, inf) become ``null``.
+
+    Examples
+    --------
+    >>> to_json({"a": float("nan"), "b": [1.0, float("inf")]})
+    '{"a": null, "b": [1.0, null]}'
+    """
+    def clean(x):
+        if isinstance(x, float) and not math.isfinite(x):
+            return None
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, list | tuple):
+            return [clean(v) for v in x]
+        return x
+
+    return json.dumps(clean(data), indent=indent, allow_nan=False)

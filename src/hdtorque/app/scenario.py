@@ -1,0 +1,239 @@
+"""A :class:`~hdtorque.config.Config` as actuator, plant, reference, design and nominal model.
+
+The paper's experiments as data (section 3.3):
+
+* ``quasi-constant`` (Fig. 5): motor starts at -11.4 rps, r = -35.4 sin(q_m/N),
+  ``scenario.revolutions`` complete revolutions.
+* ``variable-speed`` (Fig. 6): r of eq. (18), switching at q_m = -10 pi; runs
+  until the motor is back below its starting speed, or
+  ``scenario.max_revolutions`` revolutions.
+* ``constant-speed``: the output driven at the initial speed by a stiff
+  dynamometer, r = ``scenario.torque_nm``; for speed sweeps.
+
+This is the only module that maps a configuration onto the library's objects;
+the designs, the analysis and the simulator never see a ``Config``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import numpy as np
+
+from .. import paper
+from ..analysis.loop_models import PlantCase, linearized_plant
+from ..analysis.orders import RevolutionMetrics, revolution_metrics
+from ..config import Config
+from ..controllers.design import ControllerDesign, design_controller
+from ..errors import ConfigError
+from ..plant.physical import PhysicalActuator
+from ..sim.reference import Reference
+from ..sim.result import SimulationResult
+from ..sim.run import simulate
+
+__all__ = ["Scenario", "ScenarioRun", "nominal_model", "build_actuator", "build_reference",
+           "build_design", "scenario_plant", "build_scenario", "run_scenario",
+           "learned_weights"]
+
+
+def nominal_model(config: Config):
+    """P_n of ``[nominal]``: the model file's system, or None for the paper's eq. (1).
+
+    Raises
+    ------
+    DataError
+        A model file that cannot be read (its message names the file).
+    """
+    if not config.nominal.model_file:
+        return None
+    from ..ident.model_file import load_model
+
+    return load_model(config.nominal.model_file)
+
+
+def build_actuator(config: Config) -> PhysicalActuator:
+    """The physical actuator with the scenario's load and initial speed.
+
+    ``constant-speed`` drives the output with a dynamometer; the other
+    scenarios run on the free pendulum. The motion is negative, q_m
+    decreasing from 0 as in eq. (18).
+    """
+    sc = config.scenario
+    load = "constant-speed" if sc.name == "constant-speed" else "pendulum"
+    return PhysicalActuator(config.plant, initial_speed_rps=-sc.initial_speed_rps, load=load)
+
+
+def build_reference(config: Config) -> Reference:
+    """The scenario's torque reference."""
+    n = config.plant.gear_ratio
+    name = config.scenario.name
+    if name == "quasi-constant":
+        return Reference.quasi_constant(n)
+    if name == "variable-speed":
+        return Reference.variable_speed(n, cycles=config.scenario.cycles)
+    return Reference(const=config.scenario.torque_nm, gear_ratio=n)
+
+
+def build_design(config: Config, nominal=None) -> ControllerDesign:
+    """The configured controller designed on ``nominal`` (default: :func:`nominal_model`)."""
+    return design_controller(config.controller,
+                             nominal_model(config) if nominal is None else nominal)
+
+
+def scenario_plant(config: Config, actuator: PhysicalActuator | None = None) -> PlantCase:
+    """The actual plant P of the stability analysis: the scenario's actuator, linearized.
+
+    ``constant-speed`` gives the clamped linearization (the dynamometer holds
+    the speed); ``quasi-constant`` and ``variable-speed`` the free pendulum,
+    whose rigid-body pole near the upper position the IMC loop must
+    stabilize, condition (8).
+
+    Examples
+    --------
+    >>> from hdtorque.config import load_config
+    >>> case = scenario_plant(load_config(overrides=["scenario.name=constant-speed"]))
+    >>> case.label, case.sys.nstates, round(float(case.sys.dcgain()), 6)
+    ('linearized actuator (constant-speed)', 4, 1.0)
+    """
+    act = build_actuator(config) if actuator is None else actuator
+    return PlantCase(f"linearized actuator ({config.scenario.name})", linearized_plant(act))
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Scenario:
+    """One configured experiment, built once: what the simulation and the checks share.
+
+    Attributes
+    ----------
+    config : Config
+    actuator : PhysicalActuator
+        The scenario's load and initial speed (:func:`build_actuator`).
+    reference : Reference
+    design : ControllerDesign
+        Designed on ``nominal``.
+    nominal : control system or None
+        P_n from ``[nominal]`` (None: eq. (1)).
+    """
+
+    config: Config
+    actuator: PhysicalActuator
+    reference: Reference
+    design: ControllerDesign
+    nominal: object = None
+
+    @functools.cached_property
+    def plant(self) -> PlantCase:
+        """The linearized actuator (computed on first use, then kept)."""
+        return scenario_plant(self.config, self.actuator)
+
+
+def build_scenario(config: Config, *, design: ControllerDesign | None = None) -> Scenario:
+    """Actuator, reference, nominal model and design of a configuration.
+
+    Raises
+    ------
+    ConfigError
+        When the scenario cannot complete a motor revolution.
+    """
+    sc = config.scenario
+    if sc.initial_speed_rps <= 0:
+        raise ConfigError(f"scenario.initial_speed_rps = {sc.initial_speed_rps} never completes "
+                          "a motor revolution (it must be > 0 rev/s)")
+    nominal = None
+    if design is None:
+        nominal = nominal_model(config)
+        design = design_controller(config.controller, nominal)
+    return Scenario(config, build_actuator(config), build_reference(config), design, nominal)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ScenarioRun:
+    """A simulated scenario with its per-revolution metrics."""
+
+    config: Config
+    design: ControllerDesign
+    result: SimulationResult
+    revolutions: list[RevolutionMetrics]
+
+    @property
+    def scenario(self) -> str:
+        """Scenario name."""
+        return self.config.scenario.name
+
+    @property
+    def diverged_at_revolution(self) -> int | None:
+        """Index of the revolution in which the run diverged (None if it did not)."""
+        if not self.result.diverged:
+            return None
+        return sum(1 for m in self.revolutions if m.stop <= self.result.diverged_at)
+
+    def to_dict(self) -> dict:
+        """The JSON of ``hdtorque simulate --json``."""
+        res = self.result
+        d = {"scenario": self.scenario, "controller": self.design.name,
+             "revolutions": [m.to_dict() for m in self.revolutions],
+             "diverged": res.diverged, "diverged_at_revolution": self.diverged_at_revolution,
+             "sim_time_s": res.sim_time_s, "wall_s": res.wall_s,
+             "real_time_factor": res.real_time_factor}
+        if self.design.name not in ("imc", "dob-feedback"):
+            d["learned_weights"] = learned_weights(self)
+        return d
+
+
+def learned_weights(run: ScenarioRun) -> dict:
+    """Per order: the cosine and sine weight of u_ff after each revolution.
+
+    The Fourier forms store these weights (eqs. (13), (16)); for the memory
+    forms they are the table's Fourier coefficients at orders 1 to 6, taken
+    over the cell centres.
+    """
+    w = run.result.weights
+    if run.design.orders:
+        orders = run.design.orders
+        coeffs = [[(row[2 * j], row[2 * j + 1]) for j in range(len(orders))] for row in w]
+    else:
+        orders = tuple(float(m) for m in range(1, 7))
+        n = w.shape[1] if w.ndim == 2 else 0
+        phi = 2 * np.pi * (np.arange(n) + 0.5) / max(n, 1)
+        coeffs = [[(2.0 / n * float(row @ np.cos(m * phi)), 2.0 / n * float(row @ np.sin(m * phi)))
+                   for m in orders] for row in w]
+    out = {}
+    for j, m in enumerate(orders):
+        key = str(int(m)) if float(m).is_integer() else str(m)
+        out[key] = [{"cos": float(c[j][0]), "sin": float(c[j][1])} for c in coeffs]
+    return out
+
+
+def run_scenario(config: Config | Scenario, *,
+                 design: ControllerDesign | None = None) -> ScenarioRun:
+    """Simulate the configured scenario with the configured controller.
+
+    Parameters
+    ----------
+    config : Config or Scenario
+        A configuration, or a scenario already built from one
+        (:func:`build_scenario`), whose design is then used.
+    design : ControllerDesign, optional
+        Replaces the configured design (with a ``Config`` only).
+
+    Raises
+    ------
+    ConfigError
+        When the scenario cannot complete a motor revolution.
+    """
+    scenario = config if isinstance(config, Scenario) else build_scenario(config, design=design)
+    sc = scenario.config.scenario
+    act, ref = scenario.actuator, scenario.reference
+    if sc.name == "variable-speed":
+        last_switch = paper.VARIABLE_SPEED_SWITCH_RAD * (2 * sc.cycles - 1)
+        res = simulate(act, scenario.design, ref,
+                       variable_speed_stop=(abs(act.initial_speed), last_switch),
+                       max_revolutions=sc.max_revolutions)
+    else:
+        res = simulate(act, scenario.design, ref, revolutions=sc.revolutions)
+    metrics = revolution_metrics(res.t, res.q_m, res.e)
+    if not metrics and not res.diverged:
+        raise ConfigError(f"scenario {sc.name!r} with scenario.initial_speed_rps = "
+                          f"{sc.initial_speed_rps} never completed a motor revolution")
+    return ScenarioRun(scenario.config, scenario.design, res, metrics)

@@ -1,0 +1,75 @@
+"""``hdtorque stability`` as a function: a configuration's design on its actuator, checked."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from ..analysis.loop_models import FOURIER_KINDS
+from ..analysis.revolution_map import revolution_map
+from ..analysis.stability import StabilityReport, rigid_body_note, stability_report
+from ..config import Config
+from .scenario import build_actuator, build_design, scenario_plant
+
+__all__ = ["ScenarioStability", "scenario_stability", "lifted_rho"]
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ScenarioStability:
+    """Conditions (8), (9), (15) of a configured design, and the JSON of ``hdtorque stability``.
+
+    Attributes
+    ----------
+    report : StabilityReport
+    data : dict
+        ``report.to_dict()`` with the scenario name, the rigid-body note when
+        (8) fails on the free pendulum, and ``rho_lifted`` per row when asked.
+    lifted : ndarray or None
+        Worst spectral radius of the exact per-revolution map, per (speed, order).
+    """
+
+    report: StabilityReport
+    data: dict
+    lifted: np.ndarray | None = None
+
+
+def lifted_rho(design, report: StabilityReport) -> np.ndarray:
+    """Worst spectral radius of the per-revolution map over the report's plants, per (speed, order)."""
+    rows = [revolution_map(design, p, speeds_rps=report.speeds_rps, revolutions=2).rho
+            for p in report.plants]
+    worst = np.max(rows, axis=0)
+    return np.repeat(worst[:, None], len(report.condition_15[0].orders), axis=1)
+
+
+def scenario_stability(config: Config, *, speeds_rps, vary: dict | None = None,
+                       lifted: bool = False) -> ScenarioStability:
+    """The configured controller on the scenario's linearized actuator, or on a plant set.
+
+    Parameters
+    ----------
+    config : Config
+    speeds_rps : array_like
+        Increasing speed grid, rev/s.
+    vary : dict, optional
+        ActuatorParams ranges ``{field: (lo, hi, n)}`` around ``config.plant``
+        (see :func:`~hdtorque.analysis.loop_models.plant_cases`); default the
+        scenario's actuator alone.
+    lifted : bool
+        Also the exact per-revolution map (Fourier forms).
+    """
+    design = build_design(config)
+    actuator = build_actuator(config)
+    plants = vary or scenario_plant(config, actuator)
+    report = stability_report(design, plants, speeds_rps=speeds_rps, actuator=actuator)
+    data = report.to_dict()
+    data["scenario"] = config.scenario.name
+    note = rigid_body_note(actuator)
+    if note and not report.worst_8.holds:
+        data["note"] = note
+    rho = None
+    if lifted and design.name in FOURIER_KINDS:
+        rho = lifted_rho(design, report)
+        for row, x in zip(data["condition_15"], rho.ravel(), strict=True):
+            row["rho_lifted"] = float(x)
+    return ScenarioStability(report, data, rho)
