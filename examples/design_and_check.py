@@ -1,8 +1,8 @@
 """Design IMC + DOB-RLC on P_n, look at the realizations, simulate the paper's experiment."""
 
 from hdtorque.analysis import mean_order_amplitude
+from hdtorque.app.scenario import run_scenario
 from hdtorque.config import load_config
-from hdtorque.sim.scenarios import run_scenario
 
 
 def main() -> None:

@@ -3,18 +3,17 @@
 import numpy as np
 
 from hdtorque.analysis.stability import stability_report
-from hdtorque.config import load_config
 from hdtorque.controllers.design import actuator_family, design_controller
 from hdtorque.controllers.settings import ControllerSettings
-from hdtorque.plant.physical import ActuatorParams
+from hdtorque.plant.physical import ActuatorParams, PhysicalActuator
 
 BOX = {"stiffness_scale": (0.8, 1.2, 3), "inertia_scale": (0.7, 1.3, 3)}
 SPEEDS = np.arange(11.0, 14.01, 0.5)
 
 
-def _worst_rho(settings, scenario):
-    cfg = load_config(overrides=[f"scenario.name={scenario}"])
-    rep = stability_report(design_controller(settings), BOX, speeds_rps=SPEEDS, config=cfg)
+def _worst_rho(settings, load):
+    rep = stability_report(design_controller(settings), BOX, speeds_rps=SPEEDS,
+                           actuator=PhysicalActuator(load=load))
     return rep.worst_rho()[0].max()
 
 
@@ -31,15 +30,15 @@ def test_robust_gains_satisfy_condition_15_over_the_box_where_the_nominal_gains_
     nominal = ControllerSettings(name="dob-rlc-pc")
     robust = ControllerSettings(name="dob-rlc-pc", pc_robust_stiffness=0.2,
                                 pc_robust_inertia=0.3, pc_speed_points=160)
-    assert _worst_rho(nominal, "quasi-constant") > 2.0
-    assert _worst_rho(robust, "quasi-constant") < 1.0
+    assert _worst_rho(nominal, "pendulum") > 2.0
+    assert _worst_rho(robust, "pendulum") < 1.0
 
 
 def test_the_papers_imc_is_unstable_on_the_clamped_softest_heaviest_corner():
-    cfg = load_config(overrides=["scenario.name=constant-speed"])
     rep = stability_report(design_controller(ControllerSettings(name="imc")),
                            {"stiffness_scale": (0.8, 0.8, 1), "inertia_scale": (1.3, 1.3, 1)},
-                           speeds_rps=[12.0], config=cfg)
+                           speeds_rps=[12.0],
+                           actuator=PhysicalActuator(load="constant-speed"))
     c8 = rep.condition_8[0]
     assert not c8.holds
     assert np.any(np.isclose(np.abs(np.imag(c8.offending_roots)), 151.5, atol=1.0))

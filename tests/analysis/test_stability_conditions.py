@@ -14,15 +14,13 @@ from hdtorque.analysis.stability import (
     condition_9,
     condition_15,
     convergence_limit_rps,
+    linearized_plant,
     plant_cases,
     revolutions_for_reduction,
     rigid_body_note,
-    scenario_plant,
-    scenario_warnings,
     speed_grid,
     stability_report,
 )
-from hdtorque.config import load_config
 from hdtorque.controllers.design import design_controller
 from hdtorque.controllers.settings import ControllerSettings
 from hdtorque.errors import DesignError, ParameterError
@@ -109,15 +107,15 @@ def test_unstable_plant_that_imc_stabilizes(design):
 
 def test_free_pendulum_root_sits_at_the_gravity_zero(design):
     """On the free pendulum no torque loop holds the load: a root near +sqrt(G/J_L)."""
-    cfg = load_config()
-    p = scenario_plant(cfg)
+    act = PhysicalActuator()
+    p = linearized_plant(act)
     assert np.sum(control.poles(p).real > 0) == 1  # the rigid-body pole
     c8 = condition_8(design, p)
-    z = math.sqrt(cfg.plant.gravity_torque / cfg.plant.load_inertia)
+    z = math.sqrt(act.params.gravity_torque / act.params.load_inertia)
     assert not c8.holds
     assert len(c8.offending_roots) == 1 and 0.9 * z < c8.offending_roots[0].real < z
-    assert "sqrt(G/J_L)" in rigid_body_note(cfg)
-    assert rigid_body_note(load_config(overrides=["scenario.name=constant-speed"])) is None
+    assert "sqrt(G/J_L)" in rigid_body_note(act)
+    assert rigid_body_note(PhysicalActuator(load="constant-speed")) is None
     # the learning frequencies see the pendulum almost as the clamped plant
     c15 = condition_15(design, p, speeds_rps=[11.4, 30.0])
     c15c = condition_15(design, clamped(0.3, 11.4), speeds_rps=[11.4, 30.0])
@@ -201,8 +199,8 @@ def test_plant_ranges():
 
 
 def test_report_worst_case_over_a_plant_set(design):
-    cfg = load_config(overrides=["scenario.name=constant-speed"])
-    rep = stability_report(design, {"motor_inertia": (0.2, 0.4, 3)}, config=cfg,
+    dyno = PhysicalActuator(load="constant-speed")
+    rep = stability_report(design, {"motor_inertia": (0.2, 0.4, 3)}, actuator=dyno,
                            speeds_rps=speed_grid(5, 40, 5))
     rho, _ = rep.worst_rho()
     assert np.allclose(rho, np.max([c.rho for c in rep.condition_15], axis=0))
@@ -259,22 +257,6 @@ def test_imc_design_object_works_for_condition_8():
 
     c8 = condition_8(design_imc(ImcParams()), 1.3 * paper.nominal_plant())
     assert c8.holds and c8.holds_discrete
-
-
-def test_scenario_warnings():
-    assert scenario_warnings(load_config()) == []
-    fast = load_config(overrides=["scenario.name=constant-speed", "scenario.initial_speed_rps=50"])
-    (msg,) = scenario_warnings(fast)
-    assert "order 2" in msg and "50 rps" in msg and "rho = 1.36" in msg
-    var = load_config(overrides=["scenario.name=variable-speed",
-                                 "scenario.initial_speed_rps=20"])
-    msgs = scenario_warnings(var)  # 20 to 40 rps: fails above ~35 rps
-    assert 1 <= len(msgs) <= 3 and all("order 2" in m for m in msgs)
-    heavy = load_config(overrides=["scenario.name=constant-speed", "plant.motor_inertia=0.45"])
-    assert any("condition (8) FAILS" in m for m in scenario_warnings(heavy))
-    mem = load_config(overrides=["controller.name=dob-rlc-memory",
-                                 "scenario.initial_speed_rps=30"])
-    assert any("condition (9) fails at 30 rps" in m for m in scenario_warnings(mem))
 
 
 def test_results_are_frozen_with_to_dict(design):

@@ -24,14 +24,14 @@ import pytest
 
 from hdtorque import paper
 from hdtorque.analysis.orders import revolution_metrics
-from hdtorque.analysis.stability import condition_9, scenario_plant
+from hdtorque.analysis.stability import condition_9, linearized_plant
 from hdtorque.analysis.steady_state import imc_steady_state, learning_steady_state
-from hdtorque.config import load_config
 from hdtorque.controllers import ImcParams, design_imc
 from hdtorque.controllers.design import design_controller
 from hdtorque.controllers.settings import ControllerSettings
 from hdtorque.errors import DesignError, ParameterError
 from hdtorque.plant.linear import Harmonic, LinearPlant
+from hdtorque.plant.physical import PhysicalActuator
 from hdtorque.sim.reference import Reference
 from hdtorque.sim.run import simulate
 
@@ -147,7 +147,7 @@ def test_eq_10_fourier_form_learns_only_its_orders():
 
 def test_steady_state_errors():
     d = design_controller()
-    pend = scenario_plant(load_config())  # the free pendulum: (8) fails, no steady state
+    pend = linearized_plant(PhysicalActuator())  # the free pendulum: (8) fails, no steady state
     with pytest.raises(DesignError, match=r"condition \(8\) fails"):
         imc_steady_state(d, pend, r=[(1.0, 5.0)])
     with pytest.raises(DesignError, match="zero gain"):

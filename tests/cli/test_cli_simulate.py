@@ -116,8 +116,8 @@ def test_every_learning_controller_reports_its_weights(capsys, name):
 def test_memory_table_coefficients_match_the_feedforward(capsys):
     """The reported order-2 weights of the memory form reproduce its u_ff's order 2."""
     from hdtorque.analysis import order_amplitudes, revolution_bounds
+    from hdtorque.app.scenario import learned_weights, run_scenario
     from hdtorque.config import load_config
-    from hdtorque.sim.scenarios import learned_weights, run_scenario
 
     run = run_scenario(load_config(overrides=['controller.name="dob-rlc-memory"',
                                               "scenario.revolutions=4"]))

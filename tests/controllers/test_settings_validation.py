@@ -86,4 +86,4 @@ def test_harmonic():
 
 
 def test_nominal_settings_default_is_paper():
-    assert NominalSettings().plant() is None
+    assert NominalSettings().model_file == ""

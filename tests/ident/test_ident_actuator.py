@@ -16,20 +16,20 @@ import pytest
 from hdtorque import paper
 from hdtorque.analysis import mean_order_amplitude
 from hdtorque.analysis.loops import learning_gain_discrete
+from hdtorque.app.scenario import run_scenario
 from hdtorque.cli import main
 from hdtorque.config import load_config
 from hdtorque.controllers import design_controller
 from hdtorque.controllers.settings import ControllerSettings
 from hdtorque.errors import ParameterError
 from hdtorque.ident import load_model, save_model
-from hdtorque.ident.experiment import (
+from hdtorque.ident import (
     DEFAULT_ACTUATOR_MULTISINE,
     identify_actuator,
     shaped_multisine,
 )
 from hdtorque.lti import discretize
 from hdtorque.plant import ActuatorParams, PhysicalActuator
-from hdtorque.sim.scenarios import run_scenario
 
 SPEED_RPS = paper.INITIAL_SPEED_RPS  # 11.4
 ORDER_2_RAD_S = 2 * 2 * math.pi * SPEED_RPS

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from hdtorque.analysis import mean_order_amplitude
+from hdtorque.app.scenario import run_scenario
 from hdtorque.config import load_config
-from hdtorque.sim.scenarios import run_scenario
 
 pytestmark = pytest.mark.slow
 

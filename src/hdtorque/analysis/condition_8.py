@@ -6,6 +6,7 @@ loop's frequency responses are in :mod:`hdtorque.analysis.loop_models`.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import control
@@ -19,6 +20,7 @@ from .loop_models import discrete_plant, imc_of, plant_cases, plant_zpk
 __all__ = ["Condition8Result", "condition_8"]
 
 
+@dataclasses.dataclass(frozen=True, eq=False)
 class Condition8Result:
     """Condition (8): stability of the IMC loop on the actual plant.
 

@@ -6,6 +6,7 @@ loop's frequency responses are in :mod:`hdtorque.analysis.loop_models`.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -27,6 +28,7 @@ __all__ = ["Condition9Result", "condition_9"]
 _TWO_PI = 2.0 * math.pi
 
 
+@dataclasses.dataclass(frozen=True, eq=False)
 class Condition9Result:
     """Condition (9): ``|alpha - Q_do H| < 1`` over frequency.
 

@@ -22,7 +22,8 @@ The conditions themselves are in :mod:`hdtorque.analysis.condition_8`,
 :mod:`~hdtorque.analysis.condition_9` and :mod:`~hdtorque.analysis.condition_15`, the
 plants and frequency responses in :mod:`hdtorque.analysis.loop_models`; this
 module adds the report over a plant set and the warnings of failing
-conditions (``hdtorque simulate`` prints them, through :mod:`hdtorque.app`). The steady-state results (10) and (11) are in
+conditions (``hdtorque simulate`` prints them, through :mod:`hdtorque.app`).
+The steady-state results (10) and (11) are in
 :mod:`hdtorque.analysis.steady_state`; the exact per-revolution map, which
 includes the transients (15) neglects, in :mod:`hdtorque.analysis.revolution_map`.
 

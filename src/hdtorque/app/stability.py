@@ -35,7 +35,7 @@ class ScenarioStability:
 
 
 def lifted_rho(design, report: StabilityReport) -> np.ndarray:
-    """Worst spectral radius of the per-revolution map over the report's plants, per (speed, order)."""
+    """Worst spectral radius of the per-revolution map over the report's plants, per point."""
     rows = [revolution_map(design, p, speeds_rps=report.speeds_rps, revolutions=2).rho
             for p in report.plants]
     worst = np.max(rows, axis=0)

@@ -8,13 +8,11 @@ from typing import Annotated
 
 import typer
 
+from ..app.identify import PLANTS
 from . import app
 from .options import CONFIG, SET, config_from, to_json
 
 __all__ = ["identify", "PLANTS"]
-
-#: Values of ``--plant``.
-PLANTS = ("actuator", "nominal")
 
 
 @app.command()
@@ -96,7 +94,7 @@ def identify(
     hdtorque identify --simulate --plant nominal --json;
     hdtorque identify frf.csv --order 4 --out model.toml --plot.
     """
-    from .. import ident
+    from ..app.identify import PLANTS, identify_file, identify_simulated
     from ..errors import ParameterError
 
     if simulate == (file is not None):
@@ -104,161 +102,24 @@ def identify(
                              + ("both" if simulate else "neither"))
     if plant not in PLANTS:
         raise ParameterError(f"--plant must be one of {', '.join(PLANTS)}, got {plant!r}")
-    reference = linearization = experiment = None
     if simulate:
-        experiment, source, reference, linearization = _simulate(
-            plant, config, set_, order=order, num_order=num_order, amplitude=amplitude,
-            min_coherence=min_coherence, noise_std=noise_std, seed=seed, f_lo_hz=f_lo_hz,
-            f_hi_hz=f_hi_hz, hold=hold)
-        frf, fit = experiment.frf, experiment.fit
+        run = identify_simulated(
+            plant, config_from(config, set_) if plant == "actuator" else None, order=order,
+            num_order=num_order, amplitude=amplitude, min_coherence=min_coherence,
+            noise_std=noise_std, seed=seed, f_lo_hz=f_lo_hz, f_hi_hz=f_hi_hz, hold=hold)
     else:
-        n_params = order + 1 + (order - 1 if num_order is None else num_order)
-        loaded = ident.read_csv(file, min_points=n_params)
-        if isinstance(loaded, ident.TimeData):
-            if period_samples is not None:
-                frf = ident.estimate_frf_periodic(loaded.u, loaded.y, dt=loaded.dt,
-                                                  period_samples=period_samples, hold=hold)
-            else:
-                frf = ident.estimate_frf_h1(loaded.u, loaded.y, dt=loaded.dt, hold=hold)
-        else:
-            frf = loaded
-        if f_lo_hz is not None or f_hi_hz is not None:
-            frf = frf.select(f_lo_hz, f_hi_hz)
-        source = {"kind": "file", "path": str(file), "estimator": frf.method}
-        if min_coherence is not None:
-            frf, source["excluded"] = _coherent(frf, min_coherence)
-            source["min_coherence"] = min_coherence
-        if num_order is None:
-            from ..ident.experiment import select_num_order
-
-            fit = select_num_order(frf, order)
-        else:
-            fit = ident.fit_rational(frf, order, num_order=num_order)
-
-    result = fit.to_dict()
-    result["source"] = source
-    if experiment is not None:
-        result["experiment"] = experiment.to_dict()
-        frf = experiment.used
-    if frf.std is not None:
-        noise = frf.std / abs(frf.response)
-        result["data_noise_rms"] = float(math.sqrt(sum(noise**2) / noise.size))
-    if reference is not None:
-        result["reference"] = _compare(fit, reference)
-    if linearization is not None:
-        result["linearization"] = _compare(fit, linearization)
+        run = identify_file(file, order=order, num_order=num_order,
+                            min_coherence=min_coherence, f_lo_hz=f_lo_hz, f_hi_hz=f_hi_hz,
+                            period_samples=period_samples, hold=hold)
+    result = run.to_dict()
     if out is not None:
-        ident.save_model(out, fit, metadata={"created_by": "hdtorque identify",
-                                             "source": source["kind"]
-                                             + (f" {plant}" if simulate else "")})
-        result["model_file"] = str(out)
+        result["model_file"] = str(run.save_model(out))
     if plot:
-        from ..plots.ident import plot_fit_bode
-
-        name = (f"identify_simulated_{plant}_bode.png" if simulate
-                else f"{Path(file).stem}_bode.png")
-        result["plot"] = str(plot_fit_bode(fit, Path(plot_dir) / name, reference=reference,
-                                           reference_label="P_n, eq. (1)"))
+        result["plot"] = str(run.plot(plot_dir, file=file))
     if json_out:
         typer.echo(to_json(result))
         return
-    _print_text(fit, result, source)
-
-
-def _simulate(plant, config, set_, *, order, num_order, amplitude, min_coherence, noise_std,
-              seed, f_lo_hz, f_hi_hz, hold):
-    """Run :func:`hdtorque.ident.experiment.identify_actuator` on the chosen simulated plant."""
-    import dataclasses
-
-    from .. import ident, paper
-    from ..ident.experiment import (
-        DEFAULT_ACTUATOR_MULTISINE,
-        DEFAULT_MIN_COHERENCE,
-        identify_actuator,
-    )
-
-    band = {k: v for k, v in (("f_lo_hz", f_lo_hz), ("f_hi_hz", f_hi_hz)) if v is not None}
-    if amplitude is not None:
-        band["amplitude"] = amplitude
-    if plant == "nominal":
-        params = dataclasses.replace(ident.DEFAULT_MULTISINE, **band)
-        noise = ident.DEFAULT_NOISE_STD if noise_std is None else noise_std
-        res = identify_actuator(ident.nominal_realization(params.dt), params, order=order,
-                                num_order=num_order, boost=1.0, offset_nm=0.0,
-                                min_coherence=min_coherence, drop_periods=1, hold=hold,
-                                noise_std=noise, seed=seed)
-        source = {"kind": "simulate", "plant": "P_n (eq. (1)), zoh at dt", "dt": params.dt,
-                  "excitation": "multisine", "amplitude_nm": params.amplitude,
-                  "noise_std_nm": noise, "seed": seed, "periods": params.periods,
-                  "period_samples": params.period_samples}
-        return res, source, paper.nominal_plant(), None
-    from ..plant import PhysicalActuator
-
-    cfg = config_from(config, set_)
-    speed = -cfg.scenario.initial_speed_rps
-    act = PhysicalActuator(cfg.plant, initial_speed_rps=speed, load="constant-speed")
-    params = dataclasses.replace(DEFAULT_ACTUATOR_MULTISINE, dt=paper.TS, **band)
-    noise = 0.0 if noise_std is None else noise_std
-    res = identify_actuator(act, params, order=order, num_order=num_order,
-                            min_coherence=(DEFAULT_MIN_COHERENCE if min_coherence is None
-                                           else min_coherence),
-                            hold=hold, noise_std=noise, seed=seed)
-    linearization = act.linearize(load="clamped", operating_speed_rps=speed,
-                                  operating_torque=float(_mean_torque(res)))
-    source = {"kind": "simulate", "plant": "physical actuator, load on a dynamometer",
-              "dynamometer_speed_rps": speed, "dt": params.dt,
-              "excitation": "log-spaced multisine shaped against P_n",
-              "amplitude_nm": params.amplitude, "offset_nm": res.offset_nm,
-              "sensor_noise_nm": cfg.plant.sensor_noise, "noise_std_nm": noise, "seed": seed,
-              "periods": params.periods, "period_samples": params.period_samples}
-    return res, source, paper.nominal_plant(), linearization
-
-
-def _mean_torque(res) -> float:
-    import numpy as np
-
-    return float(np.mean(res.data.y[res.drop_periods * res.excitation.period_samples:]))
-
-
-def _coherent(frf, min_coherence):
-    """The lines of ``frf`` with coherence >= ``min_coherence``, and the excluded ones."""
-    import dataclasses
-
-    from .._validate import in_range
-    from ..errors import DataError
-
-    min_coherence = in_range("min_coherence", min_coherence, 0.0, 1.0, hi_open=True)
-    if frf.coherence is None:
-        raise DataError("--min-coherence needs data with a coherence (time data), the file "
-                        "holds a frequency response")
-    keep = frf.coherence >= min_coherence
-    if not keep.any():
-        raise DataError(f"no line has coherence >= {min_coherence:g}")
-    excluded = [{"freq_hz": float(f), "coherence": float(c)}
-                for f, c in zip(frf.freq_hz[~keep], frf.coherence[~keep], strict=True)]
-    kept = dataclasses.replace(
-        frf, freq_hz=frf.freq_hz[keep], response=frf.response[keep],
-        coherence=frf.coherence[keep], std=None if frf.std is None else frf.std[keep])
-    return kept, excluded
-
-
-def _compare(fit, reference) -> dict:
-    """Relative errors of the fitted poles and DC gain against a known model, %."""
-    import numpy as np
-
-    from ..lti import as_zpk
-
-    _, p_ref, _ = as_zpk(reference)
-    pole_err = []
-    if len(p_ref) == len(fit.poles):
-        pole_err = [float(100 * np.min(np.abs(fit.poles - p)) / abs(p)) for p in p_ref]
-    dc_ref = float(np.real(reference.dcgain()))
-    return {"poles": [[float(p.real), float(p.imag)] for p in np.sort_complex(p_ref)],
-            "dc_gain": dc_ref,
-            "pole_error_pct": pole_err,
-            "max_pole_error_pct": max(pole_err) if pole_err else None,
-            "dc_gain_error_pct": float(100 * abs(fit.dc_gain / dc_ref - 1))
-            if math.isfinite(fit.dc_gain) else None}
+    _print_text(run.fit, result, run.source)
 
 
 def _print_text(fit, result, source) -> None:

@@ -11,7 +11,7 @@ The pipeline, each step a pure function over frozen objects:
    python-control transfer function;
 5. store: :func:`save_model` / :func:`load_model` (TOML).
 
-The same pipeline is the ``hdtorque identify`` command.
+The same pipeline is :func:`identify` (and the ``hdtorque identify`` command).
 
 Examples
 --------
@@ -30,23 +30,29 @@ True
 from .csv_data import HEADERS, read_csv, write_csv
 from .excitation import ChirpParams, Excitation, MultisineParams, log_chirp, multisine
 from .experiment import (
-    DEFAULT_ACTUATOR_MULTISINE,
     DEFAULT_MULTISINE,
     DEFAULT_NOISE_STD,
-    Identification,
-    identify_actuator,
     nominal_realization,
-    select_num_order,
-    shaped_multisine,
     simulate_experiment,
 )
 from .fit import WEIGHTINGS, RationalFit, fit_rational
 from .frf import HOLDS, FrfData, TimeData, estimate_frf_h1, estimate_frf_periodic, hold_response
+from .identification import (
+    DEFAULT_ACTUATOR_MULTISINE,
+    DEFAULT_MIN_COHERENCE,
+    Identification,
+    compare_models,
+    identify_actuator,
+)
+from .identify import coherent_lines, identify
 from .model_file import FORMAT, StoredModel, load_model, read_model, save_model
+from .num_order import select_num_order
+from .shaped import shaped_multisine
 
 __all__ = [
-    "DEFAULT_ACTUATOR_MULTISINE", "Identification", "identify_actuator", "select_num_order",
-    "shaped_multisine",
+    "identify", "coherent_lines", "compare_models",
+    "DEFAULT_ACTUATOR_MULTISINE", "DEFAULT_MIN_COHERENCE", "Identification", "identify_actuator",
+    "select_num_order", "shaped_multisine",
     "MultisineParams", "ChirpParams", "Excitation", "multisine", "log_chirp",
     "TimeData", "FrfData", "HOLDS", "estimate_frf_h1", "estimate_frf_periodic", "hold_response",
     "WEIGHTINGS", "RationalFit", "fit_rational",

@@ -18,7 +18,7 @@ def plot_tracking(runs: dict, path: str | Path, *, title: str = "") -> Path:
     Parameters
     ----------
     runs : dict
-        Label -> :class:`~hdtorque.sim.scenarios.ScenarioRun` (or SimulationResult).
+        Label -> :class:`~hdtorque.app.scenario.ScenarioRun` (or SimulationResult).
     path : str or Path
         PNG file to write.
     """
