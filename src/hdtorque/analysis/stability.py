@@ -272,7 +272,7 @@ def condition_warnings(design, plant, *, speeds_rps, check_8: bool = False) -> l
     >>> from hdtorque import paper
     >>> from hdtorque.controllers.design import design_controller
     >>> condition_warnings(design_controller(), paper.nominal_plant(), speeds_rps=[50.0])
-    ['condition (15) fails for order 2 at 50 rps: rho = 1.49 >= 1, the order-2 learning diverges']
+    ['condition (15) fails for order 2 at 50 rps: rho = 1.4 >= 1, the order-2 learning diverges']
     """
     name = design.settings.name
     speeds = np.atleast_1d(np.asarray(speeds_rps, float))

@@ -22,10 +22,11 @@ from hdtorque.config import load_config
 from hdtorque.controllers import design_controller
 from hdtorque.controllers.settings import ControllerSettings
 from hdtorque.errors import ParameterError
-from hdtorque.ident import load_model, save_model
 from hdtorque.ident import (
     DEFAULT_ACTUATOR_MULTISINE,
     identify_actuator,
+    load_model,
+    save_model,
     shaped_multisine,
 )
 from hdtorque.lti import discretize
