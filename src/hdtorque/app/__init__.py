@@ -7,26 +7,29 @@ and a nominal model (:mod:`hdtorque.app.scenario`). The ``hdtorque`` command
 only parses its arguments, calls this layer and prints.
 """
 
-from .checks import scenario_warnings
-from .demo import DEFAULT_CONTROLLERS, DemoResult, run_demo
-from .output import output_dir, to_json
-from .scenario import (
-    Scenario,
-    ScenarioRun,
-    build_actuator,
-    build_design,
-    build_reference,
-    build_scenario,
-    learned_weights,
-    nominal_model,
-    run_scenario,
-    scenario_plant,
-)
-from .stability import ScenarioStability, scenario_stability
+import importlib
 
-__all__ = [
-    "Scenario", "ScenarioRun", "build_actuator", "build_design", "build_reference",
-    "build_scenario", "learned_weights", "nominal_model", "run_scenario", "scenario_plant",
-    "scenario_warnings", "ScenarioStability", "scenario_stability",
-    "DEFAULT_CONTROLLERS", "DemoResult", "run_demo", "output_dir", "to_json",
-]
+#: Public name -> module of this package that defines it (imported on first use, so
+#: that ``hdtorque --help`` and ``hdtorque config show`` do not load the simulator).
+_WHERE = {
+    "Scenario": "scenario", "ScenarioRun": "scenario", "build_actuator": "scenario",
+    "build_design": "scenario", "build_reference": "scenario", "build_scenario": "scenario",
+    "learned_weights": "scenario", "nominal_model": "scenario", "run_scenario": "scenario",
+    "scenario_plant": "scenario", "scenario_warnings": "checks",
+    "ScenarioStability": "stability", "scenario_stability": "stability",
+    "DEFAULT_CONTROLLERS": "demo", "DemoResult": "demo", "run_demo": "demo",
+    "IdentifyRun": "identify", "identify_file": "identify", "identify_simulated": "identify",
+    "output_dir": "output", "to_json": "output",
+}
+
+__all__ = list(_WHERE)
+
+
+def __getattr__(name: str):
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(importlib.import_module(f"{__name__}.{_WHERE[name]}"), name)
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_WHERE))

@@ -9,11 +9,13 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from ..analysis.comparison import STEADY, compare_runs, markdown_table
-from ..config import Config
 from .output import output_dir, to_json
-from .scenario import ScenarioRun, run_scenario
+
+if TYPE_CHECKING:
+    from ..config import Config
+    from .scenario import ScenarioRun
 
 __all__ = ["DEFAULT_CONTROLLERS", "DEMO_SCENARIOS", "DemoResult", "run_demo", "write_report"]
 
@@ -64,6 +66,9 @@ def run_demo(config: Config, out: Path, *, controllers=DEFAULT_CONTROLLERS,
     progress : callable, optional
         Called as ``progress(scenario, controller, run)`` after each run.
     """
+    from ..analysis.comparison import compare_runs
+    from .scenario import run_scenario
+
     names = list(controllers)
     if "imc" not in names:
         names.insert(0, "imc")
@@ -107,6 +112,8 @@ def write_figures(runs: dict, out: Path) -> list[Path]:
 
 def write_report(runs: dict, tables: dict, figures, out: Path) -> Path:
     """``report.md``: the actuator and design, one table per scenario, the figures."""
+    from ..analysis.comparison import STEADY, markdown_table
+
     cfg = next(iter(runs["quasi-constant"].values())).config
     lines = ["# hdtorque demo: the paper's experiments on the simulated actuator", "",
              "Every number and figure below comes from the simulations this run made "

@@ -8,11 +8,10 @@ from typing import Annotated
 
 import typer
 
-from ..app.identify import PLANTS
 from . import app
 from .options import CONFIG, SET, config_from, to_json
 
-__all__ = ["identify", "PLANTS"]
+__all__ = ["identify"]
 
 
 @app.command()
