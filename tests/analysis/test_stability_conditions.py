@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from hdtorque import paper
-from hdtorque.analysis.loops import learning_gain, learning_gain_discrete
 from hdtorque.analysis.stability import (
     condition_8,
     condition_9,
@@ -24,6 +23,7 @@ from hdtorque.analysis.stability import (
 )
 from hdtorque.config import load_config
 from hdtorque.controllers.design import design_controller
+from hdtorque.controllers.loops import learning_gain, learning_gain_discrete
 from hdtorque.controllers.settings import ControllerSettings
 from hdtorque.errors import DesignError, ParameterError
 from hdtorque.lti import discretize

@@ -112,7 +112,7 @@ def results(design):
 
 
 def test_learning_loop_ss_is_minus_g_d(design):
-    from hdtorque.analysis.loops import learning_gain_discrete
+    from hdtorque.controllers.loops import learning_gain_discrete
 
     p = mismatch(gain=1.3)
     a, b, c, d = learning_loop_ss(design, discretize(p, design.dt, method="zoh"))

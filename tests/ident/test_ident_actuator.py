@@ -15,10 +15,10 @@ import pytest
 
 from hdtorque import paper
 from hdtorque.analysis import mean_order_amplitude
-from hdtorque.analysis.loops import learning_gain_discrete
 from hdtorque.cli import main
 from hdtorque.config import load_config
 from hdtorque.controllers import design_controller
+from hdtorque.controllers.loops import learning_gain_discrete
 from hdtorque.controllers.settings import ControllerSettings
 from hdtorque.errors import ParameterError
 from hdtorque.ident import load_model, save_model

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from hdtorque import paper
-from hdtorque.analysis.loops import zpk_response
 from hdtorque.controllers import design_imc
+from hdtorque.controllers.loops import zpk_response
 from hdtorque.errors import ParameterError
 from hdtorque.plant import ActuatorParams, PhysicalActuator
 from hdtorque.sim import Reference, simulate

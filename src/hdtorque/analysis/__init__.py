@@ -1,5 +1,6 @@
 """Stability conditions, steady-state predictions, order spectra and metrics."""
 
+from ..controllers.loops import learning_gain, learning_gain_discrete, zpk_response
 from .comparison import ComparisonRow, compare_runs
 from .conditions import (
     Condition8Result,
@@ -12,7 +13,6 @@ from .conditions import (
     revolutions_for_reduction,
     speed_grid,
 )
-from .loops import learning_gain, learning_gain_discrete, zpk_response
 from .orders import (
     OrderSpectrum,
     RevolutionMetrics,

@@ -17,16 +17,19 @@ import math
 import control
 import numpy as np
 
+from ..controllers import registry
+from ..controllers.loops import zpk_response
 from ..errors import DesignError, ParameterError
 from ..lti.realize import as_zpk, discretize
-from .loops import zpk_response
 
 __all__ = ["FOURIER_KINDS", "MEMORY_KINDS", "PlantCase", "scenario_plant", "plant_cases"]
 
-#: Controllers whose learning is the Fourier form, eqs. (13)-(17): condition (15).
-FOURIER_KINDS = ("dob-rlc", "dob-rlc-pc")
-#: Controllers whose learning is the memory form of eq. (6): condition (9).
-MEMORY_KINDS = ("dob-rlc-memory",)
+#: Controllers whose learning is the Fourier form, eqs. (13)-(17): condition (15)
+#: (from the registry: learn from d_hat, Fourier store, once per revolution).
+FOURIER_KINDS = registry.dhat_revolution_fourier()
+#: Controllers whose learning is the memory form of eq. (6): condition (9)
+#: (from the registry: learn from d_hat, angle table).
+MEMORY_KINDS = registry.dhat_table()
 _TWO_PI = 2.0 * math.pi
 
 

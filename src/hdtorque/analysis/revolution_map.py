@@ -48,7 +48,7 @@ def learning_loop_ss(design, plant_d):
     A, B, C, D : ndarray
         ``z[n+1] = A z[n] + B u_ff[n]``, ``d_hat[n] = C z[n] + D u_ff[n]``;
         its frequency response is ``-G_d`` of
-        :func:`hdtorque.analysis.loops.learning_gain_discrete`.
+        :func:`hdtorque.controllers.loops.learning_gain_discrete`.
     """
     blocks = [design.imc.k, design.imc.model, plant_d, design.dob.q_do, design.dob.q_do_pinv]
     sizes = [b.order for b in blocks]

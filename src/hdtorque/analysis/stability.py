@@ -17,7 +17,7 @@ nominal plant, Q_im IMC filter (eq. (4)), Q_do DOB filter,
 
 Every condition is evaluated twice: with the continuous transfer functions of
 the paper, and with the discrete realizations the runtime kernels run on the
-ZOH-sampled plant (:func:`hdtorque.analysis.loops.learning_gain_discrete`).
+ZOH-sampled plant (:func:`hdtorque.controllers.loops.learning_gain_discrete`).
 The conditions themselves are in :mod:`hdtorque.analysis.conditions`, the
 plants and frequency responses in :mod:`hdtorque.analysis.loop_models`; this
 module adds the report over a plant set and the warnings of ``hdtorque
@@ -55,6 +55,7 @@ import math
 
 import numpy as np
 
+from ..controllers import registry
 from ..errors import DesignError
 from .conditions import (
     Condition8Result,
@@ -227,7 +228,7 @@ def stability_report(design, plant=None, *, speeds_rps=None, config=None,
     (False, [0.435, 2.526])
     """
     name = design.settings.name
-    if name == "dob-feedback":
+    if name not in registry.imc_loop_kinds():
         raise DesignError("stability analysis covers IMC and the learning controllers; "
                           "dob-feedback has its DOB inside the real-time loop")
     v = _check_speeds(speed_grid(1.0, 100.0, 1.0) if speeds_rps is None else speeds_rps)
@@ -275,7 +276,7 @@ def scenario_warnings(cfg) -> list[str]:
     from ..errors import HdtorqueError
 
     name = cfg.controller.name
-    if name not in FOURIER_KINDS + MEMORY_KINDS + ("imc", "rlc-error", "dob-afc"):
+    if name not in registry.imc_loop_kinds():
         return []
     if cfg.scenario.initial_speed_rps <= 0:
         return []

@@ -9,13 +9,14 @@ from pathlib import Path
 
 import typer
 
+from ..controllers import registry
 from . import app
 from .options import CONFIG, SET, config_from, output_dir, to_json
 
 __all__ = ["demo", "DEFAULT_CONTROLLERS"]
 
-DEFAULT_CONTROLLERS = ("imc", "dob-rlc", "dob-rlc-memory", "rlc-error", "dob-feedback",
-                       "dob-afc", "dob-rlc-pc")
+#: Every registered controller kind, in registry order.
+DEFAULT_CONTROLLERS = registry.names()
 SCENARIOS = ("quasi-constant", "variable-speed")
 
 

@@ -27,7 +27,7 @@ def bode(
     The nominal plant is P_n(s) of eq. (1), or the model in ``nominal.model_file``.
     """
     from .. import paper
-    from ..analysis.loops import zpk_response
+    from ..controllers.loops import zpk_response
     from ..plant.physical import PhysicalActuator
     from ..plots.bode import plot_bode
 

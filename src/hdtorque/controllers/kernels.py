@@ -27,29 +27,22 @@ import math
 import numba as nb
 
 from ..lti.kernels import bank_output, bank_update
-from .blocks import table_offset
 from .bound_kernel import bound_pair
 from .layout import (
     F_K,
     F_MODEL,
     F_QU,
     F_QY,
-    I_KIND,
+    I_CONTINUOUS,
+    I_DOB,
     I_LEAD,
     I_NGRID,
     I_NMAP,
     I_NORD,
     I_NSPEED,
     I_SCHED,
-    KIND_DOB_AFC,
-    KIND_DOB_FEEDBACK,
-    KIND_DOB_RLC,
-    KIND_DOB_RLC_MEMORY,
-    KIND_DOB_RLC_PC,
-    KIND_IMC,
-    KIND_RLC_ERROR,
-    N_FIXED_FLOATS,
-    N_FIXED_STATES,
+    I_SIGNAL,
+    I_STORE,
     P_DT,
     P_GAIN,
     P_LEAK,
@@ -75,6 +68,17 @@ from .layout import (
     W_UFB,
     W_UFF,
     W_YM,
+    off_alpha,
+    off_gain_im,
+    off_gain_re,
+    off_gain_speeds,
+    off_orders,
+    off_table,
+    off_table_angle,
+    off_table_scratch,
+    off_table_signal,
+    off_weight_acc,
+    off_weights,
 )
 from .map_kernel import map_bin_width, map_lookup, map_store
 from .schedule_kernel import (
@@ -84,6 +88,15 @@ from .schedule_kernel import (
     schedule_update,
     slope_offsets,
     speed_feature,
+)
+from .stages import (
+    DOB_IN_LOOP,
+    DOB_OBSERVER,
+    SIGNAL_DHAT,
+    SIGNAL_ERROR,
+    STORE_FOURIER,
+    STORE_NONE,
+    STORE_TABLE,
 )
 
 __all__ = ["controller_output", "controller_update", "controller_step", "controller_run"]
@@ -115,18 +128,20 @@ def _fourier_synthesis(pf, pi, s, q, r):
     this sample's features' deviation from the anchor (:mod:`.schedule_kernel`).
     """
     nord = pi[I_NORD]
+    mo = off_orders(pi)
+    w = off_weights(pi)
     u = 0.0
     dv = 0.0
     dx = 0.0
-    sv = N_FIXED_STATES
-    sx = N_FIXED_STATES
+    sv = w
+    sx = w
     if pi[I_SCHED]:
         dv, dx = schedule_deviation(pf, s, r)
         sv, sx = slope_offsets(pi)
     for j in range(nord):
-        m = pf[N_FIXED_FLOATS + j]
-        wa = s[N_FIXED_STATES + 2 * j]
-        wb = s[N_FIXED_STATES + 2 * j + 1]
+        m = pf[mo + j]
+        wa = s[w + 2 * j]
+        wb = s[w + 2 * j + 1]
         if pi[I_SCHED]:
             wa += s[sv + 2 * j] * dv + s[sx + 2 * j] * dx
             wb += s[sv + 2 * j + 1] * dv + s[sx + 2 * j + 1] * dx
@@ -138,7 +153,7 @@ def _fourier_synthesis(pf, pi, s, q, r):
 def _table_readout(pi, s, q):
     """Periodic linear interpolation of the memory table between cell centres."""
     n = pi[I_NGRID]
-    off = table_offset(pi)
+    off = off_table(pi)
     x = (q / TWO_PI - math.floor(q / TWO_PI)) * n - 0.5
     j0 = int(math.floor(x))
     frac = x - j0
@@ -150,19 +165,19 @@ def _table_readout(pi, s, q):
 @nb.njit(cache=True, inline="always")
 def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
     """Command u for this sample (no state change). See the module notes."""
-    kind = pi[I_KIND]
+    store = pi[I_STORE]
     u_fb = _imc_output(A, B, C, D, order, X, r, y, work)
     u_ff = 0.0
     u = u_fb
-    if kind == KIND_DOB_FEEDBACK:
+    if pi[I_DOB] == DOB_IN_LOOP:
         qyx = bank_output(A, B, C, D, order, X, F_QY, y)
         qux = bank_output(A, B, C, D, order, X, F_QU, 0.0)
         u = (u_fb - qyx + qux) / (1.0 - D[F_QU])
         work[W_DHAT] = qux + D[F_QU] * u - qyx  # the sign of eq. (6): Q u - Q P_n^-1 y
-    elif kind == KIND_DOB_RLC or kind == KIND_DOB_AFC or kind == KIND_DOB_RLC_PC:
+    elif store == STORE_FOURIER:
         u_ff = _fourier_synthesis(pf, pi, s, q, r)
         u = u_fb + u_ff
-    elif kind == KIND_DOB_RLC_MEMORY or kind == KIND_RLC_ERROR:
+    elif store == STORE_TABLE:
         u_ff = _table_readout(pi, s, q)
         u = u_fb + u_ff
     work[W_UFF] = u_ff
@@ -172,10 +187,7 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
 
 @nb.njit(cache=True, inline="always")
 def _fourier_offsets(pi):
-    nord = pi[I_NORD]
-    w_off = N_FIXED_STATES
-    acc_off = w_off + 2 * nord
-    return nord, w_off, acc_off
+    return pi[I_NORD], off_weights(pi), off_weight_acc(pi)
 
 
 @nb.njit(cache=True, inline="always")
@@ -183,9 +195,9 @@ def _gain_at_speed(pf, pi, j, speed):
     """Complex learning gain of order j at |speed| (rad/s), interpolated in the table."""
     nord = pi[I_NORD]
     ns = pi[I_NSPEED]
-    so = N_FIXED_FLOATS + nord
-    ro = so + ns
-    io = ro + ns * nord
+    so = off_gain_speeds(pi)
+    ro = off_gain_re(pi)
+    io = off_gain_im(pi)
     sp = abs(speed)
     if ns == 1 or sp <= pf[so]:
         k = 0
@@ -209,17 +221,16 @@ def _gain_at_speed(pf, pi, j, speed):
 def _fourier_accumulate(pf, pi, s, sig, q, dq):
     """CTFA over the angle: accumulate sig cos(mq) |dq| and sig sin(mq) |dq|, eq. (12)."""
     nord, _, acc = _fourier_offsets(pi)
+    mo = off_orders(pi)
     for j in range(nord):
-        m = pf[N_FIXED_FLOATS + j]
+        m = pf[mo + j]
         s[acc + 2 * j] += sig * math.cos(m * q) * dq
         s[acc + 2 * j + 1] += sig * math.sin(m * q) * dq
 
 
 @nb.njit(cache=True, inline="always")
 def _fourier_update(pf, pi, s, speed):
-    """w <- (1 - leak) w + K theta per order, eqs. (14), (17); K = 1 in the paper.
-
-    """
+    """w <- (1 - leak) w + K theta per order, eqs. (14), (17); K = 1 in the paper."""
     nord, w, acc = _fourier_offsets(pi)
     scale = 2.0 / s[S_ACC_LEN]
     leak = pf[P_LEAK]
@@ -273,19 +284,11 @@ def _fourier_reset_acc(pi, s):
 @nb.njit(cache=True, inline="always")
 def _table_accumulate(pi, s, sig, q, dq):
     n = pi[I_NGRID]
-    off = table_offset(pi)
     j = int((q / TWO_PI - math.floor(q / TWO_PI)) * n)
     if j < 0 or j >= n:  # q exactly on the period's end (or not finite: never stored)
         j = n - 1
-    s[off + n + j] += sig * dq
-    s[off + 2 * n + j] += dq
-
-
-@nb.njit(cache=True, inline="always")
-def _alpha_offset(pi):
-    nord = pi[I_NORD]
-    ns = pi[I_NSPEED]
-    return N_FIXED_FLOATS + nord + ns + 2 * ns * nord
+    s[off_table_signal(pi) + j] += sig * dq
+    s[off_table_angle(pi) + j] += dq
 
 
 @nb.njit(cache=True, inline="always")
@@ -296,55 +299,63 @@ def _table_update(pf, pi, s, gain, lead):
     convolution with the kernel stored in ``pf`` (see ``alpha_kernel``).
     """
     n = pi[I_NGRID]
-    off = table_offset(pi)
-    ko = _alpha_offset(pi)
+    off = off_table(pi)
+    sig = off_table_signal(pi)
+    ang = off_table_angle(pi)
+    tmp = off_table_scratch(pi)
+    ko = off_alpha(pi)
     leak = pf[P_LEAK]
     for j in range(n):
         acc = 0.0
         for k in range(n):
             acc += pf[ko + k] * s[off + (j - k) % n]
-        s[off + 3 * n + j] = acc
+        s[tmp + j] = acc
     for j in range(n):
         k = (j + lead) % n
-        length = s[off + 2 * n + k]
-        inc = s[off + n + k] / length if length > 0.0 else 0.0
-        v = (1.0 - leak) * s[off + 3 * n + j] + gain * inc
+        length = s[ang + k]
+        inc = s[sig + k] / length if length > 0.0 else 0.0
+        v = (1.0 - leak) * s[tmp + j] + gain * inc
         s[off + j] = min(max(v, -pf[P_WMAX]), pf[P_WMAX])
-    for j in range(n, 3 * n):
-        s[off + j] = 0.0
+    _table_reset_acc(pi, s)
 
 
 @nb.njit(cache=True, inline="always")
 def _table_reset_acc(pi, s):
     n = pi[I_NGRID]
-    off = table_offset(pi)
-    for j in range(n, 3 * n):
-        s[off + j] = 0.0
+    sig = off_table_signal(pi)
+    ang = off_table_angle(pi)
+    for j in range(n):
+        s[sig + j] = 0.0
+        s[ang + j] = 0.0
 
 
 @nb.njit(cache=True, inline="always")
 def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """Advance the controller's filters and learning after :func:`controller_output`.
 
+    The stages run are the program's flags (:mod:`hdtorque.controllers.stages`):
+    the DOB, what is learned from, where it is stored, map and schedule.
     Returns 1 when this sample completed a motor revolution and the learning
     was updated, else 0.
     """
-    kind = pi[I_KIND]
+    store = pi[I_STORE]
     u_fb = work[W_UFB]
     bank_update(A, B, C, D, order, X, F_K, work[W_E], tmp)
     bank_update(A, B, C, D, order, X, F_MODEL, u_fb, tmp)
     work[W_EVENT] = 0.0
-    if kind == KIND_IMC:
-        return 0
-    if kind == KIND_DOB_FEEDBACK:
+    dob = pi[I_DOB]
+    if dob == DOB_IN_LOOP:
         bank_update(A, B, C, D, order, X, F_QU, work[W_U], tmp)
         bank_update(A, B, C, D, order, X, F_QY, y, tmp)
+    d_hat = 0.0
+    if dob == DOB_OBSERVER:
+        d_hat = (bank_output(A, B, C, D, order, X, F_QU, u_fb)
+                 - bank_output(A, B, C, D, order, X, F_QY, y))
+        bank_update(A, B, C, D, order, X, F_QU, u_fb, tmp)
+        bank_update(A, B, C, D, order, X, F_QY, y, tmp)
+        work[W_DHAT] = d_hat
+    if store == STORE_NONE:
         return 0
-    d_hat = (bank_output(A, B, C, D, order, X, F_QU, u_fb)
-             - bank_output(A, B, C, D, order, X, F_QY, y))
-    bank_update(A, B, C, D, order, X, F_QU, u_fb, tmp)
-    bank_update(A, B, C, D, order, X, F_QY, y, tmp)
-    work[W_DHAT] = d_hat
     if not abs(q) < 1e300:  # a non-finite angle (encoder fault) is never learned from
         return 0
     if s[S_INIT] == 0.0:
@@ -354,23 +365,25 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         return 0
     dq = abs(q - s[S_QPREV])
     dt = pf[P_DT]
+    sig = d_hat if pi[I_SIGNAL] == SIGNAL_DHAT else (r - y if pi[I_SIGNAL] == SIGNAL_ERROR
+                                                      else 0.0)
+    per_revolution = pi[I_CONTINUOUS] == 0
     if pi[I_SCHED]:
         schedule_track(pf, s, r, dq, q - s[S_QPREV])
-    if kind == KIND_DOB_AFC:
-        # Lu and Lin [5]: weights adapted continuously from the DOB output
+    if store == STORE_FOURIER and not per_revolution:
+        # Lu and Lin [5]: weights adapted continuously from the signal
         nord, w, _ = _fourier_offsets(pi)
+        mo = off_orders(pi)
         g = pf[P_GAIN] * dt
         for j in range(nord):
-            m = pf[N_FIXED_FLOATS + j]
-            s[w + 2 * j] += g * d_hat * math.cos(m * q)
-            s[w + 2 * j + 1] += g * d_hat * math.sin(m * q)
+            m = pf[mo + j]
+            s[w + 2 * j] += g * sig * math.cos(m * q)
+            s[w + 2 * j + 1] += g * sig * math.sin(m * q)
             bound_pair(pf, s, w + 2 * j)
-    elif kind == KIND_DOB_RLC or kind == KIND_DOB_RLC_PC:
-        _fourier_accumulate(pf, pi, s, d_hat, q, dq)
-    elif kind == KIND_DOB_RLC_MEMORY:
-        _table_accumulate(pi, s, d_hat, q, dq)
-    elif kind == KIND_RLC_ERROR:
-        _table_accumulate(pi, s, r - y, q, dq)
+    elif store == STORE_FOURIER:
+        _fourier_accumulate(pf, pi, s, sig, q, dq)
+    else:
+        _table_accumulate(pi, s, sig, q, dq)
     s[S_ACC_LEN] += dq
     s[S_NSAMP] += 1.0
     signed = q - s[S_QPREV]
@@ -386,23 +399,20 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         speed = math.copysign(s[S_ACC_LEN] / (s[S_NSAMP] * dt), signed)
         s[S_PREV_SPEED] = s[S_LAST_SPEED]
         s[S_LAST_SPEED] = speed
-        if kind == KIND_DOB_RLC or kind == KIND_DOB_RLC_PC:
+        if store == STORE_FOURIER and per_revolution:
             _fourier_update(pf, pi, s, speed)
             if pi[I_SCHED]:
                 schedule_update(pf, pi, s, speed)
-            if kind == KIND_DOB_RLC_PC:
-                _map_step(pf, pi, s, speed)
-        elif kind == KIND_DOB_RLC_MEMORY:
-            _table_update(pf, pi, s, 1.0, 0)
-        elif kind == KIND_RLC_ERROR:
+            _map_step(pf, pi, s, speed)
+        elif store == STORE_TABLE:
             # the lead looks ahead along the direction of rotation
             lead = pi[I_LEAD] if speed > 0.0 else -pi[I_LEAD]
             _table_update(pf, pi, s, pf[P_GAIN], lead)
         s[S_NUPD] += 1.0
         event = 1
-    if kind == KIND_DOB_RLC or kind == KIND_DOB_RLC_PC:
+    if store == STORE_FOURIER and per_revolution:
         _fourier_reset_acc(pi, s)
-    elif kind == KIND_DOB_RLC_MEMORY or kind == KIND_RLC_ERROR:
+    elif store == STORE_TABLE:
         _table_reset_acc(pi, s)
     s[S_ENTRY] = boundary
     s[S_ENTRY_VALID] = 1.0

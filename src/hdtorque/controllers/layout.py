@@ -1,105 +1,473 @@
-"""Index layout of the flat arrays a controller program hands to its kernel.
+# ruff: noqa: E501
+"""Index constants and block offsets of controller programs (GENERATED, do not edit).
 
-A program is ``(kind, filter bank, ints, floats, state, work)``. Kernels index
-these arrays with the constants below; Python code builds them with
-:func:`hdtorque.controllers.program.build_program`. Keeping every offset in
-one module keeps the Python side and the compiled side in step.
+Generated from :mod:`hdtorque.controllers.schema` by
+``python -m hdtorque.controllers.schema``; ``tests/controllers/test_schema.py``
+fails when this file and the schema disagree. The constants are plain ints
+(numba folds them); ``off_<block>(ints)`` and ``len_<block>(ints)`` give each
+variable block's start and length, from compiled kernels and Python alike.
 """
 
+import numba as nb
+
 __all__ = [
-    "KIND_NAMES", "KIND_IMC", "KIND_DOB_RLC", "KIND_DOB_RLC_MEMORY", "KIND_RLC_ERROR",
-    "KIND_DOB_FEEDBACK", "KIND_DOB_AFC", "KIND_DOB_RLC_PC",
-    "F_K", "F_MODEL", "F_QU", "F_QY",
-    "I_KIND", "I_NORD", "I_NSPEED", "I_NGRID", "I_LEAD", "I_NMAP", "I_SCHED", "N_INTS",
-    "P_DT", "P_GAIN", "P_WMAX", "P_MAP_LO", "P_MAP_HI", "P_LEAK", "P_SCHED_FORGET",
-    "P_SCHED_RIDGE", "P_SCHED_SPEED", "P_SCHED_TORQUE", "P_SPEED_ALPHA", "N_FIXED_FLOATS",
-    "S_ENTRY", "S_ENTRY_VALID", "S_CELL", "S_QPREV", "S_ACC_LEN", "S_NSAMP", "S_NUPD",
-    "S_INIT", "S_LAST_SPEED", "S_PREV_SPEED", "S_MAP_SIGN", "S_SPEED_EST", "S_ACC_V",
-    "S_ACC_R", "S_ANCHOR_V", "S_ANCHOR_X", "S_SCHED_HAVE", "S_PREV_ZV", "S_PREV_X",
-    "S_R11", "S_R12", "S_R22", "S_SCHED_SIGN", "N_FIXED_STATES",
-    "W_UFB", "W_YM", "W_E", "W_UFF", "W_DHAT", "W_U", "W_EVENT", "N_WORK",
+    "F_K",
+    "F_MODEL",
+    "F_QU",
+    "F_QY",
+    "N_FILTERS",
+    "I_KIND",
+    "I_NORD",
+    "I_NSPEED",
+    "I_NGRID",
+    "I_LEAD",
+    "I_NMAP",
+    "I_SCHED",
+    "I_DOB",
+    "I_SIGNAL",
+    "I_STORE",
+    "I_CONTINUOUS",
+    "N_INTS",
+    "P_DT",
+    "P_GAIN",
+    "P_WMAX",
+    "P_MAP_LO",
+    "P_MAP_HI",
+    "P_LEAK",
+    "P_SCHED_FORGET",
+    "P_SCHED_RIDGE",
+    "P_SCHED_SPEED",
+    "P_SCHED_TORQUE",
+    "P_SPEED_ALPHA",
+    "N_FIXED_FLOATS",
+    "S_ENTRY",
+    "S_ENTRY_VALID",
+    "S_CELL",
+    "S_QPREV",
+    "S_ACC_LEN",
+    "S_NSAMP",
+    "S_NUPD",
+    "S_INIT",
+    "S_LAST_SPEED",
+    "S_PREV_SPEED",
+    "S_MAP_SIGN",
+    "S_SPEED_EST",
+    "S_ACC_V",
+    "S_ACC_R",
+    "S_ANCHOR_V",
+    "S_ANCHOR_X",
+    "S_SCHED_HAVE",
+    "S_PREV_ZV",
+    "S_PREV_X",
+    "S_R11",
+    "S_R12",
+    "S_R22",
+    "S_SCHED_SIGN",
+    "N_FIXED_STATES",
+    "W_UFB",
+    "W_YM",
+    "W_E",
+    "W_UFF",
+    "W_DHAT",
+    "W_U",
+    "W_EVENT",
+    "N_WORK",
+    "off_orders",
+    "len_orders",
+    "off_gain_speeds",
+    "len_gain_speeds",
+    "off_gain_re",
+    "len_gain_re",
+    "off_gain_im",
+    "len_gain_im",
+    "off_alpha",
+    "len_alpha",
+    "floats_size",
+    "off_weights",
+    "len_weights",
+    "off_weight_acc",
+    "len_weight_acc",
+    "off_table",
+    "len_table",
+    "off_table_signal",
+    "len_table_signal",
+    "off_table_angle",
+    "len_table_angle",
+    "off_table_scratch",
+    "len_table_scratch",
+    "off_map_weights",
+    "len_map_weights",
+    "off_map_flags",
+    "len_map_flags",
+    "off_sched_speed_slopes",
+    "len_sched_speed_slopes",
+    "off_sched_torque_slopes",
+    "len_sched_torque_slopes",
+    "off_sched_targets",
+    "len_sched_targets",
+    "off_sched_speed_cross",
+    "len_sched_speed_cross",
+    "off_sched_torque_cross",
+    "len_sched_torque_cross",
+    "state_size",
 ]
 
-# controller kinds (the CLI names are in KIND_NAMES)
-KIND_IMC = 0
-KIND_DOB_RLC = 1
-KIND_DOB_RLC_MEMORY = 2
-KIND_RLC_ERROR = 3
-KIND_DOB_FEEDBACK = 4
-KIND_DOB_AFC = 5
-KIND_DOB_RLC_PC = 6
-KIND_NAMES = {
-    "imc": KIND_IMC,
-    "dob-rlc": KIND_DOB_RLC,
-    "dob-rlc-memory": KIND_DOB_RLC_MEMORY,
-    "rlc-error": KIND_RLC_ERROR,
-    "dob-feedback": KIND_DOB_FEEDBACK,
-    "dob-afc": KIND_DOB_AFC,
-    "dob-rlc-pc": KIND_DOB_RLC_PC,
-}
-
-# filters of the bank
-F_K = 0       # IMC controller Q_im P_n^-1, eq. (4) and Fig. 2
-F_MODEL = 1   # internal model P_n, eq. (1)
-F_QU = 2      # Q_do acting on the command, eq. (6)
-F_QY = 3      # Q_do P_n^-1 acting on the measured torque, eq. (6)
+# bank
+#: IMC controller Q_im P_n^-1, eq. (4) and Fig. 2
+F_K = 0
+#: internal model P_n, eq. (1)
+F_MODEL = 1
+#: Q_do acting on the command, eq. (6)
+F_QU = 2
+#: Q_do P_n^-1 acting on the measured torque, eq. (6)
+F_QY = 3
+#: length of the fixed part of bank
+N_FILTERS = 4
 
 # ints
-I_KIND = 0     # controller kind
-I_NORD = 1     # number of learned orders (Fourier forms)
-I_NSPEED = 2   # points of the speed grid of the learning gain table
-I_NGRID = 3    # cells of the memory table over one revolution
-I_LEAD = 4     # phase lead of the error-based repetitive controller, cells
-I_NMAP = 5     # speed bins of the learned-weight map (0: no map)
-I_SCHED = 6    # 1: weights scheduled on speed and torque (schedule_kernel)
-N_INTS = 8
+#: index of the controller kind in the registry
+I_KIND = 0
+#: number M of learned orders (Fourier store)
+I_NORD = 1
+#: points of the speed grid of the learning-gain table
+I_NSPEED = 2
+#: cells N of the angle table over one revolution (table store)
+I_NGRID = 3
+#: phase lead of the table update along the rotation, cells
+I_LEAD = 4
+#: speed bins B of the learned-weight map (0: no map)
+I_NMAP = 5
+#: 1: Fourier weights scheduled on speed and torque (schedule_kernel)
+I_SCHED = 6
+#: 0: no DOB; 1: DOB estimate d_hat beside the IMC loop, eq. (6); 2: DOB inside the real-time loop
+I_DOB = 7
+#: what is learned from: 0 nothing, 1 d_hat, 2 the tracking error r - y
+I_SIGNAL = 8
+#: 0: nothing learned; 1: Fourier weights; 2: angle table
+I_STORE = 9
+#: 1: Fourier weights adapted every sample instead of once per revolution
+I_CONTINUOUS = 10
+#: length of the fixed part of ints
+N_INTS = 12
 
-# fixed floats; variable-length blocks follow (see program.py)
-P_DT = 0       # sample period, s
-P_GAIN = 1     # learning gain (rlc-error, dob-afc), dimensionless or 1/s
-P_WMAX = 2     # bound of each learned component (cos/sin pair magnitude, table cell), Nm
-P_MAP_LO = 3   # lowest speed of the map, rad/s (motor)
-P_MAP_HI = 4   # highest speed of the map, rad/s (motor)
-P_LEAK = 5     # leakage per update (0: none)
-P_SCHED_FORGET = 6  # schedule: forgetting factor of the slopes' least squares, per revolution
-P_SCHED_RIDGE = 7   # schedule: ridge of the slopes' least squares (feature units squared)
-P_SCHED_SPEED = 8   # schedule: speed feature scale, rad/s (0: no speed feature)
-P_SCHED_TORQUE = 9  # schedule: torque feature scale, Nm (0: no torque feature)
-P_SPEED_ALPHA = 10  # smoothing factor of the speed estimate per sample, min(dt/tau, 1)
+# floats
+#: sample period, s
+P_DT = 0
+#: learning gain (table update: dimensionless; continuous Fourier: 1/s)
+P_GAIN = 1
+#: bound of each learned component (cos/sin pair magnitude, table cell), Nm
+P_WMAX = 2
+#: lowest speed of the map, rad/s (motor)
+P_MAP_LO = 3
+#: highest speed of the map, rad/s (motor)
+P_MAP_HI = 4
+#: leakage per update (0: none)
+P_LEAK = 5
+#: schedule: forgetting factor of the slopes' least squares, per revolution
+P_SCHED_FORGET = 6
+#: schedule: ridge of the slopes' least squares (feature units squared)
+P_SCHED_RIDGE = 7
+#: schedule: speed feature scale, rad/s (0: no speed feature)
+P_SCHED_SPEED = 8
+#: schedule: torque feature scale, Nm (0: no torque feature)
+P_SCHED_TORQUE = 9
+#: smoothing factor of the speed estimate per sample, min(dt/tau, 1)
+P_SPEED_ALPHA = 10
+#: length of the fixed part of floats
 N_FIXED_FLOATS = 12
 
-# fixed states; learned weights, accumulators and tables follow
-S_ENTRY = 0        # revolution boundary (units of 2 pi) through which the current one was entered
-S_ENTRY_VALID = 1  # 1 when S_ENTRY is known
-S_CELL = 2         # floor(q_m / 2 pi) at the previous sample
-S_QPREV = 3        # q_m at the previous sample, rad
-S_ACC_LEN = 4      # angle travelled in the current revolution, rad
-S_NSAMP = 5        # samples in the current revolution
-S_NUPD = 6         # number of learning updates so far
-S_INIT = 7         # 1 after the first sample
-S_LAST_SPEED = 8   # mean speed of the last complete revolution, rad/s
-S_PREV_SPEED = 9   # mean speed of the revolution before, rad/s
-S_MAP_SIGN = 10    # direction of rotation the speed map was learned in (0: empty)
-S_SPEED_EST = 11   # low-passed motor speed, rad/s
-S_ACC_V = 12       # integral of |speed estimate| |dq| over the current revolution
-S_ACC_R = 13       # integral of r |dq| over the current revolution, Nm rad
-S_ANCHOR_V = 14    # schedule: speed feature the live weights hold for
-S_ANCHOR_X = 15    # schedule: torque feature the live weights hold for
-S_SCHED_HAVE = 16  # schedule: 1 once a revolution's target is stored
-S_PREV_ZV = 17     # schedule: speed feature of the last revolution
-S_PREV_X = 18      # schedule: torque feature of the last revolution
-S_R11 = 19         # schedule: information matrix of the features' changes (3 entries)
+# state
+#: revolution boundary (units of 2 pi) through which the current one was entered
+S_ENTRY = 0
+#: 1 when S_ENTRY is known
+S_ENTRY_VALID = 1
+#: floor(q_m / 2 pi) at the previous sample
+S_CELL = 2
+#: q_m at the previous sample, rad
+S_QPREV = 3
+#: angle travelled in the current revolution, rad
+S_ACC_LEN = 4
+#: samples in the current revolution
+S_NSAMP = 5
+#: number of learning updates so far
+S_NUPD = 6
+#: 1 after the first sample
+S_INIT = 7
+#: mean speed of the last complete revolution, rad/s
+S_LAST_SPEED = 8
+#: mean speed of the revolution before, rad/s
+S_PREV_SPEED = 9
+#: direction of rotation the speed map was learned in (0: empty)
+S_MAP_SIGN = 10
+#: low-passed motor speed, rad/s
+S_SPEED_EST = 11
+#: integral of |speed estimate| |dq| over the current revolution
+S_ACC_V = 12
+#: integral of r |dq| over the current revolution, Nm rad
+S_ACC_R = 13
+#: schedule: speed feature the live weights hold for
+S_ANCHOR_V = 14
+#: schedule: torque feature the live weights hold for
+S_ANCHOR_X = 15
+#: schedule: 1 once a revolution's target is stored
+S_SCHED_HAVE = 16
+#: schedule: speed feature of the last revolution
+S_PREV_ZV = 17
+#: schedule: torque feature of the last revolution
+S_PREV_X = 18
+#: schedule: information matrix of the features' changes, (1, 1)
+S_R11 = 19
+#: schedule: information matrix, (1, 2)
 S_R12 = 20
+#: schedule: information matrix, (2, 2)
 S_R22 = 21
-S_SCHED_SIGN = 22  # schedule: direction of rotation the slopes were learned in
+#: schedule: direction of rotation the slopes were learned in
+S_SCHED_SIGN = 22
+#: length of the fixed part of state
 N_FIXED_STATES = 24
 
-# work (per-sample intermediate values, readable after each step)
-W_UFB = 0    # IMC feedback command u_fb, Nm
-W_YM = 1     # internal-model output, Nm
-W_E = 2      # IMC feedback signal r - (y - y_model), Nm
-W_UFF = 3    # learned feedforward u_ff, Nm
-W_DHAT = 4   # DOB estimate of the compensation error, eq. (6), Nm
-W_U = 5      # total command, Nm
-W_EVENT = 6  # 1 when this sample completed a revolution and updated the learning
+# work
+#: IMC feedback command u_fb, Nm
+W_UFB = 0
+#: internal-model output, Nm
+W_YM = 1
+#: IMC feedback signal r - (y - y_model), Nm
+W_E = 2
+#: learned feedforward u_ff, Nm
+W_UFF = 3
+#: DOB estimate of the compensation error, eq. (6), Nm
+W_DHAT = 4
+#: total command, Nm
+W_U = 5
+#: 1 when this sample completed a revolution and updated the learning
+W_EVENT = 6
+#: length of the fixed part of work
 N_WORK = 8
+
+
+@nb.njit(cache=True, inline="always")
+def off_orders(pi):
+    """Start of orders in floats: learned orders m, cycles/rev."""
+    return N_FIXED_FLOATS
+
+
+@nb.njit(cache=True, inline="always")
+def len_orders(pi):
+    """Length of orders in floats (NORD)."""
+    return pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def off_gain_speeds(pi):
+    """Start of gain_speeds in floats: |motor speed| grid of the gain table, rad/s."""
+    return N_FIXED_FLOATS + pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_gain_speeds(pi):
+    """Length of gain_speeds in floats (NSPEED)."""
+    return pi[I_NSPEED]
+
+
+@nb.njit(cache=True, inline="always")
+def off_gain_re(pi):
+    """Start of gain_re in floats: real part of the gain per (speed, order)."""
+    return N_FIXED_FLOATS + pi[I_NORD] + pi[I_NSPEED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_gain_re(pi):
+    """Length of gain_re in floats (NSPEED*NORD)."""
+    return pi[I_NORD] * pi[I_NSPEED]
+
+
+@nb.njit(cache=True, inline="always")
+def off_gain_im(pi):
+    """Start of gain_im in floats: imaginary part of the gain per (speed, order)."""
+    return N_FIXED_FLOATS + pi[I_NORD] + pi[I_NSPEED] + pi[I_NORD] * pi[I_NSPEED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_gain_im(pi):
+    """Length of gain_im in floats (NSPEED*NORD)."""
+    return pi[I_NORD] * pi[I_NSPEED]
+
+
+@nb.njit(cache=True, inline="always")
+def off_alpha(pi):
+    """Start of alpha in floats: circular convolution kernel of the table's alpha."""
+    return N_FIXED_FLOATS + pi[I_NORD] + pi[I_NSPEED] + 2 * pi[I_NORD] * pi[I_NSPEED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_alpha(pi):
+    """Length of alpha in floats (NGRID)."""
+    return pi[I_NGRID]
+
+
+@nb.njit(cache=True, inline="always")
+def floats_size(pi):
+    """Length of the floats array of a program with these ints."""
+    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 2 * pi[I_NORD] * pi[I_NSPEED]
+
+
+@nb.njit(cache=True, inline="always")
+def off_weights(pi):
+    """Start of weights in state: learned cos/sin weights per order, Nm."""
+    return N_FIXED_STATES
+
+
+@nb.njit(cache=True, inline="always")
+def len_weights(pi):
+    """Length of weights in state (2*NORD)."""
+    return 2 * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def off_weight_acc(pi):
+    """Start of weight_acc in state: their accumulators over the revolution, eq. (12)."""
+    return N_FIXED_STATES + 2 * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_weight_acc(pi):
+    """Length of weight_acc in state (2*NORD)."""
+    return 2 * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def off_table(pi):
+    """Start of table in state: angle table of the learned feedforward, Nm."""
+    return N_FIXED_STATES + 4 * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_table(pi):
+    """Length of table in state (NGRID)."""
+    return pi[I_NGRID]
+
+
+@nb.njit(cache=True, inline="always")
+def off_table_signal(pi):
+    """Start of table_signal in state: accumulated signal |dq| per cell."""
+    return N_FIXED_STATES + pi[I_NGRID] + 4 * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_table_signal(pi):
+    """Length of table_signal in state (NGRID)."""
+    return pi[I_NGRID]
+
+
+@nb.njit(cache=True, inline="always")
+def off_table_angle(pi):
+    """Start of table_angle in state: accumulated angle |dq| per cell, rad."""
+    return N_FIXED_STATES + 2 * pi[I_NGRID] + 4 * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_table_angle(pi):
+    """Length of table_angle in state (NGRID)."""
+    return pi[I_NGRID]
+
+
+@nb.njit(cache=True, inline="always")
+def off_table_scratch(pi):
+    """Start of table_scratch in state: scratch row of the alpha convolution."""
+    return N_FIXED_STATES + 3 * pi[I_NGRID] + 4 * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_table_scratch(pi):
+    """Length of table_scratch in state (NGRID)."""
+    return pi[I_NGRID]
+
+
+@nb.njit(cache=True, inline="always")
+def off_map_weights(pi):
+    """Start of map_weights in state: speed map: 2M weights per bin."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + 4 * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_map_weights(pi):
+    """Length of map_weights in state (NMAP*2*NORD)."""
+    return 2 * pi[I_NMAP] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def off_map_flags(pi):
+    """Start of map_flags in state: speed map: 1 where a bin holds weights."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_map_flags(pi):
+    """Length of map_flags in state (NMAP)."""
+    return pi[I_NMAP]
+
+
+@nb.njit(cache=True, inline="always")
+def off_sched_speed_slopes(pi):
+    """Start of sched_speed_slopes in state: schedule: speed slopes b_v."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_sched_speed_slopes(pi):
+    """Length of sched_speed_slopes in state (SCHED*2*NORD)."""
+    return 2 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def off_sched_torque_slopes(pi):
+    """Start of sched_torque_slopes in state: schedule: torque slopes b_x."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_sched_torque_slopes(pi):
+    """Length of sched_torque_slopes in state (SCHED*2*NORD)."""
+    return 2 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def off_sched_targets(pi):
+    """Start of sched_targets in state: schedule: last revolution's target."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_sched_targets(pi):
+    """Length of sched_targets in state (SCHED*2*NORD)."""
+    return 2 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def off_sched_speed_cross(pi):
+    """Start of sched_speed_cross in state: schedule: cross terms of b_v's LSQ."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 6 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_sched_speed_cross(pi):
+    """Length of sched_speed_cross in state (SCHED*2*NORD)."""
+    return 2 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def off_sched_torque_cross(pi):
+    """Start of sched_torque_cross in state: schedule: cross terms of b_x's LSQ."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 8 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_sched_torque_cross(pi):
+    """Length of sched_torque_cross in state (SCHED*2*NORD)."""
+    return 2 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def state_size(pi):
+    """Length of the state array of a program with these ints."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]

@@ -11,20 +11,24 @@ learned bins around it; where the map has not learned both sides of that
 speed it gives no value. The map belongs to one direction of rotation; a
 reversal clears it.
 
-Layout in the state array: see :mod:`hdtorque.controllers.blocks`.
+Layout in the state array: the blocks ``map_weights`` and ``map_flags`` of
+:mod:`hdtorque.controllers.schema`.
 """
 
 import math
 
 import numba as nb
 
-from .blocks import map_offset
 from .layout import (
     I_NMAP,
     I_NORD,
     P_MAP_HI,
     P_MAP_LO,
     S_MAP_SIGN,
+    len_map_flags,
+    len_map_weights,
+    off_map_flags,
+    off_map_weights,
 )
 
 __all__ = ["map_bin_width", "map_store", "map_lookup", "map_clear"]
@@ -48,8 +52,8 @@ def _position(pf, pi, speed):
 @nb.njit(cache=True, inline="always")
 def map_clear(pi, s):
     """Forget the map (all bins empty)."""
-    off = map_offset(pi)
-    n = pi[I_NMAP] * (2 * pi[I_NORD] + 1)
+    off = off_map_weights(pi)
+    n = len_map_weights(pi) + len_map_flags(pi)
     for k in range(n):
         s[off + k] = 0.0
     s[S_MAP_SIGN] = 0.0
@@ -58,10 +62,7 @@ def map_clear(pi, s):
 @nb.njit(cache=True, inline="always")
 def _map_layout(pi):
     """Bins, weights per bin, start of the weights and of the fill flags."""
-    nbins = pi[I_NMAP]
-    nw = 2 * pi[I_NORD]
-    off = map_offset(pi)
-    return nbins, nw, off, off + nbins * nw
+    return pi[I_NMAP], 2 * pi[I_NORD], off_map_weights(pi), off_map_flags(pi)
 
 
 @nb.njit(cache=True, inline="always")

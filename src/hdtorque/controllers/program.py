@@ -14,7 +14,7 @@ import numpy as np
 from .._validate import in_range, nonnegative, positive
 from ..errors import ParameterError
 from ..lti.kernels import make_bank
-from .blocks import state_size
+from . import layout, schema
 from .kernels import controller_step
 from .layout import (
     I_KIND,
@@ -24,7 +24,7 @@ from .layout import (
     I_NORD,
     I_NSPEED,
     I_SCHED,
-    KIND_NAMES,
+    I_STORE,
     N_FIXED_FLOATS,
     N_INTS,
     N_WORK,
@@ -43,7 +43,10 @@ from .layout import (
     W_DHAT,
     W_UFB,
     W_UFF,
+    floats_size,
+    state_size,
 )
+from .stages import STORE_TABLE
 
 __all__ = ["ControllerProgram", "Controller", "Schedule", "build_program"]
 
@@ -79,7 +82,7 @@ class ControllerProgram:
     @property
     def n_weights(self) -> int:
         """Length of the learned-state block recorded after each revolution."""
-        if self.name in MEMORY_KINDS:
+        if self.ints[I_STORE] == STORE_TABLE:
             return int(self.ints[I_NGRID])
         return 2 * int(self.ints[I_NORD])
 
@@ -94,7 +97,8 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     Parameters
     ----------
     name : str
-        Controller kind, one of :data:`hdtorque.controllers.layout.KIND_NAMES`.
+        Controller kind, one of :func:`hdtorque.controllers.registry.names`; its
+        stage flags (:mod:`hdtorque.controllers.stages`) go into the ints.
     realizations : sequence of DiscreteLTI
         In bank order: K, P_n model, then (DOB kinds) Q_do and Q_do P_n^-1.
     dt : float
@@ -124,20 +128,24 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     schedule : Schedule, optional
         Speed and torque schedule of the Fourier weights (``dob-rlc-pc``).
     """
-    if name not in KIND_NAMES:
-        raise ParameterError(f"name must be one of {', '.join(KIND_NAMES)}, got {name!r}")
-    kind = KIND_NAMES[name]
+    from . import registry  # the registry's kinds build programs: import it when called
+
+    if name not in registry.names():
+        raise ParameterError(f"name must be one of {', '.join(registry.names())}, got {name!r}")
+    stages = registry.kind(name).stages
     orders = tuple(float(m) for m in orders)
-    _check_program(name, orders, gain_speeds, n_grid, map_bins, map_range, dt)
-    if schedule is not None and name != "dob-rlc-pc":
-        raise ParameterError(f"only dob-rlc-pc schedules its weights, not {name}")
+    _check_program(name, stages, orders, gain_speeds, n_grid, map_bins, map_range, dt)
+    if schedule is not None and not stages.schedule:
+        raise ParameterError(f"{name} does not schedule its weights (Stages.schedule)")
     nord = len(orders)
     speeds = np.asarray(gain_speeds, float)
     ns = speeds.size
     kre = np.ones((ns, nord)) if gain_re is None else np.asarray(gain_re, float).reshape(ns, nord)
     kim = np.zeros((ns, nord)) if gain_im is None else np.asarray(gain_im, float).reshape(ns, nord)
     ints = np.zeros(N_INTS, np.int64)
-    ints[I_KIND] = kind
+    ints[I_KIND] = registry.index(name)
+    for flag, value in stages.flags().items():
+        ints[getattr(layout, "I_" + flag)] = value
     ints[I_NORD] = nord
     ints[I_NSPEED] = ns
     ints[I_NGRID] = n_grid
@@ -164,8 +172,14 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     alpha_kernel = np.asarray(alpha_kernel, float)
     if alpha_kernel.shape != (n_grid,):
         raise ValueError(f"alpha_kernel must have length n_grid = {n_grid}")
-    floats = np.concatenate([fixed, np.asarray(orders, float), speeds, kre.ravel(), kim.ravel(),
-                             alpha_kernel])
+    blocks = {"orders": np.asarray(orders, float), "gain_speeds": speeds, "gain_re": kre.ravel(),
+              "gain_im": kim.ravel(), "alpha": alpha_kernel}
+    floats = np.zeros(floats_size(ints))
+    floats[:N_FIXED_FLOATS] = fixed
+    for b in schema.BLOCKS:
+        if b.array == "floats":
+            start = getattr(layout, "off_" + b.name)(ints)
+            floats[start:start + schema.block_length(b, ints)] = blocks[b.name]
     n_state = state_size(ints)
     bank = make_bank(list(realizations))
     return ControllerProgram(name, bank, ints, floats, np.zeros(n_state), dt, orders)
@@ -203,11 +217,7 @@ class Schedule:
         nonnegative("speed_filter_s", self.speed_filter_s, "s")
 
 
-MEMORY_KINDS = ("dob-rlc-memory", "rlc-error")
-FOURIER_KINDS = ("dob-rlc", "dob-rlc-pc", "dob-afc")
-
-
-def _check_program(name, orders, gain_speeds, n_grid, map_bins, map_range, dt):
+def _check_program(name, stages, orders, gain_speeds, n_grid, map_bins, map_range, dt):
     """Refuse arrays the kernels cannot run on (they are compiled without bounds checks)."""
     positive("dt", dt, "s")
     speeds = np.asarray(gain_speeds, float)
@@ -216,11 +226,11 @@ def _check_program(name, orders, gain_speeds, n_grid, map_bins, map_range, dt):
                              f"got {gain_speeds!r}")
     if np.any(np.diff(speeds) <= 0):
         raise ParameterError("gain_speeds must be increasing")
-    if name in FOURIER_KINDS and not orders:
+    if stages.store == "fourier" and not orders:
         raise ParameterError(f"{name} needs at least one order, got none")
     if any(not (m > 0 and np.isfinite(m)) for m in orders):
         raise ParameterError(f"orders must be finite and > 0, got {orders!r}")
-    if name in MEMORY_KINDS and n_grid < 1:
+    if stages.store == "table" and n_grid < 1:
         raise ParameterError(f"{name} needs n_grid >= 1 cells, got {n_grid!r}")
     if map_bins:
         lo, hi = map_range

@@ -28,12 +28,11 @@ At a constant operating point the features do not move, and the update is
 the plain phase-compensated ``w <- w + K theta`` of eq. (14) with K of
 ``phase_compensating_gain``: its convergence analysis holds unchanged.
 
-Layout: see :mod:`hdtorque.controllers.blocks`.
+Layout: the ``sched_*`` blocks of :mod:`hdtorque.controllers.schema`.
 """
 
 import numba as nb
 
-from .blocks import SCHEDULE_PER_ORDER, WEIGHTS, schedule_offset
 from .bound_kernel import bound_pair
 from .layout import (
     I_NORD,
@@ -56,6 +55,13 @@ from .layout import (
     S_SCHED_HAVE,
     S_SCHED_SIGN,
     S_SPEED_EST,
+    len_sched_torque_cross,
+    off_sched_speed_cross,
+    off_sched_speed_slopes,
+    off_sched_targets,
+    off_sched_torque_cross,
+    off_sched_torque_slopes,
+    off_weights,
 )
 
 __all__ = ["schedule_deviation", "schedule_shift_torque", "schedule_track", "schedule_update",
@@ -64,12 +70,8 @@ __all__ = ["schedule_deviation", "schedule_shift_torque", "schedule_track", "sch
 
 @nb.njit(cache=True, inline="always")
 def slope_offsets(pi):
-    """Starts of the speed slopes and of the torque slopes (2M each) in the state array.
-
-    The last targets (2M) and the two slopes' cross terms (2M each) follow.
-    """
-    so = schedule_offset(pi)
-    return so, so + 2 * pi[I_NORD]
+    """Starts of the speed slopes and of the torque slopes (2M each) in the state array."""
+    return off_sched_speed_slopes(pi), off_sched_torque_slopes(pi)
 
 
 @nb.njit(cache=True, inline="always")
@@ -108,10 +110,11 @@ def schedule_shift_torque(pi, s, sign):
     With ``sign = -1`` the weights hold for zero torque (as the speed map stores
     them); ``+1`` undoes it.
     """
-    _, sx = slope_offsets(pi)
+    sx = off_sched_torque_slopes(pi)
+    w = off_weights(pi)
     ax = sign * s[S_ANCHOR_X]
     for k in range(2 * pi[I_NORD]):
-        s[WEIGHTS + k] += s[sx + k] * ax
+        s[w + k] += s[sx + k] * ax
 
 
 @nb.njit(cache=True, inline="always")
@@ -124,12 +127,16 @@ def schedule_update(pf, pi, s, speed):
     nord = pi[I_NORD]
     n2 = 2 * nord
     so, sx = slope_offsets(pi)
+    tg = off_sched_targets(pi)
+    cvo = off_sched_speed_cross(pi)
+    cxo = off_sched_torque_cross(pi)
+    w = off_weights(pi)
     length = s[S_ACC_LEN]
     zv = speed_feature(pf, s[S_ACC_V] / length)
     zx = torque_feature(pf, s[S_ACC_R] / length)
     sign = 1.0 if speed >= 0.0 else -1.0
     if s[S_SCHED_SIGN] != sign:
-        for k in range(SCHEDULE_PER_ORDER * nord):
+        for k in range(cxo + len_sched_torque_cross(pi) - so):  # the whole schedule block
             s[so + k] = 0.0
         s[S_SCHED_HAVE] = 0.0
         s[S_R11] = 0.0
@@ -153,19 +160,19 @@ def schedule_update(pf, pi, s, speed):
     det = r11 * r22 - r12 * r12
     for k in range(n2):
         # the revolution ran with w + b (z(t) - a); its mean weight plus K theta:
-        target = s[WEIGHTS + k] + s[so + k] * dv0 + s[sx + k] * dx0
+        target = s[w + k] + s[so + k] * dv0 + s[sx + k] * dx0
         if have:
-            change = target - s[so + 2 * n2 + k]
-            s[so + 3 * n2 + k] = lam * s[so + 3 * n2 + k] + dv * change
-            s[so + 4 * n2 + k] = lam * s[so + 4 * n2 + k] + dx * change
-            cv = s[so + 3 * n2 + k]
-            cx = s[so + 4 * n2 + k]
+            change = target - s[tg + k]
+            s[cvo + k] = lam * s[cvo + k] + dv * change
+            s[cxo + k] = lam * s[cxo + k] + dx * change
+            cv = s[cvo + k]
+            cx = s[cxo + k]
             s[so + k] = (r22 * cv - r12 * cx) / det
             s[sx + k] = (r11 * cx - r12 * cv) / det
-        s[so + 2 * n2 + k] = target
-        s[WEIGHTS + k] = target
+        s[tg + k] = target
+        s[w + k] = target
     for j in range(nord):
-        bound_pair(pf, s, WEIGHTS + 2 * j)
+        bound_pair(pf, s, w + 2 * j)
         bound_pair(pf, s, so + 2 * j)
         bound_pair(pf, s, sx + 2 * j)
     s[S_ANCHOR_V] = zv

@@ -18,6 +18,7 @@ import numpy as np
 from .. import paper
 from ..analysis.orders import RevolutionMetrics, revolution_metrics
 from ..config import Config
+from ..controllers import registry
 from ..controllers.design import ControllerDesign, design_controller
 from ..errors import ConfigError
 from ..plant.physical import PhysicalActuator
@@ -57,7 +58,7 @@ class ScenarioRun:
              "diverged": res.diverged, "diverged_at_revolution": self.diverged_at_revolution,
              "sim_time_s": res.sim_time_s, "wall_s": res.wall_s,
              "real_time_factor": res.real_time_factor}
-        if self.design.name not in ("imc", "dob-feedback"):
+        if self.design.name in registry.learning_kinds():
             d["learned_weights"] = learned_weights(self)
         return d
 

@@ -1,0 +1,1 @@
+"""One module per controller kind; each defines ``KIND`` (see :mod:`.base`)."""

@@ -1,0 +1,29 @@
+"""``dob-rlc``: the paper's DOB-based repetitive learning, Fourier form (eqs. (6), (12)-(17))."""
+
+from __future__ import annotations
+
+from ..program import build_program
+from ..stages import Stages
+from .base import ControllerKind, FourierParams
+
+__all__ = ["KIND", "program", "learner_program"]
+
+
+def learner_program(design, **kw):
+    """IMC + DOB realizations with the learning bounds every learner shares."""
+    s = design.settings
+    reals = [design.imc.k, design.imc.model, design.dob.q_do, design.dob.q_do_pinv]
+    return build_program(design.name, reals, s.dt, bound=s.max_feedforward_nm, leak=s.leak, **kw)
+
+
+def program(design):
+    """Weights of ``orders`` updated once per revolution from d_hat, gain 1 (eq. (14))."""
+    return learner_program(design, orders=design.orders, gain_speeds=design.gain_speeds,
+                           gain_re=design.gain.real, gain_im=design.gain.imag)
+
+
+KIND = ControllerKind(
+    name="dob-rlc", summary="the paper's DOB-based repetitive learning, Fourier form, "
+                            "eqs. (6), (12)-(17)",
+    params=FourierParams, stages=Stages(learns_from="d_hat", store="fourier"), program=program,
+    orders=lambda s: s.orders)

@@ -1,0 +1,290 @@
+"""The layout of a controller program's arrays, declared once as data.
+
+A program is ``(filter bank, ints, floats, state, work)``. This module
+declares every fixed index of the bank and of the four flat arrays and the variable-length
+blocks that follow the fixed part of ``floats`` and ``state``, each block's
+length an expression in the ``ints`` fields. Everything else is generated
+from these tables:
+
+* :mod:`hdtorque.controllers.layout`, the module the compiled kernels
+  import: plain module-level ``int`` constants (numba folds them) and one
+  inlined offset and length function per block (``python -m
+  hdtorque.controllers.schema`` rewrites it; a test checks it is current);
+* :func:`declarations` and :func:`blocks`, the same tables as records, for
+  the C export's header.
+
+Blocks of one array are laid out in the order declared, with no gaps, so an
+offset is the fixed size plus the lengths of the blocks before it: it is
+computed in exactly one generated function.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from pathlib import Path
+
+__all__ = ["FixedArray", "Block", "ARRAYS", "BLOCKS", "declarations", "blocks",
+           "block_length", "generate_layout", "LAYOUT_PATH"]
+
+
+@dataclasses.dataclass(frozen=True)
+class FixedArray:
+    """Fixed part of one program array.
+
+    Attributes
+    ----------
+    array : str
+        ``"bank"`` (filters of the bank), ``"ints"``, ``"floats"``, ``"state"`` or ``"work"``.
+    prefix : str
+        Prefix of the index constants (``I_``, ``P_``, ``S_``, ``W_``).
+    size_name : str
+        Name of the constant holding the fixed part's length.
+    size : int
+        Fixed length (may exceed the number of entries: spare slots).
+    entries : tuple of (str, str)
+        ``(name, doc)`` in index order.
+    """
+
+    array: str
+    prefix: str
+    size_name: str
+    size: int
+    entries: tuple
+
+
+@dataclasses.dataclass(frozen=True)
+class Block:
+    """A variable-length block after the fixed part of ``floats`` or ``state``.
+
+    ``length`` is a sum of products of integers and names of ``ints``
+    entries (``"2*NORD"``, ``"NMAP*2*NORD + NMAP"``).
+    """
+
+    array: str
+    name: str
+    length: str
+    doc: str
+
+
+INTS = FixedArray("ints", "I_", "N_INTS", 12, (
+    ("KIND", "index of the controller kind in the registry"),
+    ("NORD", "number M of learned orders (Fourier store)"),
+    ("NSPEED", "points of the speed grid of the learning-gain table"),
+    ("NGRID", "cells N of the angle table over one revolution (table store)"),
+    ("LEAD", "phase lead of the table update along the rotation, cells"),
+    ("NMAP", "speed bins B of the learned-weight map (0: no map)"),
+    ("SCHED", "1: Fourier weights scheduled on speed and torque (schedule_kernel)"),
+    ("DOB", "0: no DOB; 1: DOB estimate d_hat beside the IMC loop, eq. (6); "
+            "2: DOB inside the real-time loop"),
+    ("SIGNAL", "what is learned from: 0 nothing, 1 d_hat, 2 the tracking error r - y"),
+    ("STORE", "0: nothing learned; 1: Fourier weights; 2: angle table"),
+    ("CONTINUOUS", "1: Fourier weights adapted every sample instead of once per revolution"),
+))
+
+FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 12, (
+    ("DT", "sample period, s"),
+    ("GAIN", "learning gain (table update: dimensionless; continuous Fourier: 1/s)"),
+    ("WMAX", "bound of each learned component (cos/sin pair magnitude, table cell), Nm"),
+    ("MAP_LO", "lowest speed of the map, rad/s (motor)"),
+    ("MAP_HI", "highest speed of the map, rad/s (motor)"),
+    ("LEAK", "leakage per update (0: none)"),
+    ("SCHED_FORGET", "schedule: forgetting factor of the slopes' least squares, per revolution"),
+    ("SCHED_RIDGE", "schedule: ridge of the slopes' least squares (feature units squared)"),
+    ("SCHED_SPEED", "schedule: speed feature scale, rad/s (0: no speed feature)"),
+    ("SCHED_TORQUE", "schedule: torque feature scale, Nm (0: no torque feature)"),
+    ("SPEED_ALPHA", "smoothing factor of the speed estimate per sample, min(dt/tau, 1)"),
+))
+
+STATE = FixedArray("state", "S_", "N_FIXED_STATES", 24, (
+    ("ENTRY", "revolution boundary (units of 2 pi) through which the current one was entered"),
+    ("ENTRY_VALID", "1 when S_ENTRY is known"),
+    ("CELL", "floor(q_m / 2 pi) at the previous sample"),
+    ("QPREV", "q_m at the previous sample, rad"),
+    ("ACC_LEN", "angle travelled in the current revolution, rad"),
+    ("NSAMP", "samples in the current revolution"),
+    ("NUPD", "number of learning updates so far"),
+    ("INIT", "1 after the first sample"),
+    ("LAST_SPEED", "mean speed of the last complete revolution, rad/s"),
+    ("PREV_SPEED", "mean speed of the revolution before, rad/s"),
+    ("MAP_SIGN", "direction of rotation the speed map was learned in (0: empty)"),
+    ("SPEED_EST", "low-passed motor speed, rad/s"),
+    ("ACC_V", "integral of |speed estimate| |dq| over the current revolution"),
+    ("ACC_R", "integral of r |dq| over the current revolution, Nm rad"),
+    ("ANCHOR_V", "schedule: speed feature the live weights hold for"),
+    ("ANCHOR_X", "schedule: torque feature the live weights hold for"),
+    ("SCHED_HAVE", "schedule: 1 once a revolution's target is stored"),
+    ("PREV_ZV", "schedule: speed feature of the last revolution"),
+    ("PREV_X", "schedule: torque feature of the last revolution"),
+    ("R11", "schedule: information matrix of the features' changes, (1, 1)"),
+    ("R12", "schedule: information matrix, (1, 2)"),
+    ("R22", "schedule: information matrix, (2, 2)"),
+    ("SCHED_SIGN", "schedule: direction of rotation the slopes were learned in"),
+))
+
+WORK = FixedArray("work", "W_", "N_WORK", 8, (
+    ("UFB", "IMC feedback command u_fb, Nm"),
+    ("YM", "internal-model output, Nm"),
+    ("E", "IMC feedback signal r - (y - y_model), Nm"),
+    ("UFF", "learned feedforward u_ff, Nm"),
+    ("DHAT", "DOB estimate of the compensation error, eq. (6), Nm"),
+    ("U", "total command, Nm"),
+    ("EVENT", "1 when this sample completed a revolution and updated the learning"),
+))
+
+BANK = FixedArray("bank", "F_", "N_FILTERS", 4, (
+    ("K", "IMC controller Q_im P_n^-1, eq. (4) and Fig. 2"),
+    ("MODEL", "internal model P_n, eq. (1)"),
+    ("QU", "Q_do acting on the command, eq. (6)"),
+    ("QY", "Q_do P_n^-1 acting on the measured torque, eq. (6)"),
+))
+
+ARRAYS = (BANK, INTS, FLOATS, STATE, WORK)
+
+BLOCKS = (
+    Block("floats", "orders", "NORD", "learned orders m, cycles/rev"),
+    Block("floats", "gain_speeds", "NSPEED", "|motor speed| grid of the gain table, rad/s"),
+    Block("floats", "gain_re", "NSPEED*NORD", "real part of the gain per (speed, order)"),
+    Block("floats", "gain_im", "NSPEED*NORD", "imaginary part of the gain per (speed, order)"),
+    Block("floats", "alpha", "NGRID", "circular convolution kernel of the table's alpha"),
+    Block("state", "weights", "2*NORD", "learned cos/sin weights per order, Nm"),
+    Block("state", "weight_acc", "2*NORD", "their accumulators over the revolution, eq. (12)"),
+    Block("state", "table", "NGRID", "angle table of the learned feedforward, Nm"),
+    Block("state", "table_signal", "NGRID", "accumulated signal |dq| per cell"),
+    Block("state", "table_angle", "NGRID", "accumulated angle |dq| per cell, rad"),
+    Block("state", "table_scratch", "NGRID", "scratch row of the alpha convolution"),
+    Block("state", "map_weights", "NMAP*2*NORD", "speed map: 2M weights per bin"),
+    Block("state", "map_flags", "NMAP", "speed map: 1 where a bin holds weights"),
+    Block("state", "sched_speed_slopes", "SCHED*2*NORD", "schedule: speed slopes b_v"),
+    Block("state", "sched_torque_slopes", "SCHED*2*NORD", "schedule: torque slopes b_x"),
+    Block("state", "sched_targets", "SCHED*2*NORD", "schedule: last revolution's target"),
+    Block("state", "sched_speed_cross", "SCHED*2*NORD", "schedule: cross terms of b_v's LSQ"),
+    Block("state", "sched_torque_cross", "SCHED*2*NORD", "schedule: cross terms of b_x's LSQ"),
+)
+
+_FIXED = {a.array: a for a in ARRAYS}
+_INT_NAMES = tuple(name for name, _ in INTS.entries)
+_TOKEN = re.compile(r"[A-Z_][A-Z0-9_]*|\d+|[+*]")
+
+
+def declarations() -> list:
+    """Every fixed index as ``(array, constant, index, doc)``, plus each array's size."""
+    out = []
+    for a in ARRAYS:
+        out += [(a.array, a.prefix + name, i, doc) for i, (name, doc) in enumerate(a.entries)]
+        out.append((a.array, a.size_name, a.size, f"length of the fixed part of {a.array}"))
+    return out
+
+
+def blocks() -> list:
+    """Every variable block as ``(array, name, length expression, doc)``, in layout order."""
+    return [(b.array, b.name, b.length, b.doc) for b in BLOCKS]
+
+
+def _tokens(expr: str) -> list:
+    toks = _TOKEN.findall(expr)
+    if "".join(toks) != expr.replace(" ", ""):
+        raise ValueError(f"block length must be a sum of products of ints names and "
+                         f"integers, got {expr!r}")
+    for t in toks:
+        if t[0].isalpha() and t not in _INT_NAMES:
+            raise ValueError(f"block length names unknown ints field {t!r} in {expr!r}")
+    return toks
+
+
+def _monomials(expr: str) -> dict:
+    """``expr`` as {sorted tuple of ints names: integer coefficient}."""
+    out: dict = {}
+    for term in "".join(_tokens(expr)).split("+"):
+        coef, names = 1, []
+        for factor in term.split("*"):
+            if factor.isdigit():
+                coef *= int(factor)
+            else:
+                names.append(factor)
+        key = tuple(sorted(names))
+        out[key] = out.get(key, 0) + coef
+    return out
+
+
+def _sum(polys) -> dict:
+    out: dict = {}
+    for p in polys:
+        for k, c in p.items():
+            out[k] = out.get(k, 0) + c
+    return out
+
+
+def block_length(block: Block, ints) -> int:
+    """Length of ``block`` for a program with these ``ints`` (Python side)."""
+    env = {name: int(ints[i]) for i, name in enumerate(_INT_NAMES)}
+    total = 0
+    for names, coef in _monomials(block.length).items():
+        for n in names:
+            coef *= env[n]
+        total += coef
+    return total
+
+
+def _numba_expr(poly: dict, const: str = "") -> str:
+    terms = [const] if const else []
+    for names, coef in sorted(poly.items(), key=lambda kc: (len(kc[0]), kc[0])):
+        factors = ([str(coef)] if coef != 1 or not names else []) + [f"pi[I_{n}]" for n in names]
+        if coef:
+            terms.append(" * ".join(factors))
+    return " + ".join(terms) or "0"
+
+
+def generate_layout() -> str:
+    """Source of :mod:`hdtorque.controllers.layout`."""
+    names = []
+    lines = []
+    for a in ARRAYS:
+        lines.append(f"\n# {a.array}")
+        for i, (name, doc) in enumerate(a.entries):
+            lines += [f"#: {doc}", f"{a.prefix}{name} = {i}"]
+            names.append(a.prefix + name)
+        if len(a.entries) > a.size:
+            raise ValueError(f"{a.array} declares {len(a.entries)} entries in {a.size} slots")
+        lines += [f"#: length of the fixed part of {a.array}", f"{a.size_name} = {a.size}"]
+        names.append(a.size_name)
+    funcs = []
+    for array in ("floats", "state"):
+        const = _FIXED[array].size_name
+        before: list = []
+        for b in (b for b in BLOCKS if b.array == array):
+            poly = _monomials(b.length)
+            funcs += ["", "", _JIT, f"def off_{b.name}(pi):",
+                      f'    """Start of {b.name} in {array}: {b.doc}."""',
+                      f"    return {_numba_expr(_sum(before), const)}",
+                      "", "", _JIT, f"def len_{b.name}(pi):",
+                      f'    """Length of {b.name} in {array} ({b.length})."""',
+                      f"    return {_numba_expr(poly)}"]
+            names += [f"off_{b.name}", f"len_{b.name}"]
+            before.append(poly)
+        size = "floats_size" if array == "floats" else "state_size"
+        funcs += ["", "", _JIT, f"def {size}(pi):",
+                  f'    """Length of the {array} array of a program with these ints."""',
+                  f"    return {_numba_expr(_sum(before), const)}"]
+        names.append(size)
+    all_lines = ["__all__ = ["] + [f'    "{n}",' for n in names] + ["]"]
+    return "\n".join([_HEADER, "import numba as nb", "", *all_lines, *lines, *funcs]) + "\n"
+
+
+_JIT = "@nb.njit(cache=True, inline=\"always\")"
+_HEADER = '''# ruff: noqa: E501
+"""Index constants and block offsets of controller programs (GENERATED, do not edit).
+
+Generated from :mod:`hdtorque.controllers.schema` by
+``python -m hdtorque.controllers.schema``; ``tests/controllers/test_schema.py``
+fails when this file and the schema disagree. The constants are plain ints
+(numba folds them); ``off_<block>(ints)`` and ``len_<block>(ints)`` give each
+variable block's start and length, from compiled kernels and Python alike.
+"""
+'''
+
+#: The generated module.
+LAYOUT_PATH = Path(__file__).with_name("layout.py")
+
+if __name__ == "__main__":
+    LAYOUT_PATH.write_text(generate_layout())
