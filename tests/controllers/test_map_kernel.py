@@ -1,0 +1,103 @@
+"""The speed map of learned weights (``dob-rlc-pc``): store, lookup, reversal, and in the loop."""
+
+import math
+
+import numpy as np
+import pytest
+
+from hdtorque.controllers import ControllerSettings, design_controller
+from hdtorque.controllers.layout import (
+    P_MAP_LO,
+    S_MAP_SIGN,
+    off_map_flags,
+    off_map_weights,
+    off_weights,
+)
+from hdtorque.controllers.map_kernel import map_bin_width, map_lookup, map_store
+
+
+def _program(bins=4):
+    s = ControllerSettings(name="dob-rlc-pc", pc_orders=(2.0,), pc_map_bins=bins,
+                           pc_speed_min_rps=1.0, pc_speed_max_rps=5.0, pc_speed_points=4,
+                           pc_schedule_forgetting=0.0)
+    return design_controller(s).program()
+
+
+def _centre(pf, pi, b):
+    return pf[P_MAP_LO] + (b + 0.5) * map_bin_width(pf, pi)
+
+
+def test_store_fills_both_neighbouring_empty_bins_with_the_weights():
+    p = _program()
+    pf, pi, s = p.floats, p.ints, p.state0.copy()
+    w = off_weights(pi)
+    s[w:w + 2] = [1.0, -2.0]
+    map_store(pf, pi, s, _centre(pf, pi, 1), w)
+    flags = s[off_map_flags(pi):off_map_flags(pi) + 4]
+    assert flags.tolist() == [0.0, 1.0, 1.0, 0.0]  # bins 1 and 2 around the speed
+    mw = off_map_weights(pi)
+    assert s[mw + 2:mw + 6].tolist() == [1.0, -2.0, 1.0, -2.0]
+    assert s[S_MAP_SIGN] == 1.0
+
+
+def test_store_averages_into_a_filled_bin_by_its_interpolation_weight():
+    p = _program()
+    pf, pi, s = p.floats, p.ints, p.state0.copy()
+    w = off_weights(pi)
+    mw = off_map_weights(pi)
+    s[w:w + 2] = [1.0, 0.0]
+    map_store(pf, pi, s, _centre(pf, pi, 1), w)  # bins 1 and 2 hold 1
+    s[w:w + 2] = [3.0, 0.0]
+    quarter = _centre(pf, pi, 1) + 0.25 * map_bin_width(pf, pi)
+    map_store(pf, pi, s, quarter, w)
+    assert s[mw + 2] == pytest.approx(1.0 + 0.75 * (3.0 - 1.0), rel=1e-14)  # bin 1 by 3/4
+    assert s[mw + 4] == pytest.approx(1.0 + 0.25 * (3.0 - 1.0), rel=1e-14)  # bin 2 by 1/4
+
+
+def test_lookup_interpolates_between_learned_bins_and_refuses_elsewhere():
+    p = _program()
+    pf, pi, s = p.floats, p.ints, p.state0.copy()
+    w = off_weights(pi)
+    s[w:w + 2] = [1.0, 2.0]
+    map_store(pf, pi, s, _centre(pf, pi, 1), w)
+    s[w:w + 2] = [3.0, 4.0]
+    map_store(pf, pi, s, _centre(pf, pi, 2), w)
+    s[w:w + 2] = 0.0
+    mid = 0.5 * (_centre(pf, pi, 1) + _centre(pf, pi, 2))
+    assert map_lookup(pf, pi, s, mid, w)
+    assert np.allclose(s[w:w + 2], [2.0, 3.0])
+    assert not map_lookup(pf, pi, s, _centre(pf, pi, 3) + 1.0, w)  # nothing learned above
+    assert not map_lookup(pf, pi, s, -mid, w)                      # the other direction
+
+
+def test_a_reversal_clears_the_map():
+    p = _program()
+    pf, pi, s = p.floats, p.ints, p.state0.copy()
+    w = off_weights(pi)
+    s[w:w + 2] = [1.0, 2.0]
+    map_store(pf, pi, s, _centre(pf, pi, 1), w)
+    map_store(pf, pi, s, -_centre(pf, pi, 3), w)
+    flags = s[off_map_flags(pi):off_map_flags(pi) + 4]
+    assert flags.tolist() == [0.0, 0.0, 1.0, 1.0]  # bins 1 and 2 forgotten, 2 and 3 stored
+    assert s[S_MAP_SIGN] == -1.0
+
+
+def test_the_controller_stores_its_weights_in_the_map_each_revolution():
+    prog = _program(bins=8)
+    from hdtorque.controllers import Controller
+
+    ctrl = Controller(prog)
+    dt = prog.dt
+    w = 2 * math.pi * 2.0
+    for k in range(int(2.2 / dt)):
+        q = w * k * dt
+        ctrl.step(0.0, 0.3 * math.cos(2 * q), q)
+    s = ctrl.learned_state()
+    pi = prog.ints
+    assert ctrl.revolutions_learned >= 3
+    flags = s[off_map_flags(pi):off_map_flags(pi) + 8]
+    assert flags.sum() >= 1.0
+    b = int(np.argmax(flags))
+    stored = s[off_map_weights(pi) + 2 * b:off_map_weights(pi) + 2 * b + 2]
+    assert np.all(stored != 0.0)
+    assert np.allclose(stored, s[off_weights(pi):off_weights(pi) + 2], rtol=0.5)
