@@ -27,7 +27,7 @@ def _program(**kw):
 
 
 def _revolution(pf, pi, s, torque, weights):
-    """End a revolution of mean torque ``torque`` (speed feature 0) whose update gave ``weights``."""
+    """End a revolution of mean torque ``torque`` (speed feature 0), updated to ``weights``."""
     w = off_weights(pi)
     s[w:w + 2] = weights
     s[S_ACC_LEN] = 2 * math.pi

@@ -87,3 +87,8 @@ def test_harmonic():
 
 def test_nominal_settings_default_is_paper():
     assert NominalSettings().plant() is None
+
+
+def test_nan_map_range_is_refused():
+    with pytest.raises(ParameterError, match="pc_speed_max_rps must be a finite number"):
+        ControllerSettings(name="dob-rlc-pc", pc_speed_max_rps=math.nan)
