@@ -9,12 +9,13 @@ import control
 import numpy as np
 
 from .. import paper
-from .._validate import below_nyquist, positive
-from ..errors import DesignError, ParameterError
+from ..errors import DesignError
 from ..lti.realize import METHODS, DiscreteLTI, as_zpk, discretize, zpk_inverse, zpk_product
+from .params import BelowNyquist, IfGiven, OneOf, Positive, param, validate
 from .program import Controller, ControllerProgram, build_program
 
-__all__ = ["DEFAULT_WC", "ImcParams", "ImcDesign", "design_imc", "check_invertible"]
+__all__ = ["DEFAULT_WC", "ImcParams", "ImcDesign", "design_imc", "check_invertible",
+           "DT_RULES", "WC_RULES"]
 
 #: Default closed-loop pole of Q_im, rad/s (2 pi x 40 Hz). Chosen for the
 #: paper's actuator: above the 32.6 Hz resonance, so IMC damps it and tracks
@@ -23,6 +24,10 @@ __all__ = ["DEFAULT_WC", "ImcParams", "ImcDesign", "design_imc", "check_invertib
 #: stiffening gear) and that the order-2 ripple (23 Hz at 11.4 rps) is only
 #: partly rejected, which is what the paper's Figs. 5-7 show for IMC alone.
 DEFAULT_WC = 2 * math.pi * 40.0
+#: Constraints of the sample period (shared by every parameter record holding one).
+DT_RULES = (Positive(),)
+#: Constraints of the IMC pole: > 0 and wc / (2 pi) below the Nyquist frequency.
+WC_RULES = (Positive(), BelowNyquist(1 / (2 * math.pi), "wc/(2 pi)"))
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -48,19 +53,13 @@ class ImcParams:
     hdtorque.errors.ParameterError: wc must be > 0 rad/s, got -3.0
     """
 
-    wc: float = DEFAULT_WC
-    method: str = "tustin"
-    prewarp_hz: float | None = None
-    dt: float = paper.TS
+    dt: float = param(paper.TS, "s", "sample period", *DT_RULES)
+    wc: float = param(DEFAULT_WC, "rad/s", "pole of Q_im, eq. (4)", *WC_RULES)
+    method: str = param("tustin", "-", "discretization", OneOf(METHODS + ("bilinear",)))
+    prewarp_hz: float | None = param(None, "Hz", "Tustin prewarp frequency",
+                                     IfGiven(BelowNyquist()))
 
-    def __post_init__(self):
-        positive("dt", self.dt, "s")
-        positive("wc", self.wc, "rad/s")
-        below_nyquist("wc/(2 pi)", self.wc / (2 * math.pi), self.dt)
-        if self.method not in METHODS and self.method != "bilinear":
-            raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {self.method!r}")
-        if self.prewarp_hz is not None:
-            below_nyquist("prewarp_hz", self.prewarp_hz, self.dt)
+    __post_init__ = validate
 
 
 def check_invertible(plant, *, name: str = "nominal plant", max_relative_degree: int = 4):

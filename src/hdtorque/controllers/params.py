@@ -15,7 +15,7 @@ from .._validate import below_nyquist, in_range, nonnegative, positive
 from ..errors import ParameterError
 
 __all__ = ["param", "validate", "Positive", "NonNegative", "Interval", "Integer", "OneOf",
-           "BelowNyquist", "Orders", "Above", "constraint_text"]
+           "BelowNyquist", "Orders", "Above", "IfGiven", "constraint_text"]
 
 
 def param(default, unit: str, doc: str, *constraints, source: str = "", kind: str = ""):
@@ -185,3 +185,16 @@ class Above:
     def __str__(self):
         return f"> {self.other}"
 
+
+
+@dataclasses.dataclass(frozen=True)
+class IfGiven:
+    """``rule`` unless the value is None (an optional parameter)."""
+
+    rule: object
+
+    def __call__(self, name, value, unit, record):
+        return value if value is None else self.rule(name, value, unit, record)
+
+    def __str__(self):
+        return f"None or {self.rule}"

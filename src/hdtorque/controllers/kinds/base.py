@@ -18,7 +18,7 @@ import numpy as np
 
 from ... import paper
 from ...lti.realize import METHODS
-from ..imc import DEFAULT_WC
+from ..imc import DEFAULT_WC, DT_RULES, WC_RULES
 from ..params import BelowNyquist, Integer, Interval, OneOf, Orders, Positive, param, validate
 from ..stages import Stages
 
@@ -30,9 +30,9 @@ __all__ = ["ControllerKind", "ImcLoopParams", "DobParams", "LearnerParams", "Fou
 class ImcLoopParams:
     """The IMC real-time loop every kind runs (section 2.2)."""
 
-    dt: float = param(paper.TS, "s", "sample period", Positive(), source="paper: 0.1024 ms")
+    dt: float = param(paper.TS, "s", "sample period", *DT_RULES, source="paper: 0.1024 ms")
     wc: float = param(DEFAULT_WC, "rad/s", "IMC pole of Q_im = wc^4/(s+wc)^4, eq. (4)",
-                      Positive(), BelowNyquist(1 / (2 * math.pi), "wc/(2 pi)"))
+                      *WC_RULES)
     method: str = param("tustin", "-", "discretization of the controller: tustin, zoh, matched",
                         OneOf(METHODS))
 
