@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 from hdtorque import paper
-from hdtorque.analysis.loops import learning_gain, learning_gain_discrete
 from hdtorque.analysis.stability import (
     condition_8,
     condition_9,
@@ -15,6 +14,7 @@ from hdtorque.analysis.stability import (
     plant_cases,
 )
 from hdtorque.controllers.design import design_controller
+from hdtorque.controllers.loops import learning_gain, learning_gain_discrete
 from hdtorque.controllers.settings import ControllerSettings
 from hdtorque.errors import DesignError
 from hdtorque.plant.physical import ActuatorParams, PhysicalActuator

@@ -1,11 +1,11 @@
 """Stability conditions, steady-state predictions, order spectra and metrics."""
 
+from ..controllers.loops import learning_gain, learning_gain_discrete, zpk_response
 from .comparison import ComparisonRow, compare_runs
 from .condition_8 import Condition8Result, condition_8
 from .condition_9 import Condition9Result, condition_9
 from .condition_15 import Condition15Result, condition_15, convergence_limit_rps
 from .loop_models import PlantCase, linearized_plant, plant_cases
-from .loops import learning_gain, learning_gain_discrete, zpk_response
 from .orders import (
     OrderSpectrum,
     RevolutionMetrics,

@@ -17,7 +17,7 @@ nominal plant, Q_im IMC filter (eq. (4)), Q_do DOB filter,
 
 Every condition is evaluated twice: with the continuous transfer functions of
 the paper, and with the discrete realizations the runtime kernels run on the
-ZOH-sampled plant (:func:`hdtorque.analysis.loops.learning_gain_discrete`).
+ZOH-sampled plant (:func:`hdtorque.controllers.loops.learning_gain_discrete`).
 The conditions themselves are in :mod:`hdtorque.analysis.condition_8`,
 :mod:`~hdtorque.analysis.condition_9` and :mod:`~hdtorque.analysis.condition_15`, the
 plants and frequency responses in :mod:`hdtorque.analysis.loop_models`; this
@@ -57,6 +57,7 @@ import math
 
 import numpy as np
 
+from ..controllers import registry
 from ..errors import DesignError
 from .condition_8 import Condition8Result, condition_8
 from .condition_9 import Condition9Result, condition_9
@@ -226,7 +227,7 @@ def stability_report(design, plant=None, *, speeds_rps=None, actuator=None,
     (False, [0.435, 2.526])
     """
     name = design.settings.name
-    if name == "dob-feedback":
+    if name not in registry.imc_loop_kinds():
         raise DesignError("stability analysis covers IMC and the learning controllers; "
                           "dob-feedback has its DOB inside the real-time loop")
     v = check_speeds(speed_grid(1.0, 100.0, 1.0) if speeds_rps is None else speeds_rps)

@@ -4,16 +4,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..analysis.loop_models import FOURIER_KINDS, MEMORY_KINDS
 from ..analysis.stability import condition_warnings
 from ..config import Config
+from ..controllers import registry
 from ..errors import HdtorqueError
 from .scenario import Scenario, build_scenario
 
 __all__ = ["CHECKED_KINDS", "scenario_speeds", "scenario_warnings"]
 
 #: Controllers whose real-time loop is IMC: conditions (8), (9) and (15) describe them.
-CHECKED_KINDS = FOURIER_KINDS + MEMORY_KINDS + ("imc", "rlc-error", "dob-afc")
+CHECKED_KINDS = registry.imc_loop_kinds()
 
 
 def scenario_speeds(config: Config) -> np.ndarray:

@@ -11,6 +11,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..controllers import registry
 from .output import output_dir, to_json
 
 if TYPE_CHECKING:
@@ -19,8 +20,8 @@ if TYPE_CHECKING:
 
 __all__ = ["DEFAULT_CONTROLLERS", "DEMO_SCENARIOS", "DemoResult", "run_demo", "write_report"]
 
-DEFAULT_CONTROLLERS = ("imc", "dob-rlc", "dob-rlc-memory", "rlc-error", "dob-feedback",
-                       "dob-afc", "dob-rlc-pc")
+#: Every registered controller kind, in registry order.
+DEFAULT_CONTROLLERS = registry.names()
 #: The two experiments of section 3.3 (Figs. 5 and 6).
 DEMO_SCENARIOS = ("quasi-constant", "variable-speed")
 

@@ -25,6 +25,7 @@ from .. import paper
 from ..analysis.loop_models import PlantCase, linearized_plant
 from ..analysis.orders import RevolutionMetrics, revolution_metrics
 from ..config import Config
+from ..controllers import registry
 from ..controllers.design import ControllerDesign, design_controller
 from ..errors import ConfigError
 from ..plant.physical import PhysicalActuator
@@ -176,7 +177,7 @@ class ScenarioRun:
              "diverged": res.diverged, "diverged_at_revolution": self.diverged_at_revolution,
              "sim_time_s": res.sim_time_s, "wall_s": res.wall_s,
              "real_time_factor": res.real_time_factor}
-        if self.design.name not in ("imc", "dob-feedback"):
+        if self.design.name in registry.learning_kinds():
             d["learned_weights"] = learned_weights(self)
         return d
 

@@ -27,8 +27,8 @@ def bode(
     The nominal plant is P_n(s) of eq. (1), or the model in ``nominal.model_file``.
     """
     from .. import paper
-    from ..analysis.loops import zpk_response
     from ..app.scenario import nominal_model
+    from ..controllers.loops import zpk_response
     from ..plant.physical import PhysicalActuator
     from ..plots.bode import plot_bode
 
