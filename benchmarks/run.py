@@ -42,7 +42,7 @@ from hdtorque.plant.physical import ActuatorParams, PhysicalActuator
 from hdtorque.sim import Reference, simulate
 
 TOLERANCE = 1e-9
-TARGET_REAL_TIME = 300.0
+TARGET_REAL_TIME = 400.0
 TARGET_SPEEDUP = 500.0
 OUT = Path(__file__).resolve().parents[1] / "out" / "bench.json"
 
@@ -53,11 +53,11 @@ def _setup():
     return PhysicalActuator(params), design_imc(ImcParams()), Reference.quasi_constant()
 
 
-def _best_hdtorque(act, design, ref, duration, repeats):
+def _best_hdtorque(act, design, ref, duration, repeats, *, trace=True):
     """Best-of-``repeats`` run of :func:`simulate` (its ``wall_s`` excludes compilation)."""
     best = None
     for _ in range(repeats):
-        res = simulate(act, design, ref, duration=duration)
+        res = simulate(act, design, ref, duration=duration, trace=trace)
         if best is None or res.wall_s < best.wall_s:
             best = res
     return best
@@ -106,8 +106,8 @@ def main(argv=None) -> int:
     err_r = float(np.max(np.abs(res.r - r_pc))) / float(np.max(np.abs(r_pc)))
     agree = bool(y_pc.shape == res.y.shape and np.all(np.isfinite(y_pc)) and err_y <= TOLERANCE)
 
-    # hdtorque's real-time factor on a longer run
-    long = _best_hdtorque(act, design, ref, args.long, args.long_repeats)
+    # hdtorque's real-time factor on a longer run (no trace: per-revolution metrics only)
+    long = _best_hdtorque(act, design, ref, args.long, args.long_repeats, trace=False)
 
     speedup = pc_wall / res.wall_s
     rtf_long = long.real_time_factor
@@ -127,9 +127,10 @@ def main(argv=None) -> int:
         "speedup": speedup,
         "long_run": {"sim_time_s": long.sim_time_s, "wall_s": long.wall_s,
                      "repeats": args.long_repeats, "real_time_factor": rtf_long,
-                     "ns_per_sample": long.wall_s / long.t.size * 1e9},
+                     "ns_per_sample": long.wall_s / long.samples * 1e9},
         "targets": {"real_time_factor": TARGET_REAL_TIME, "speedup": TARGET_SPEEDUP,
-                    "real_time_met": bool(rtf_long >= TARGET_REAL_TIME),
+                    "real_time_met": bool(min(rtf_long, res.real_time_factor)
+                                          >= TARGET_REAL_TIME),
                     "speedup_met": bool(speedup >= TARGET_SPEEDUP)},
         "environment": {"python": platform.python_version(), "numpy": np.__version__,
                         "numba": numba.__version__, "control": control.__version__,
@@ -148,7 +149,8 @@ def main(argv=None) -> int:
           f"(max|y| {scale:.1f} Nm; u {err_u:.1e}, r {err_r:.1e}), tolerance {TOLERANCE:.0e}: "
           f"{'PASS' if agree else 'FAIL'}")
     print(f"  hdtorque        {res.wall_s * 1e3:10.2f} ms  (best of {args.repeats}, "
-          f"{res.real_time_factor:,.0f}x real time)")
+          f"{res.real_time_factor:,.0f}x real time, target >= {TARGET_REAL_TIME:.0f}x: "
+          f"{met(res.real_time_factor >= TARGET_REAL_TIME)})")
     print(f"  python-control  {pc_wall * 1e3:10.2f} ms  (best of {args.pc_repeats}, "
           f"{sim_s / pc_wall:.2f}x real time, {pc_wall / n * 1e6:.0f} us/sample)")
     print(f"  speed-up        {speedup:10,.0f}x   (target >= {TARGET_SPEEDUP:.0f}x: "

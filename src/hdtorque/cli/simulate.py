@@ -26,6 +26,8 @@ def simulate_command(
     out: Path = typer.Option(None, "--out", help="Directory for result.json and plots."),
     plot: bool = typer.Option(False, "--plot", help="Write Fig. 5/6-style PNGs (to --out, "
                                                     "default out/)."),
+    trace: bool = typer.Option(False, "--trace", help="Record every sample (memory grows with "
+                                                      "the run; implied by --plot)."),
 ) -> None:
     """Simulate a scenario on the physical actuator model."""
     from ..sim.scenarios import run_scenario
@@ -35,7 +37,7 @@ def simulate_command(
         extra["controller.name"] = json.dumps(controller)
     cfg = config_from(config, set_, **extra)
     _warn_condition_15(cfg)
-    run = run_scenario(cfg)
+    run = run_scenario(cfg, trace=trace or plot)
     data = run.to_dict()
     if out is not None:
         output_dir(out)

@@ -1,12 +1,46 @@
-"""Index layout of the physical actuator's parameter and state arrays."""
+"""Index layout of the plant programs' arrays (see :mod:`hdtorque.plant.program`).
+
+* ``io``: the sensor and D/A converter of every plant, and the plant kind flag;
+* ``pf``: the physical actuator's parameters (``PP_*``) or the linear plant's
+  disturbance (``LP_*``);
+* ``x``: the physical actuator's state (``X_*``) and the D/A converter's held
+  command ``X_HELD`` (both plants).
+"""
 
 __all__ = [
+    "PLANT_LINEAR", "PLANT_PHYSICAL",
+    "IO_NOISE_STD", "IO_RESOLUTION", "IO_DAC_BITS", "IO_DAC_RANGE", "IO_DELAY", "IO_SEED",
+    "IO_IDEAL_TRACKING", "IO_KIND", "N_IO",
+    "LP_Q0", "LP_SPEED", "LP_STEP", "LP_T_STEP", "LP_NHARM", "X_HELD", "X_SQ", "X_CQ", "X_QSC",
+    "N_XS",
     "PP_GEAR", "PP_JM", "PP_JL", "PP_BM", "PP_TC", "PP_WS", "PP_C", "PP_WE", "PP_ZE",
     "PP_G", "PP_K1", "PP_K2", "PP_K3", "PP_D1", "PP_D2", "PP_T1", "PP_T2", "PP_NSUB",
     "PP_CLAMP", "PP_NKE", "PP_KE_INTEGER", "PP_KE_TRIG", "PP_INV_JM", "PP_INV_JL", "PP_WE2",
     "PP_2ZW", "N_PP_FIXED", "MAX_KE",
     "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X",
 ]
+
+PLANT_LINEAR = 0
+PLANT_PHYSICAL = 1
+
+# sensor, D/A converter and computation delay (every plant)
+IO_NOISE_STD = 0     # torque-sensor noise, Nm rms
+IO_RESOLUTION = 1    # torque-sensor resolution, Nm (0: none)
+IO_DAC_BITS = 2      # D/A converter bits (0: ideal)
+IO_DAC_RANGE = 3     # D/A full scale, +- Nm (load side)
+IO_DELAY = 4         # samples of computation delay (0 or 1)
+IO_SEED = 5          # noise seed
+IO_IDEAL_TRACKING = 6  # 1: the sensed torque is forced to equal r (physical plant only)
+IO_KIND = 7          # PLANT_LINEAR or PLANT_PHYSICAL
+N_IO = 8
+
+# linear plant: [q0, speed, step, t_step, n_harm, (order, amp, phase) * n_harm,
+#                n_sin, (amp, freq_hz, phase) * n_sin]
+LP_Q0 = 0
+LP_SPEED = 1   # motor speed, rad/s
+LP_STEP = 2
+LP_T_STEP = 3
+LP_NHARM = 4
 
 PP_GEAR = 0   # gear ratio N
 PP_JM = 1     # motor + wave-generator inertia, load side, kg m^2
@@ -44,3 +78,8 @@ X_WM = 3      # its speed, rad/s
 X_THL = 4     # load angle, rad
 X_WL = 5      # load speed, rad/s
 N_X = 6
+X_HELD = 6    # command held by the D/A converter (the one-sample delay), Nm
+X_SQ = 7      # sin(q_m) and cos(q_m) at the motor angle X_QSC (load side), computed by
+X_CQ = 8      # the sensor read and reused by the first RK4 stage of the same sample
+X_QSC = 9
+N_XS = 10     # length of a plant program's state x

@@ -12,6 +12,8 @@ from .._validate import finite, nonnegative
 from ..errors import DesignError, ParameterError
 from ..lti.kernels import make_bank
 from ..lti.realize import METHODS, discretize
+from .layout import PLANT_LINEAR
+from .program import PlantProgram, sensor_array, state
 
 __all__ = ["Harmonic", "LinearPlant"]
 
@@ -98,8 +100,11 @@ class LinearPlant:
                               f"discrete poles {r.poles()} reach the unit circle")
         return r
 
-    def sim_arrays(self, dt: float):
-        """``(bank, lp)``: filter bank of P and the disturbance array of the core."""
+    def program(self, dt: float) -> PlantProgram:
+        """The plant program of the compiled loops: P's bank and the disturbance ``LP_*``.
+
+        The sensor and D/A converter are ideal (no noise, no quantization, no delay).
+        """
         bank = make_bank([self.realization(dt)])
         lp = [self.q0, 2 * math.pi * self.speed_rps, self.step, self.step_time,
               len(self.harmonics)]
@@ -108,4 +113,9 @@ class LinearPlant:
         lp.append(len(self.sinusoids))
         for a, f, p in self.sinusoids:
             lp += [float(a), float(f), float(p)]
-        return bank, np.asarray(lp, float)
+        return PlantProgram(sensor_array(PLANT_LINEAR), np.asarray(lp, float), bank, state(),
+                            float(dt), 2 * math.pi * self.speed_rps)
+
+    def sim_arrays(self, dt: float) -> PlantProgram:
+        """Alias of :meth:`program`."""
+        return self.program(dt)

@@ -27,6 +27,7 @@ from .layout import (
     MAX_KE,
     N_PP_FIXED,
     N_X,
+    PLANT_PHYSICAL,
     PP_2ZW,
     PP_BM,
     PP_C,
@@ -59,6 +60,7 @@ from .layout import (
     X_WM,
 )
 from .physical_kernel import kinematic_error, physical_derivative, transmitted_torque
+from .program import PlantProgram, sensor_array, state, zero_bank
 
 LOADS = ("pendulum", "clamped", "constant-speed")
 
@@ -312,27 +314,24 @@ class PhysicalActuator:
             x[X_WM] = x[X_WL] / (1.0 + n * de)
         return x
 
-    def sim_arrays(self, dt: float):
-        """``(pp, x0, io)`` for the compiled core."""
-        from ..sim.layout import (
-            IO_DAC_BITS,
-            IO_DAC_RANGE,
-            IO_DELAY,
-            IO_NOISE_STD,
-            IO_RESOLUTION,
-            IO_SEED,
-            N_IO,
-        )
+    def program(self, dt: float) -> PlantProgram:
+        """The plant program of the compiled loops (sensor, D/A, parameters, initial state).
 
+        Parameters
+        ----------
+        dt : float
+            Sample period, s.
+        """
         p = self.params
-        io = np.zeros(N_IO)
-        io[IO_NOISE_STD] = p.sensor_noise
-        io[IO_RESOLUTION] = p.sensor_resolution
-        io[IO_DAC_BITS] = p.dac_bits
-        io[IO_DAC_RANGE] = p.dac_range
-        io[IO_DELAY] = p.delay_samples
-        io[IO_SEED] = p.seed
-        return self.parameter_array(), self.initial_state(), io
+        io = sensor_array(PLANT_PHYSICAL, noise=p.sensor_noise, resolution=p.sensor_resolution,
+                          dac_bits=p.dac_bits, dac_range=p.dac_range, delay=p.delay_samples,
+                          seed=p.seed)
+        return PlantProgram(io, self.parameter_array(), zero_bank(), state(self.initial_state()),
+                            float(positive("dt", dt, "s")), self.initial_speed)
+
+    def sim_arrays(self, dt: float) -> PlantProgram:
+        """Alias of :meth:`program`."""
+        return self.program(dt)
 
     def linearize(self, *, operating_torque: float = 0.0,
                   operating_speed_rps: float | None = None, load: str = "clamped",

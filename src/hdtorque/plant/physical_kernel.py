@@ -46,6 +46,9 @@ from .layout import (
     PP_TC,
     PP_WE2,
     PP_WS,
+    X_CQ,
+    X_QSC,
+    X_SQ,
     X_THL,
     X_THM,
     X_TM,
@@ -55,7 +58,8 @@ from .layout import (
 
 __all__ = ["sincos_near", "spring_torque", "kinematic_error", "kinematic_error_sc",
            "transmitted_torque_sc", "physical_derivative_sc", "transmitted_torque",
-           "physical_measure", "physical_motion", "physical_advance", "physical_derivative"]
+           "physical_measure", "physical_measure_cached", "physical_motion", "physical_advance",
+           "physical_derivative"]
 
 
 @nb.njit(cache=True, inline="always")
@@ -151,6 +155,25 @@ def physical_measure(pp, x):
 
 
 @nb.njit(cache=True, inline="always")
+def physical_measure_cached(pp, x):
+    """:func:`physical_measure` of a program state, keeping sin and cos of q_m for the step.
+
+    ``x`` is a plant program's state (``N_XS`` long): ``x[X_SQ], x[X_CQ]`` are
+    set to sin(q_m), cos(q_m) at ``x[X_QSC] = theta_m``, which the first RK4
+    stage of :func:`physical_advance` reuses (the same values it would compute).
+    """
+    thm = x[X_THM]
+    q = pp[PP_GEAR] * thm
+    sq = math.sin(q)
+    cq = math.cos(q)
+    x[X_SQ] = sq
+    x[X_CQ] = cq
+    x[X_QSC] = thm
+    ts, _ = transmitted_torque_sc(pp, x[X_WM], x[X_THL], x[X_WL], thm, sq, cq)
+    return ts
+
+
+@nb.njit(cache=True, inline="always")
 def physical_motion(pp, x):
     """Motor angle q_m (rad), motor speed (rad/s, motor side) and load speed (rad/s)."""
     n = pp[PP_GEAR]
@@ -209,7 +232,10 @@ def physical_advance(pp, x, u, r, dt, ideal):
     for _ in range(nsub):
         x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
         q0 = n * x2
-        s0, c0 = math.sin(q0), math.cos(q0)
+        if x.shape[0] > X_QSC and x[X_QSC] == x2:  # computed by the sensor read
+            s0, c0 = x[X_SQ], x[X_CQ]
+        else:
+            s0, c0 = math.sin(q0), math.cos(q0)
         sl0, cl0 = math.sin(x4), math.cos(x4)
         a0, a1, a2, a3, a4, a5 = physical_derivative_sc(pp, u, x0, x1, x2, x3, x4, x5, s0, c0, sl0)
         y2, y4 = x2 + 0.5 * h * a2, x4 + 0.5 * h * a4

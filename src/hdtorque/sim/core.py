@@ -10,12 +10,20 @@ advance the plant over one period. The controller kernel is the one behind
 import math
 
 import numba as nb
-import numpy as np
 
 from ..controllers.kernels import FASTMATH, controller_output, controller_update
 from ..controllers.layout import N_FIXED_STATES, W_DHAT, W_EVENT, W_UFF
-from ..lti.kernels import bank_output, bank_update
-from ..plant.physical_kernel import physical_advance, physical_measure, physical_motion
+from ..plant.kernel import (
+    dac_write,
+    linear_disturbance,
+    plant_advance,
+    plant_mean_speed,
+    plant_read,
+    sensor_read,
+    sensor_seed,
+)
+from ..plant.kernel import quantize as _quantize  # noqa: F401 (re-exported)
+from ..plant.layout import IO_IDEAL_TRACKING
 from .layout import (
     CH_DHAT,
     CH_LOAD_SPEED,
@@ -27,14 +35,6 @@ from .layout import (
     CH_UFF,
     CH_Y,
     CH_YTRUE,
-    IO_DAC_BITS,
-    IO_DAC_RANGE,
-    IO_DELAY,
-    IO_IDEAL_TRACKING,
-    IO_NOISE_STD,
-    IO_RESOLUTION,
-    IO_SEED,
-    PLANT_LINEAR,
     R_AMP_Q,
     R_AMP_T,
     R_CONST,
@@ -47,15 +47,21 @@ from .layout import (
     R_Q_SWITCH,
     ST_MAX_REVS,
     ST_MODE,
+    ST_N_WEIGHTS,
     ST_Q_SWITCH,
     ST_REVS,
     ST_SPEED0,
     ST_Y_LIMIT,
+    STATUS_DONE,
+    STATUS_ROWS_FULL,
+    STATUS_TRACE_FULL,
+    STATUS_WEIGHTS_FULL,
     STOP_REVOLUTIONS,
     STOP_VARIABLE_SPEED,
 )
+from .revolutions import revolution_step
 
-__all__ = ["reference", "run_loop", "linear_disturbance"]
+__all__ = ["reference", "run_loop", "linear_disturbance"]  # linear_disturbance: re-exported
 
 TWO_PI = 2.0 * math.pi
 
@@ -77,126 +83,114 @@ def reference(rp, t, q):
     return r
 
 
-@nb.njit(cache=True)
-def linear_disturbance(lp, t, q):
-    """Input disturbance of the linear plant, Nm.
-
-    ``lp`` = [q0, speed, step, t_step, n_harm, (order, amp, phase) * n_harm,
-    n_sin, (amp, freq_hz, phase) * n_sin].
-    """
-    d = lp[2] if t >= lp[3] else 0.0
-    nh = int(lp[4])
-    o = 5
-    for i in range(nh):
-        d += lp[o + 3 * i + 1] * math.cos(lp[o + 3 * i] * q + lp[o + 3 * i + 2])
-    o += 3 * nh
-    ns = int(lp[o])
-    o += 1
-    for i in range(ns):
-        d += lp[o + 3 * i] * math.sin(TWO_PI * lp[o + 3 * i + 1] * t + lp[o + 3 * i + 2])
-    return d
-
-
-@nb.njit(cache=True)
-def _quantize(u, bits, full_scale):
-    if bits <= 0:
-        return u
-    lsb = 2.0 * full_scale / (2.0 ** bits)
-    if u > full_scale - lsb:
-        u = full_scale - lsb
-    elif u < -full_scale:
-        u = -full_scale
-    return math.floor(u / lsb + 0.5) * lsb
-
-
-# _nrt=False: no reference counting of the many array arguments in the hot
-# loop (it cost ~5x); the loop therefore allocates nothing (scratch is passed in).
+# _nrt=False: no reference counting of the array arguments in the hot loop
+# (it cost ~5x); the loop therefore allocates nothing (scratch is passed in).
 @nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
-def run_loop(n_max, dt, plant_kind, pA, pB, pC, pD, porder, pX, lp, pp, px,
-             cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, n_weights,
-             rp, io, stop, out, weights_out, ctmp, ptmp):
-    """Run the closed loop for at most ``n_max`` samples (``ctmp``, ``ptmp``: scratch).
+def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
+    """Run the closed loop for at most ``n_max`` samples.
+
+    Parameters
+    ----------
+    n_max : int
+        Samples at most.
+    dt : float
+        Sample period, s.
+    ctrl : tuple
+        The controller program and its state ``(A, B, C, D, order, X, pf, pi, s,
+        work, tmp)`` (:mod:`hdtorque.controllers.kernels`).
+    plant : tuple
+        The plant program and its state ``(io, pf, A, B, C, D, order, X, x, tmp)``
+        (:mod:`hdtorque.plant.kernel`).
+    rp, stop : ndarray
+        Reference and stop rule (:mod:`hdtorque.sim.layout`).
+    out : ndarray
+        Trace (channels ``CH_*``, samples); zero columns: no trace.
+    weights_out : ndarray
+        Learned state after each revolution (updates, n_weights).
+    rows, macc : ndarray
+        Per-revolution metrics and their accumulator (:mod:`hdtorque.sim.revolutions`).
 
     Returns
     -------
     n_done : int
-        Samples recorded.
+        Samples run.
     n_updates : int
         Learning updates recorded in ``weights_out``.
+    n_rows : int
+        Revolutions recorded in ``rows``.
     diverged_at : int
         Sample at which the run diverged, or -1.
+    status : int
+        ``STATUS_DONE``, or which buffer filled up first (the run is then incomplete).
     """
-    np.random.seed(int(io[IO_SEED]))  # noqa: NPY002 (numba's per-thread generator)
-    noise = io[IO_NOISE_STD]
-    res = io[IO_RESOLUTION]
-    bits = int(io[IO_DAC_BITS])
-    full = io[IO_DAC_RANGE]
-    delay = int(io[IO_DELAY])
+    cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, ctmp = ctrl
+    io, pf, pA, pB, pC, pD, porder, pX, px, ptmp = plant
+    sensor_seed(io)
     ideal = io[IO_IDEAL_TRACKING] > 0.5
     mode = int(stop[ST_MODE])
     y_limit = stop[ST_Y_LIMIT]
-    u_held = 0.0
+    n_weights = int(stop[ST_N_WEIGHTS])
+    n_trace = out.shape[1]
+    feedthrough = pD[0]
     n_upd = 0
+    n_rows = 0
     diverged = -1
+    status = STATUS_DONE
     q_start = 0.0
     passed_switch = False
     k = 0
     while k < n_max:
         t = k * dt
-        if plant_kind == PLANT_LINEAR:
-            q = lp[0] + lp[1] * t
-            speed = lp[1]
-            load_speed = 0.0
-            d = linear_disturbance(lp, t, q)
-            y_free = bank_output(pA, pB, pC, pD, porder, pX, 0, 0.0)
-        else:
-            q, speed, load_speed = physical_motion(pp, px)
-            d = 0.0
-            y_free = physical_measure(pp, px)
+        q, speed, load_speed, d, y_free = plant_read(io, pf, pA, pB, pC, pD, porder, pX, px, t)
         if ideal:  # the sensed torque is imposed equal to the reference
             y_free = reference(rp, t, q)
         if k == 0:
             q_start = q
         r = reference(rp, t, q)
-        n_y = noise * np.random.standard_normal() if noise > 0.0 else 0.0  # noqa: NPY002
-        if plant_kind == PLANT_LINEAR and pD[0] != 0.0:
+        if feedthrough != 0.0:
             # direct feedthrough: y = y_free + D (u + d), u affine in y -> solve exactly
             u0 = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, 0.0, q)
             u1 = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, 1.0, q)
-            g = u1 - u0
-            y_true = (y_free + pD[0] * (u0 + d)) / (1.0 - pD[0] * g)
+            y_true = (y_free + feedthrough * (u0 + d)) / (1.0 - feedthrough * (u1 - u0))
         else:
             y_true = y_free
-        y = y_true + n_y
-        if res > 0.0:
-            y = math.floor(y / res + 0.5) * res
+        y = sensor_read(io, y_true)
         u = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q)
         controller_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
-        if cwork[W_EVENT] > 0.5 and n_upd < weights_out.shape[0]:
+        if cwork[W_EVENT] > 0.5:
+            if n_upd >= weights_out.shape[0]:
+                status = STATUS_WEIGHTS_FULL
+                k += 1
+                break
             for j in range(n_weights):
                 weights_out[n_upd, j] = cs[N_FIXED_STATES + j]
             n_upd += 1
-        u_q = _quantize(u, bits, full)
-        u_apply = u_held if delay > 0 else u_q
-        u_held = u_q
-        out[CH_T, k] = t
-        out[CH_Q, k] = q
-        out[CH_SPEED, k] = speed
-        out[CH_R, k] = r
-        out[CH_Y, k] = y
-        out[CH_U, k] = u_apply
-        out[CH_UFF, k] = cwork[W_UFF]
-        out[CH_DHAT, k] = cwork[W_DHAT]
-        out[CH_YTRUE, k] = y_true
-        out[CH_LOAD_SPEED, k] = load_speed
+        u_apply = dac_write(io, px, u)
+        if n_trace > 0:
+            if k >= n_trace:
+                status = STATUS_TRACE_FULL
+                k += 1
+                break
+            out[CH_T, k] = t
+            out[CH_Q, k] = q
+            out[CH_SPEED, k] = speed
+            out[CH_R, k] = r
+            out[CH_Y, k] = y
+            out[CH_U, k] = u_apply
+            out[CH_UFF, k] = cwork[W_UFF]
+            out[CH_DHAT, k] = cwork[W_DHAT]
+            out[CH_YTRUE, k] = y_true
+            out[CH_LOAD_SPEED, k] = load_speed
+        n_rows = revolution_step(macc, rows, n_rows, k, t, q, r - y)
+        if n_rows < 0:
+            status = STATUS_ROWS_FULL
+            k += 1
+            break
         if not (abs(y_true) < y_limit and abs(u) < y_limit):
             diverged = k
             k += 1
             break
-        if plant_kind == PLANT_LINEAR:
-            bank_update(pA, pB, pC, pD, porder, pX, 0, u_apply + d, ptmp)
-        else:
-            physical_advance(pp, px, u_apply, r, dt, ideal)
+        plant_advance(io, pf, pA, pB, pC, pD, porder, pX, px, ptmp, u_apply, d, r, dt, ideal)
         k += 1
         travelled = abs(q - q_start)
         if mode == STOP_REVOLUTIONS:
@@ -205,12 +199,12 @@ def run_loop(n_max, dt, plant_kind, pA, pB, pC, pD, porder, pX, lp, pp, px,
         elif mode == STOP_VARIABLE_SPEED:
             if q < stop[ST_Q_SWITCH]:
                 passed_switch = True
-            smooth = speed if plant_kind == PLANT_LINEAR else load_speed * pp[0]
+            smooth = plant_mean_speed(io, pf, speed, load_speed)
             if passed_switch and abs(smooth) < stop[ST_SPEED0]:
                 break
             if travelled >= stop[ST_MAX_REVS] * TWO_PI:
                 break
-    return k, n_upd, diverged
+    return k, n_upd, n_rows, diverged, status
 
 
 @nb.njit(cache=True)

@@ -5,15 +5,28 @@ __all__ = [
     "R_AMP_Q", "R_GEAR", "R_OFF_HI", "R_OFF_LO", "R_Q_SWITCH", "R_AMP_T", "R_FREQ_T",
     "R_PHASE_T", "R_CONST", "R_CYCLES", "N_REF",
     "IO_NOISE_STD", "IO_RESOLUTION", "IO_DAC_BITS", "IO_DAC_RANGE", "IO_DELAY", "IO_SEED",
-    "IO_IDEAL_TRACKING", "N_IO",
-    "ST_MODE", "ST_REVS", "ST_MAX_REVS", "ST_SPEED0", "ST_Q_SWITCH", "ST_Y_LIMIT", "N_STOP",
-    "STOP_STEPS", "STOP_REVOLUTIONS", "STOP_VARIABLE_SPEED",
+    "IO_IDEAL_TRACKING", "IO_KIND", "N_IO",
+    "ST_MODE", "ST_REVS", "ST_MAX_REVS", "ST_SPEED0", "ST_Q_SWITCH", "ST_Y_LIMIT", "ST_N_WEIGHTS",
+    "N_STOP", "STOP_STEPS", "STOP_REVOLUTIONS", "STOP_VARIABLE_SPEED",
+    "STATUS_DONE", "STATUS_TRACE_FULL", "STATUS_WEIGHTS_FULL", "STATUS_ROWS_FULL",
     "CH_T", "CH_Q", "CH_SPEED", "CH_R", "CH_Y", "CH_U", "CH_UFF", "CH_DHAT", "CH_YTRUE",
     "CH_LOAD_SPEED", "N_CH",
 ]
 
-PLANT_LINEAR = 0
-PLANT_PHYSICAL = 1
+# the plant kind and the sensor / D-A layout belong to the plant program
+from ..plant.layout import (  # noqa: E402
+    IO_DAC_BITS,
+    IO_DAC_RANGE,
+    IO_DELAY,
+    IO_IDEAL_TRACKING,
+    IO_KIND,
+    IO_NOISE_STD,
+    IO_RESOLUTION,
+    IO_SEED,
+    N_IO,
+    PLANT_LINEAR,
+    PLANT_PHYSICAL,
+)
 
 # reference r(t, q_m) = amp_q sin(q_m/N) + (q_m >= q_sw ? off_hi : off_lo)
 #                      + amp_t sin(2 pi f t + phase) + const
@@ -29,16 +42,6 @@ R_CONST = 8
 R_CYCLES = 9   # > 1: the offset alternates every |q_switch| of travel, that many cycles
 N_REF = 10
 
-# sensor, D/A converter and computation delay
-IO_NOISE_STD = 0     # torque-sensor noise, Nm rms
-IO_RESOLUTION = 1    # torque-sensor resolution, Nm (0: none)
-IO_DAC_BITS = 2      # D/A converter bits (0: ideal)
-IO_DAC_RANGE = 3     # D/A full scale, +- Nm (load side)
-IO_DELAY = 4         # samples of computation delay (0 or 1)
-IO_SEED = 5          # noise seed
-IO_IDEAL_TRACKING = 6  # 1: the sensed torque is forced to equal r (physical plant only)
-N_IO = 8
-
 # when to stop
 ST_MODE = 0
 ST_REVS = 1        # complete motor revolutions to run (mode revolutions)
@@ -46,10 +49,17 @@ ST_MAX_REVS = 2    # upper bound on revolutions (variable speed)
 ST_SPEED0 = 3      # |initial speed|, rad/s: variable speed stops below it after the switch
 ST_Q_SWITCH = 4    # switching angle of eq. (18), rad
 ST_Y_LIMIT = 5     # |y| or |state| above this is divergence
+ST_N_WEIGHTS = 6   # columns of the learned state to record after each revolution
 N_STOP = 8
 STOP_STEPS = 0
 STOP_REVOLUTIONS = 1
 STOP_VARIABLE_SPEED = 2
+
+# why run_loop returned
+STATUS_DONE = 0
+STATUS_TRACE_FULL = 1
+STATUS_WEIGHTS_FULL = 2
+STATUS_ROWS_FULL = 3
 
 # recorded channels
 CH_T = 0

@@ -6,12 +6,18 @@ import dataclasses
 
 import numpy as np
 
+from ..errors import DataError
+
 __all__ = ["SimulationResult"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class SimulationResult:
-    """One closed-loop run: sampled signals and what the controller learned.
+    """One closed-loop run: sampled signals, per-revolution metrics, what was learned.
+
+    The sampled signals are None when the run was made without a trace
+    (``simulate(..., trace=False)``); ``revolutions``, ``weights`` and the
+    summary numbers are always there.
 
     Attributes
     ----------
@@ -39,28 +45,40 @@ class SimulationResult:
         Sample index at which the run diverged.
     wall_s : float
         Wall-clock time of the compiled loop, s (compilation excluded).
+    samples : int
+        Samples run.
+    revolutions : list of RevolutionMetrics
+        Metrics of each complete motor revolution, computed as the run went
+        (:func:`hdtorque.analysis.revolution_metrics` of the trace).
     """
 
-    t: np.ndarray
-    q_m: np.ndarray
-    speed: np.ndarray
-    r: np.ndarray
-    y: np.ndarray
-    u: np.ndarray
-    u_ff: np.ndarray
-    d_hat: np.ndarray
-    y_true: np.ndarray
-    load_speed: np.ndarray
     weights: np.ndarray
     dt: float
     controller: str
     diverged_at: int | None
     wall_s: float
+    samples: int
+    revolutions: list = dataclasses.field(default_factory=list)
+    t: np.ndarray | None = None
+    q_m: np.ndarray | None = None
+    speed: np.ndarray | None = None
+    r: np.ndarray | None = None
+    y: np.ndarray | None = None
+    u: np.ndarray | None = None
+    u_ff: np.ndarray | None = None
+    d_hat: np.ndarray | None = None
+    y_true: np.ndarray | None = None
+    load_speed: np.ndarray | None = None
 
     @property
-    def e(self) -> np.ndarray:
-        """Tracking error e = r - y, Nm."""
-        return self.r - self.y
+    def has_trace(self) -> bool:
+        """True when the sampled signals were recorded."""
+        return self.t is not None
+
+    @property
+    def e(self) -> np.ndarray | None:
+        """Tracking error e = r - y, Nm (None without a trace)."""
+        return None if self.r is None else self.r - self.y
 
     @property
     def diverged(self) -> bool:
@@ -70,7 +88,7 @@ class SimulationResult:
     @property
     def sim_time_s(self) -> float:
         """Simulated time, s."""
-        return float(self.t.size * self.dt)
+        return float(self.samples * self.dt)
 
     @property
     def real_time_factor(self) -> float:
@@ -79,10 +97,12 @@ class SimulationResult:
 
     def to_dict(self, *, signals: bool = False) -> dict:
         """Plain-JSON summary; ``signals=True`` adds the sampled arrays."""
-        d = {"controller": self.controller, "dt": self.dt, "samples": int(self.t.size),
+        d = {"controller": self.controller, "dt": self.dt, "samples": self.samples,
              "diverged": self.diverged, "sim_time_s": self.sim_time_s, "wall_s": self.wall_s,
              "real_time_factor": self.real_time_factor}
         if signals:
+            if not self.has_trace:
+                raise DataError("signals=True needs a run with a trace, got trace=False")
             for f in ("t", "q_m", "speed", "r", "y", "u", "u_ff", "d_hat"):
                 d[f] = getattr(self, f).tolist()
         return d

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import os
+import sys
 import time
 
 import numpy as np
@@ -10,8 +12,6 @@ import numpy as np
 from .._validate import positive
 from ..controllers.program import ControllerProgram
 from ..errors import ParameterError
-from ..lti.kernels import make_bank
-from ..plant.linear import LinearPlant
 from .core import run_loop
 from .layout import (
     CH_DHAT,
@@ -24,38 +24,72 @@ from .layout import (
     CH_UFF,
     CH_Y,
     CH_YTRUE,
-    IO_IDEAL_TRACKING,
     N_CH,
-    N_IO,
     N_STOP,
-    PLANT_LINEAR,
-    PLANT_PHYSICAL,
     ST_MAX_REVS,
     ST_MODE,
+    ST_N_WEIGHTS,
     ST_Q_SWITCH,
     ST_REVS,
     ST_SPEED0,
     ST_Y_LIMIT,
+    STATUS_DONE,
+    STATUS_ROWS_FULL,
+    STATUS_TRACE_FULL,
+    STATUS_WEIGHTS_FULL,
     STOP_REVOLUTIONS,
     STOP_STEPS,
     STOP_VARIABLE_SPEED,
 )
 from .reference import Reference
 from .result import SimulationResult
+from .revolutions import N_ROW_FIXED, metrics_state, rows_to_metrics
 
-__all__ = ["simulate"]
+__all__ = ["simulate", "controller_arrays"]
+
+#: Orders of the per-revolution metrics (1 to this).
+N_ORDERS = 6
+#: First trace length tried when the run's length is not known in advance, samples.
+_TRACE_CHUNK = 1 << 16
+#: Cold compilation of the closed loop on this project's reference machine, s.
+COMPILE_SECONDS = 35
+
+
+def controller_arrays(program: ControllerProgram) -> tuple:
+    """Fresh ``(A, B, C, D, order, X, pf, pi, s, work, tmp)`` of a controller program."""
+    cA, cB, cC, cD, corder = program.bank
+    return (cA, cB, cC, cD, corder, np.zeros_like(cB), program.floats, program.ints,
+            program.state0.copy(), np.zeros(8), np.zeros(cA.shape[1]))
+
+
+_announced = False
+
+
+def _announce_compile(dispatcher) -> None:
+    """Say once on stderr that the kernels compile, when numba's cache has no entry yet."""
+    global _announced
+    if _announced or dispatcher.signatures:
+        return
+    cache = getattr(dispatcher, "_cache", None)
+    index = getattr(cache, "_index_path", None)
+    if index is not None and os.path.exists(index):
+        return
+    _announced = True
+    print(f"hdtorque: compiling numba kernels (first run only, about {COMPILE_SECONDS} s)...",
+          file=sys.stderr, flush=True)
 
 
 def simulate(plant, controller, reference: Reference | None = None, *,
              duration: float | None = None, revolutions: float | None = None,
              variable_speed_stop: tuple | None = None, max_revolutions: float = 1e9,
-             ideal_tracking: bool = False, y_limit: float = 1e4) -> SimulationResult:
+             ideal_tracking: bool = False, y_limit: float = 1e4,
+             trace: bool = True) -> SimulationResult:
     """Simulate a controller on a plant in closed loop.
 
     Parameters
     ----------
-    plant : LinearPlant or PhysicalActuator
-        The plant (its ``sim_arrays`` give the compiled core its numbers).
+    plant : LinearPlant, PhysicalActuator or PlantProgram
+        The plant (anything with ``program(dt)``), or its program.
     controller : design object or ControllerProgram
         Anything with a ``program()`` method (IMC, DOB-RLC, ...), or a program.
     reference : Reference, optional
@@ -74,6 +108,10 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         Physical plant only: impose y = r on a rigid transmission.
     y_limit : float
         |y| or |u| above this (Nm) counts as divergence.
+    trace : bool
+        Record the sampled signals (``t``, ``y``, ...). Without a trace the
+        run's memory does not grow with its length: the per-revolution metrics
+        (``revolutions``) and the learned weights are kept either way.
 
     Returns
     -------
@@ -82,25 +120,19 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     program = controller if isinstance(controller, ControllerProgram) else controller.program()
     dt = program.dt
     reference = reference or Reference()
-    if isinstance(plant, LinearPlant):
-        kind = PLANT_LINEAR
-        pbank, lp = plant.sim_arrays(dt)
-        pp = np.zeros(1)
-        px = np.zeros(1)
-        io = np.zeros(N_IO)
-        speed0 = abs(2 * math.pi * plant.speed_rps)
-    else:
-        kind = PLANT_PHYSICAL
-        pbank = make_bank([])
-        lp = np.zeros(8)
-        pp, px, io = plant.sim_arrays(dt)
-        speed0 = abs(plant.initial_speed)
-    io[IO_IDEAL_TRACKING] = 1.0 if ideal_tracking else 0.0
+    pprog = plant if hasattr(plant, "arrays") else plant.program(dt)
+    if abs(pprog.dt - dt) > 1e-12 * dt:
+        raise ParameterError(f"plant program dt must be the controller's {dt} s, got {pprog.dt}")
+    speed0 = abs(pprog.initial_speed)
     stop = np.zeros(N_STOP)
     stop[ST_Y_LIMIT] = positive("y_limit", y_limit, "Nm")
+    stop[ST_N_WEIGHTS] = program.n_weights
+    rev_per_sample = speed0 * dt / (2 * math.pi)
     if duration is not None:
         n_max = int(round(positive("duration", duration, "s") / dt))
         stop[ST_MODE] = STOP_STEPS
+        n_trace = n_max
+        n_revs = int(1.5 * n_max * rev_per_sample) + 4
     elif revolutions is not None:
         positive("revolutions", revolutions)
         if speed0 == 0:
@@ -108,38 +140,47 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         stop[ST_MODE] = STOP_REVOLUTIONS
         stop[ST_REVS] = revolutions
         n_max = int(math.ceil(20 * (revolutions + 1) * 2 * math.pi / speed0 / dt)) + 10
+        n_trace = int(1.3 * (revolutions + 2) / rev_per_sample) + 64
+        n_revs = int(revolutions) + 4
     elif variable_speed_stop is not None:
         stop[ST_MODE] = STOP_VARIABLE_SPEED
         stop[ST_SPEED0], stop[ST_Q_SWITCH] = variable_speed_stop
         stop[ST_MAX_REVS] = max_revolutions
-        n_max = int(math.ceil(20 * (max_revolutions + 1) * 2 * math.pi / max(speed0, 1e-3)
-                              / dt)) + 10
+        n_max = int(min(math.ceil(20 * (max_revolutions + 1) * 2 * math.pi / max(speed0, 1e-3)
+                                  / dt) + 10, 2**62))
+        n_trace = _TRACE_CHUNK
+        n_revs = int(min(max_revolutions, 64)) + 4
     else:
         raise ParameterError("give one of duration, revolutions or variable_speed_stop")
-    out = np.zeros((N_CH, n_max))
-    max_upd = int(min(n_max, 10 * (revolutions or max_revolutions or 1) + 1e4))
-    max_upd = min(max_upd, 100000)
-    weights = np.zeros((max_upd, max(1, program.n_weights)))
-    cA, cB, cC, cD, corder = program.bank
-    cX = np.zeros_like(cB)
-    cs = program.state0.copy()
-    cwork = np.zeros(8)
-    pX = np.zeros_like(pbank[1])
-    args = (n_max, dt, kind, *pbank, pX, lp, pp, px, cA, cB, cC, cD, corder, cX,
-            program.floats, program.ints, cs, cwork, program.n_weights, reference.array(), io,
-            stop, out, weights, np.zeros(cA.shape[1]), np.zeros(pbank[0].shape[1]))
-    # compile (or load from cache) and touch every code path outside the timing
-    warm = [a.copy() if isinstance(a, np.ndarray) else a for a in args]
-    warm[0] = min(n_max, 64)
-    run_loop(*warm)
-    t0 = time.perf_counter()
-    n, n_upd, div = run_loop(*args)
-    wall = time.perf_counter() - t0
-    o = out[:, :n]
+    n_trace = min(n_trace, n_max) if trace else 0
+    rp = reference.array()
+    while True:  # a buffer sized too small: grow it and run again (rare, deterministic)
+        ctrl = controller_arrays(program)
+        parr = pprog.arrays(ideal_tracking=ideal_tracking)
+        out = np.empty((N_CH, n_trace))
+        weights = np.empty((n_revs + 2, max(1, program.n_weights)))
+        rows = np.empty((n_revs, N_ROW_FIXED + N_ORDERS))
+        macc = metrics_state(N_ORDERS)
+        _announce_compile(run_loop)
+        run_loop(0, dt, ctrl, parr, rp, stop, out, weights, rows, macc)  # compile or load
+        t0 = time.perf_counter()
+        n, n_upd, n_rows, div, status = run_loop(n_max, dt, ctrl, parr, rp, stop, out, weights,
+                                                 rows, macc)
+        wall = time.perf_counter() - t0
+        if status == STATUS_DONE:
+            break
+        if status == STATUS_TRACE_FULL:
+            n_trace = min(2 * n_trace, n_max)
+        elif status in (STATUS_WEIGHTS_FULL, STATUS_ROWS_FULL):
+            n_revs *= 2
+    signals = {}
+    if trace:
+        o = out[:, :n]
+        signals = dict(t=o[CH_T].copy(), q_m=o[CH_Q].copy(), speed=o[CH_SPEED].copy(),
+                       r=o[CH_R].copy(), y=o[CH_Y].copy(), u=o[CH_U].copy(),
+                       u_ff=o[CH_UFF].copy(), d_hat=o[CH_DHAT].copy(), y_true=o[CH_YTRUE].copy(),
+                       load_speed=o[CH_LOAD_SPEED].copy())
     return SimulationResult(
-        t=o[CH_T].copy(), q_m=o[CH_Q].copy(), speed=o[CH_SPEED].copy(), r=o[CH_R].copy(),
-        y=o[CH_Y].copy(), u=o[CH_U].copy(), u_ff=o[CH_UFF].copy(), d_hat=o[CH_DHAT].copy(),
-        y_true=o[CH_YTRUE].copy(), load_speed=o[CH_LOAD_SPEED].copy(),
-        weights=weights[:n_upd, : program.n_weights].copy(), dt=dt, controller=program.name,
-        diverged_at=None if div < 0 else int(div), wall_s=wall)
-
+        **signals, weights=weights[:n_upd, : program.n_weights].copy(), dt=dt,
+        controller=program.name, diverged_at=None if div < 0 else int(div), wall_s=wall,
+        samples=int(n), revolutions=rows_to_metrics(rows[:n_rows]))

@@ -16,7 +16,7 @@ import dataclasses
 import numpy as np
 
 from .. import paper
-from ..analysis.orders import RevolutionMetrics, revolution_metrics
+from ..analysis.orders import RevolutionMetrics
 from ..config import Config
 from ..controllers import registry
 from ..controllers.design import ControllerDesign, design_controller
@@ -105,8 +105,12 @@ def build_reference(config: Config) -> Reference:
     return Reference(const=config.scenario.torque_nm, gear_ratio=n)
 
 
-def run_scenario(config: Config, *, design: ControllerDesign | None = None) -> ScenarioRun:
+def run_scenario(config: Config, *, design: ControllerDesign | None = None,
+                 trace: bool = True) -> ScenarioRun:
     """Simulate the configured scenario with the configured controller.
+
+    ``trace=False`` keeps only the per-revolution metrics and the learned
+    weights, so that memory does not grow with the run's length.
 
     Raises
     ------
@@ -123,10 +127,10 @@ def run_scenario(config: Config, *, design: ControllerDesign | None = None) -> S
     if sc.name == "variable-speed":
         last_switch = paper.VARIABLE_SPEED_SWITCH_RAD * (2 * sc.cycles - 1)
         res = simulate(act, design, ref, variable_speed_stop=(abs(act.initial_speed), last_switch),
-                       max_revolutions=sc.max_revolutions)
+                       max_revolutions=sc.max_revolutions, trace=trace)
     else:
-        res = simulate(act, design, ref, revolutions=sc.revolutions)
-    metrics = revolution_metrics(res.t, res.q_m, res.e)
+        res = simulate(act, design, ref, revolutions=sc.revolutions, trace=trace)
+    metrics = res.revolutions
     if not metrics and not res.diverged:
         raise ConfigError(f"scenario {sc.name!r} with scenario.initial_speed_rps = "
                           f"{sc.initial_speed_rps} never completed a motor revolution")

@@ -1,0 +1,82 @@
+"""simulate(): per-revolution metrics as the run goes, traces on demand, sized buffers."""
+
+import dataclasses
+import importlib
+
+import numpy as np
+import pytest
+
+from hdtorque.analysis.orders import revolution_metrics
+from hdtorque.controllers import ControllerSettings, design_controller
+from hdtorque.errors import DataError
+from hdtorque.plant import PhysicalActuator
+from hdtorque.plant.physical import ActuatorParams
+from hdtorque.sim import Reference, simulate
+from hdtorque.sim.open_loop import ActuatorBench
+
+
+@pytest.fixture(scope="module")
+def dob_rlc():
+    return design_controller(ControllerSettings(name="dob-rlc"))
+
+
+@pytest.fixture(scope="module")
+def traced(dob_rlc):
+    return simulate(PhysicalActuator(), dob_rlc, Reference.quasi_constant(), revolutions=5)
+
+
+def test_online_revolution_metrics_equal_those_of_the_trace(traced):
+    ref = revolution_metrics(traced.t, traced.q_m, traced.e)
+    got = traced.revolutions
+    assert len(got) == len(ref) == 5
+    for a, b in zip(got, ref, strict=True):
+        assert (a.index, a.start, a.stop) == (b.index, b.start, b.stop)
+        assert a.mean_speed_rps == pytest.approx(b.mean_speed_rps, rel=1e-12)
+        assert a.rms_error_nm == pytest.approx(b.rms_error_nm, rel=1e-12)
+        for m in range(1, 7):
+            assert a.order_amplitude_nm[m] == pytest.approx(b.order_amplitude_nm[m], rel=1e-9,
+                                                            abs=1e-13)
+
+
+def test_a_run_without_trace_keeps_metrics_and_weights(dob_rlc, traced):
+    bare = simulate(PhysicalActuator(), dob_rlc, Reference.quasi_constant(), revolutions=5,
+                    trace=False)
+    assert not bare.has_trace and traced.has_trace
+    assert bare.t is None and bare.e is None
+    assert bare.samples == traced.samples == traced.t.size
+    assert bare.revolutions == traced.revolutions
+    assert np.array_equal(bare.weights, traced.weights)
+    assert bare.weights.shape[0] == 5
+    assert bare.sim_time_s == traced.sim_time_s
+    with pytest.raises(DataError, match="trace"):
+        bare.to_dict(signals=True)
+
+
+def test_a_trace_buffer_too_short_grows_and_gives_the_same_run(dob_rlc, monkeypatch):
+    act = PhysicalActuator()
+    ref = Reference.variable_speed(act.params.gear_ratio)
+    stop = dict(variable_speed_stop=(abs(act.initial_speed), -10 * np.pi), max_revolutions=6)
+    whole = simulate(act, dob_rlc, ref, **stop)
+    monkeypatch.setattr(importlib.import_module("hdtorque.sim.run"), "_TRACE_CHUNK", 700)
+    grown = simulate(act, dob_rlc, ref, **stop)
+    assert whole.samples > 4 * 700
+    assert np.array_equal(whole.y, grown.y)
+    assert grown.revolutions == whole.revolutions
+
+
+def test_bench_driven_by_step_equals_the_simulator_bit_for_bit(dob_rlc):
+    params = dataclasses.replace(ActuatorParams(), delay_samples=1, seed=11)
+    act = PhysicalActuator(params, load="constant-speed")
+    ref = Reference(const=5.0, gear_ratio=params.gear_ratio)
+    res = simulate(act, dob_rlc, ref, duration=0.2)
+    ctrl = dob_rlc.controller()
+    bench = ActuatorBench(act, ctrl.dt)
+    ys, us = [], []
+    for _ in range(res.samples):
+        y, q = bench.read()
+        u = ctrl.step(5.0, y, q)
+        bench.apply(u)
+        ys.append(y)
+        us.append(u)
+    assert np.array_equal(ys, res.y)
+    assert np.std(ys) > 0.005  # noise and ripple were there to be matched
