@@ -147,15 +147,30 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
         if k == 0:
             q_start = q
         r = reference(rp, t, q)
-        if feedthrough != 0.0:
-            # direct feedthrough: y = y_free + D (u + d), u affine in y -> solve exactly
-            u0 = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, 0.0, q)
-            u1 = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, 1.0, q)
-            y_true = (y_free + feedthrough * (u0 + d)) / (1.0 - feedthrough * (u1 - u0))
-        else:
-            y_true = y_free
-        y = sensor_read(io, y_true)
-        u = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q)
+        # With a direct feedthrough y = y_free + D (u + d) and u affine in y: solve
+        # exactly from the outputs at y = 0 and y = 1. One call site of the
+        # (inlined) controller output serves the three evaluations.
+        u0 = 0.0
+        u1 = 0.0
+        y_true = y_free
+        y = 0.0
+        j = 0 if feedthrough != 0.0 else 2
+        while True:
+            if j == 2:
+                if feedthrough != 0.0:
+                    y_true = (y_free + feedthrough * (u0 + d)) / (1.0 - feedthrough * (u1 - u0))
+                y = sensor_read(io, y_true)
+                y_in = y
+            else:
+                y_in = float(j)
+            u = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y_in, q)
+            if j == 2:
+                break
+            if j == 0:
+                u0 = u
+            else:
+                u1 = u
+            j += 1
         controller_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
         if cwork[W_EVENT] > 0.5:
             if n_upd >= weights_out.shape[0]:

@@ -5,7 +5,8 @@ time, the motor angle and the tracking error; each completed revolution
 writes one row of ``rows``. The definitions are those of
 :func:`hdtorque.analysis.orders.revolution_metrics` on the recorded trace
 (revolution bounds, angle-integrated order amplitudes, mean speed, RMS
-error); only the order of the floating-point sums differs (a few ulp).
+error); only the rounding differs: the sums run in sample order and sin / cos
+of the midpoint angle are rotated on from the previous sample (a few ulp).
 
 Row layout: ``[start, stop, mean_speed_rps, rms_error_nm, amp(order 1..n)]``.
 """
@@ -16,6 +17,8 @@ import math
 
 import numba as nb
 import numpy as np
+
+from ..plant.physical_kernel import sincos_near
 
 __all__ = ["N_ROW_FIXED", "metrics_state", "revolution_step", "rows_to_metrics"]
 
@@ -36,7 +39,10 @@ M_E2 = 10     # sum of e^2
 M_N = 11      # samples since the crossing (inclusive)
 M_QP = 12     # previous sample's q and e
 M_EP = 13
-M_ACC = 14    # (cos, sin) sums per order
+M_QM = 14     # previous midpoint angle and its sin, cos (rotated on, re-anchored
+M_SM = 15     # by sin / cos at every revolution boundary)
+M_CM = 16
+M_ACC = 17    # (cos, sin) sums per order
 N_ROW_FIXED = 4
 
 
@@ -44,6 +50,7 @@ def metrics_state(n_orders: int = 6) -> np.ndarray:
     """A fresh accumulator for orders 1 to ``n_orders``."""
     m = np.zeros(M_ACC + 2 * n_orders)
     m[M_NORD] = n_orders
+    m[M_QM] = np.nan
     return m
 
 
@@ -68,8 +75,10 @@ def revolution_step(m, rows, n_rows, k, t, q, e):
         m[M_LEN] += dq
         m[M_E2] += e * e
         m[M_N] += 1.0
-        c1 = math.cos(qm)
-        s1 = math.sin(qm)
+        s1, c1 = sincos_near(qm, m[M_QM], m[M_SM], m[M_CM])
+        m[M_QM] = qm
+        m[M_SM] = s1
+        m[M_CM] = c1
         ck, sk = c1, s1
         w = xm * dq
         for j in range(nord):
@@ -100,6 +109,7 @@ def revolution_step(m, rows, n_rows, k, t, q, e):
         m[M_LEN] = 0.0
         m[M_E2] = e * e
         m[M_N] = 1.0
+        m[M_QM] = np.nan  # the next midpoint calls sin and cos
         for j in range(2 * nord):
             m[M_ACC + j] = 0.0
     m[M_CELL] = cell
