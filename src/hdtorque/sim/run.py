@@ -70,8 +70,8 @@ def _announce_compile(dispatcher) -> None:
     global _announced
     if _announced or dispatcher.signatures:
         return
-    cache = getattr(dispatcher, "_cache", None)
-    index = getattr(cache, "_index_path", None)
+    cache_file = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
+    index = getattr(cache_file, "_index_path", None)  # numba's on-disk index of the kernel
     if index is not None and os.path.exists(index):
         return
     _announced = True
