@@ -51,8 +51,8 @@ __all__ = ["simulate", "controller_arrays"]
 N_ORDERS = 6
 #: First trace length tried when the run's length is not known in advance, samples.
 _TRACE_CHUNK = 1 << 16
-#: Cold compilation of the closed loop on this project's reference machine, s.
-COMPILE_SECONDS = 35
+#: Cold compilation of the first simulate on an empty cache (78 s CPU measured on 2 cores), s.
+COMPILE_SECONDS = 80
 
 
 def controller_arrays(program: ControllerProgram) -> tuple:
