@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import paper
 from ..analysis.loop_models import PlantCase, linearized_plant
-from ..analysis.orders import RevolutionMetrics, revolution_metrics
+from ..analysis.orders import RevolutionMetrics
 from ..config import Config
 from ..controllers import registry
 from ..controllers.design import ControllerDesign, design_controller
@@ -206,8 +206,8 @@ def learned_weights(run: ScenarioRun) -> dict:
     return out
 
 
-def run_scenario(config: Config | Scenario, *,
-                 design: ControllerDesign | None = None) -> ScenarioRun:
+def run_scenario(config: Config | Scenario, *, design: ControllerDesign | None = None,
+                 trace: bool = True) -> ScenarioRun:
     """Simulate the configured scenario with the configured controller.
 
     Parameters
@@ -217,6 +217,9 @@ def run_scenario(config: Config | Scenario, *,
         (:func:`build_scenario`), whose design is then used.
     design : ControllerDesign, optional
         Replaces the configured design (with a ``Config`` only).
+    trace : bool
+        Record every sample (default). ``False`` keeps only the per-revolution
+        metrics and the learned weights, so memory does not grow with the run.
 
     Raises
     ------
@@ -230,10 +233,10 @@ def run_scenario(config: Config | Scenario, *,
         last_switch = paper.VARIABLE_SPEED_SWITCH_RAD * (2 * sc.cycles - 1)
         res = simulate(act, scenario.design, ref,
                        variable_speed_stop=(abs(act.initial_speed), last_switch),
-                       max_revolutions=sc.max_revolutions)
+                       max_revolutions=sc.max_revolutions, trace=trace)
     else:
-        res = simulate(act, scenario.design, ref, revolutions=sc.revolutions)
-    metrics = revolution_metrics(res.t, res.q_m, res.e)
+        res = simulate(act, scenario.design, ref, revolutions=sc.revolutions, trace=trace)
+    metrics = res.revolutions
     if not metrics and not res.diverged:
         raise ConfigError(f"scenario {sc.name!r} with scenario.initial_speed_rps = "
                           f"{sc.initial_speed_rps} never completed a motor revolution")

@@ -26,6 +26,8 @@ def simulate_command(
     out: Path = typer.Option(None, "--out", help="Directory for result.json and plots."),
     plot: bool = typer.Option(False, "--plot", help="Write Fig. 5/6-style PNGs (to --out, "
                                                     "default out/)."),
+    trace: bool = typer.Option(False, "--trace", help="Record every sample (memory grows with "
+                                                      "the run; implied by --plot)."),
 ) -> None:
     """Simulate a scenario on the physical actuator model."""
     from ..app.checks import scenario_warnings
@@ -38,7 +40,7 @@ def simulate_command(
     built = build_scenario(cfg)
     for line in scenario_warnings(built):
         print(f"hdtorque: warning: {line}", file=sys.stderr)
-    run = run_scenario(built)
+    run = run_scenario(built, trace=trace or plot)
     data = run.to_dict()
     if out is not None:
         output_dir(out)
