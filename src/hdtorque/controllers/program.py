@@ -308,28 +308,25 @@ class Controller:
         """Copy of the full learning state (weights, tables, map)."""
         return self._s.copy()
 
-    def save(self, path) -> None:
-        """Write the learned state to a ``.npz`` file (with the controller's name and dt)."""
-        np.savez(path, name=self.program.name, dt=self.program.dt, state=self._s,
-                 orders=np.asarray(self.program.orders, float))
+    def save(self, path):
+        """Write the learned state atomically, with the design's fingerprint.
+
+        See :mod:`hdtorque.controllers.learned_state`; ``.npz`` is appended
+        to ``path`` when missing (as :meth:`load` does). Returns the file.
+        """
+        from . import learned_state
+
+        return learned_state.save(self, path)
 
     def load(self, path) -> None:
-        """Restore a learned state written by :meth:`save` for the same controller."""
-        from ..errors import DataError
+        """Restore a learned state written by :meth:`save` for the same design.
 
-        try:
-            with np.load(path) as f:
-                name, dt, state = str(f["name"]), float(f["dt"]), f["state"]
-                orders = [float(m) for m in f["orders"]]
-        except (OSError, KeyError, ValueError) as exc:
-            raise DataError(f"cannot read a learned state from {str(path)!r}: {exc}") from None
-        if name != self.program.name or dt != self.program.dt:
-            raise DataError(f"{str(path)!r} holds the state of {name!r} at dt = {dt} s, not of "
-                            f"{self.program.name!r} at dt = {self.program.dt} s")
-        if tuple(orders) != tuple(self.program.orders):
-            raise DataError(f"{str(path)!r} holds weights of orders {tuple(orders)}, the "
-                            f"controller learns orders {tuple(self.program.orders)}")
-        self.load_state(state)
+        Raises :class:`~hdtorque.errors.DataError` naming the file and the field
+        for any bad file; the controller is then unchanged.
+        """
+        from . import learned_state
+
+        learned_state.load(self, path)
 
     def load_state(self, state) -> None:
         """Restore a state saved with :meth:`learned_state`."""

@@ -13,6 +13,7 @@ from ..errors import ParameterError
 from ..lti.kernels import make_bank
 from ..plant.linear import LinearPlant
 from .core import run_loop
+from .limits import buffer_samples, check_samples
 from .layout import (
     CH_DHAT,
     CH_LOAD_SPEED,
@@ -99,7 +100,8 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     stop = np.zeros(N_STOP)
     stop[ST_Y_LIMIT] = positive("y_limit", y_limit, "Nm")
     if duration is not None:
-        n_max = int(round(positive("duration", duration, "s") / dt))
+        n_max = check_samples(round(positive("duration", duration, "s") / dt),
+                              f"duration = {duration:g} s at dt = {dt:g} s")
         stop[ST_MODE] = STOP_STEPS
     elif revolutions is not None:
         positive("revolutions", revolutions)
@@ -107,13 +109,14 @@ def simulate(plant, controller, reference: Reference | None = None, *,
             raise ParameterError("revolutions needs a non-zero speed, got speed 0 rev/s")
         stop[ST_MODE] = STOP_REVOLUTIONS
         stop[ST_REVS] = revolutions
-        n_max = int(math.ceil(20 * (revolutions + 1) * 2 * math.pi / speed0 / dt)) + 10
+        n_max = check_samples(buffer_samples(revolutions, speed0, dt),
+                              f"revolutions = {revolutions:g} at dt = {dt:g} s")
     elif variable_speed_stop is not None:
         stop[ST_MODE] = STOP_VARIABLE_SPEED
         stop[ST_SPEED0], stop[ST_Q_SWITCH] = variable_speed_stop
         stop[ST_MAX_REVS] = max_revolutions
-        n_max = int(math.ceil(20 * (max_revolutions + 1) * 2 * math.pi / max(speed0, 1e-3)
-                              / dt)) + 10
+        n_max = check_samples(buffer_samples(max_revolutions, max(speed0, 1e-3), dt),
+                              f"max_revolutions = {max_revolutions:g} at dt = {dt:g} s")
     else:
         raise ParameterError("give one of duration, revolutions or variable_speed_stop")
     out = np.zeros((N_CH, n_max))

@@ -22,6 +22,7 @@ from ..controllers import registry
 from ..controllers.design import ControllerDesign, design_controller
 from ..errors import ConfigError
 from ..plant.physical import PhysicalActuator
+from .preflight import check_scenario_size
 from .reference import Reference
 from .result import SimulationResult
 from .run import simulate
@@ -45,16 +46,18 @@ class ScenarioRun:
 
     @property
     def diverged_at_revolution(self) -> int | None:
-        """Index of the revolution in which the run diverged (None if it did not)."""
+        """Number, counted from 1 as in the text output, of the revolution in which the run
+        diverged (None if it did not)."""
         if not self.result.diverged:
             return None
-        return sum(1 for m in self.revolutions if m.stop <= self.result.diverged_at)
+        return 1 + sum(1 for m in self.revolutions if m.stop <= self.result.diverged_at)
 
     def to_dict(self) -> dict:
         """The JSON of ``hdtorque simulate --json``."""
         res = self.result
         d = {"scenario": self.scenario, "controller": self.design.name,
-             "revolutions": [m.to_dict() for m in self.revolutions],
+             "revolutions": [{"revolution": m.index + 1, **m.to_dict()}
+                             for m in self.revolutions],
              "diverged": res.diverged, "diverged_at_revolution": self.diverged_at_revolution,
              "sim_time_s": res.sim_time_s, "wall_s": res.wall_s,
              "real_time_factor": res.real_time_factor}
@@ -117,6 +120,7 @@ def run_scenario(config: Config, *, design: ControllerDesign | None = None) -> S
     if sc.initial_speed_rps <= 0:
         raise ConfigError(f"scenario.initial_speed_rps = {sc.initial_speed_rps} never completes "
                           "a motor revolution (it must be > 0 rev/s)")
+    check_scenario_size(config)
     design = design or design_controller(config.controller, config.nominal.plant())
     act = build_actuator(config)
     ref = build_reference(config)
