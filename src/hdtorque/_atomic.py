@@ -32,8 +32,8 @@ def _probe(folder: Path, what: str) -> None:
     try:
         fd, name = tempfile.mkstemp(dir=folder, prefix=".hdtorque-probe-")
     except OSError as exc:
-        raise ParameterError(f"{what} must be a writable folder, cannot write in "
-                             f"{str(folder)!r}: {_reason(exc)}") from None
+        raise ParameterError(f"{what}: cannot write in the folder {str(folder)!r}: "
+                             f"{_reason(exc)}") from None
     os.close(fd)
     os.unlink(name)
 

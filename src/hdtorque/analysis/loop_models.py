@@ -22,7 +22,8 @@ from ..controllers.loops import zpk_response
 from ..errors import DesignError, ParameterError
 from ..lti.realize import as_zpk, discretize
 
-__all__ = ["FOURIER_KINDS", "MEMORY_KINDS", "PlantCase", "scenario_plant", "plant_cases"]
+__all__ = ["FOURIER_KINDS", "MEMORY_KINDS", "PlantCase", "scenario_plant", "plant_cases",
+           "check_plant_grid", "MAX_PLANT_POINTS"]
 
 #: Controllers whose learning is the Fourier form, eqs. (13)-(17): condition (15)
 #: (from the registry: learn from d_hat, Fourier store, once per revolution).
@@ -153,12 +154,57 @@ def plant_cases(plant=None, *, config=None) -> list[PlantCase]:
 SCALE_FIELDS = ("stiffness_scale", "inertia_scale")
 
 
+#: Most plants of a plant grid (the product of its numbers of values), like the speed grid's
+#: MAX_SPEED_POINTS.
+MAX_PLANT_POINTS = 10_000
+
+
+def check_plant_grid(spec: dict) -> int:
+    """Refuse a plant grid of more than :data:`MAX_PLANT_POINTS` plants, before building it.
+
+    Parameters
+    ----------
+    spec : dict
+        ``{field: (lo, hi, n)}``.
+
+    Returns
+    -------
+    int
+        The number of plants.
+
+    Examples
+    --------
+    >>> check_plant_grid({"motor_inertia": (0.2, 0.4, 5), "load_inertia": (2, 4, 3)})
+    15
+    >>> check_plant_grid({"motor_inertia": (0.2, 0.4, 1e9)})  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    hdtorque.errors.ParameterError: plant grid motor_inertia=0.2:0.4:1000000000 has 1e+09 ...
+    """
+    total = 1.0
+    for name, rng in spec.items():
+        try:
+            n = float(rng[2])
+        except (TypeError, ValueError, IndexError):
+            raise ParameterError(f"range of {name} must be (lo, hi, n), got {rng!r}") from None
+        if not (n >= 1 and n.is_integer()):
+            raise ParameterError(f"number of values of {name} must be an integer >= 1, "
+                                 f"got {rng[2]!r}")
+        total *= n
+    if total > MAX_PLANT_POINTS:
+        text = ", ".join(f"{k}={r[0]:g}:{r[1]:g}:{int(r[2])}" for k, r in spec.items())
+        raise ParameterError(f"plant grid {text} has {total:.3g} plants, more than "
+                             f"{MAX_PLANT_POINTS}; use fewer values")
+    return int(total)
+
+
 def _plant_grid(spec: dict, cfg) -> list[PlantCase]:
     from ..plant.physical import ActuatorParams
 
     fields = {f.name for f in dataclasses.fields(ActuatorParams)} | set(SCALE_FIELDS)
     if not spec:
         raise ParameterError("plant ranges must name at least one ActuatorParams field")
+    check_plant_grid(spec)
     axes = []
     for name, rng in spec.items():
         key = name.split(".", 1)[1] if name.startswith("plant.") else name

@@ -37,6 +37,10 @@ def _register() -> None:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     _register()
+    if argv is None:
+        argv = sys.argv[1:]
+    if not argv:  # `hdtorque` alone: the help, not an error
+        argv = ["--help"]
     try:
         app(args=argv, standalone_mode=False)
     except HdtorqueError as exc:
@@ -48,7 +52,8 @@ def main(argv: list[str] | None = None) -> int:
     except typer.Exit as exc:
         return exc.exit_code
     except typer.exceptions.TyperException as exc:  # usage errors, bad parameters
-        if getattr(exc, "exit_code", 1) == 0:
+        if getattr(exc, "exit_code", 1) == 0 or type(exc).__name__ == "NoArgsIsHelpError":
+            # a command group alone (`hdtorque plant`): its help was printed
             return 0
         print(f"hdtorque: error: {exc.format_message()}", file=sys.stderr)
         return 2

@@ -11,13 +11,17 @@ import typer
 
 from ..controllers import registry
 from . import app
-from .options import CONFIG, SET, config_from, output_dir, to_json
+from .guards import output_files, warn, write_output
+from .options import CONFIG, SET, config_from, to_json
 
 __all__ = ["demo", "DEFAULT_CONTROLLERS"]
 
 #: Every registered controller kind, in registry order.
 DEFAULT_CONTROLLERS = registry.names()
 SCENARIOS = ("quasi-constant", "variable-speed")
+#: Files the demo writes in --out (checked before the first simulation).
+OUTPUT_FILES = ("report.md", "demo.json", "fig5-quasi-constant.png", "fig6-variable-speed.png",
+                "fig7-spectra.png", "order2-quasi-constant.png", "order2-variable-speed.png")
 
 
 @app.command()
@@ -31,19 +35,27 @@ def demo(
     """The experiments of section 3.3, IMC vs DOB-RLC and the baselines: table, figures, report."""
     from ..analysis.comparison import compare_runs, format_table
     from ..sim.scenarios import run_scenario
+    from ..sim.preflight import check_scenario_size, nyquist_warnings
 
     names = [c.strip() for c in controllers.split(",") if c.strip()]
     if "imc" not in names:
         names.insert(0, "imc")
-    output_dir(out)
+    # every input checked before the first simulation: names, configurations, sizes, outputs
+    configs = {(scenario, name): config_from(config, set_,
+                                             **{"scenario.name": json.dumps(scenario),
+                                                "controller.name": json.dumps(name)})
+               for scenario in SCENARIOS for name in names}
+    for cfg in configs.values():
+        check_scenario_size(cfg)
+    output_files(out, OUTPUT_FILES)
+    for cfg in configs.values():
+        warn(f"{cfg.scenario.name}, {cfg.controller.name}: {w}" for w in nyquist_warnings(cfg))
     results: dict = {}
     t0 = time.perf_counter()
     for scenario in SCENARIOS:
         runs = {}
         for name in names:
-            cfg = config_from(config, set_, **{"scenario.name": json.dumps(scenario),
-                                              "controller.name": json.dumps(name)})
-            runs[name] = run_scenario(cfg)
+            runs[name] = run_scenario(configs[scenario, name])
             print(f"  {scenario:15s} {name:15s} {len(runs[name].revolutions):3d} revolutions "
                   f"({time.perf_counter() - t0:5.1f} s)", file=sys.stderr)
         results[scenario] = runs
@@ -55,7 +67,7 @@ def demo(
         typer.echo(format_table(scenario, rows))
     files = _figures(results, out)
     report = _report(results, tables, files, out)
-    (out / "demo.json").write_text(to_json(
+    write_output(out / "demo.json", to_json(
         {s: [r.to_dict() for r in rows] for s, rows in tables.items()}, indent=1))
     typer.echo(f"\nwrote {report} and {len(files)} figures to {out}/")
 
@@ -101,6 +113,4 @@ def _report(results, tables, files, out: Path) -> Path:
                   markdown_table(scenario, rows), ""]
     for f in files:
         lines += [f"![{f.stem}]({f.name})", ""]
-    path = out / "report.md"
-    path.write_text("\n".join(lines))
-    return path
+    return write_output(out / "report.md", "\n".join(lines))

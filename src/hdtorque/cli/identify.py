@@ -9,6 +9,8 @@ from typing import Annotated
 import typer
 
 from . import app
+from .._atomic import check_output_file
+from .guards import output_files
 from .options import CONFIG, SET, config_from, to_json
 
 __all__ = ["identify", "PLANTS"]
@@ -104,6 +106,13 @@ def identify(
                              + ("both" if simulate else "neither"))
     if plant not in PLANTS:
         raise ParameterError(f"--plant must be one of {', '.join(PLANTS)}, got {plant!r}")
+    ident.check_orders(order, num_order)
+    if out is not None:
+        check_output_file(out, what="--out")
+    plot_name = (f"identify_simulated_{plant}_bode.png" if simulate
+                 else f"{Path(file).stem}_bode.png")
+    if plot:
+        output_files(Path(plot_dir), [plot_name], option="--plot-dir")
     reference = linearization = experiment = None
     if simulate:
         experiment, source, reference, linearization = _simulate(
@@ -155,9 +164,7 @@ def identify(
     if plot:
         from ..plots.ident import plot_fit_bode
 
-        name = (f"identify_simulated_{plant}_bode.png" if simulate
-                else f"{Path(file).stem}_bode.png")
-        result["plot"] = str(plot_fit_bode(fit, Path(plot_dir) / name, reference=reference,
+        result["plot"] = str(plot_fit_bode(fit, Path(plot_dir) / plot_name, reference=reference,
                                            reference_label="P_n, eq. (1)"))
     if json_out:
         typer.echo(to_json(result))

@@ -23,16 +23,10 @@ def config_from(config_file: Path | None, overrides: list[str] | None, **extra):
 
 
 def output_dir(path: Path) -> Path:
-    """Create the output folder ``path``; a clear error if a file stands there."""
-    from ..errors import ParameterError
+    """Create the output folder ``path``; a clear error if it cannot be written."""
+    from .._atomic import check_output_dir
 
-    if path.exists() and not path.is_dir():
-        raise ParameterError(f"--out must be a folder, but {str(path)!r} is a file")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ParameterError(f"cannot create the folder {str(path)!r}: {exc.strerror}") from None
-    return path
+    return check_output_dir(path, what="--out")
 
 
 def to_json(data, *, indent: int | None = None) -> str:

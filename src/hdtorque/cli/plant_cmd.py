@@ -8,6 +8,7 @@ import numpy as np
 import typer
 
 from . import app
+from .guards import output_files
 from .options import CONFIG, SET, config_from
 
 __all__ = ["plant_app"]
@@ -32,6 +33,7 @@ def bode(
     from ..plots.bode import plot_bode
 
     cfg = config_from(config, set_)
+    (target,) = output_files(out, ["plant-bode.png"])
     lin = PhysicalActuator(cfg.plant).linearize()
     f = np.logspace(np.log10(0.5), np.log10(1000), 400)
     s = 2j * np.pi * f
@@ -45,7 +47,7 @@ def bode(
     db = np.max(np.abs(20 * np.log10(np.abs(ratio))))
     deg = np.max(np.abs(np.angle(ratio, deg=True)))
     path = plot_bode(f, {"model, load clamped": h_lin, label: h_pn},
-                     out / "plant-bode.png", title="actuator model vs P_n", band_hz=(2, 300))
+                     target, title="actuator model vs P_n", band_hz=(2, 300))
     typer.echo(f"linearized model (load clamped) vs {label} over 2-300 Hz: max |error| "
                f"{db:.3f} dB, {deg:.2f} deg; wrote {path}")
     for fr in (2, 10, 20, 32.6, 50, 100, 171, 300):

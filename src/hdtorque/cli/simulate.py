@@ -9,7 +9,8 @@ from pathlib import Path
 import typer
 
 from . import app
-from .options import CONFIG, SET, config_from, output_dir, to_json
+from .guards import exit_diverged, output_files, warn, write_output
+from .options import CONFIG, SET, config_from, to_json
 
 __all__ = ["simulate_command"]
 
@@ -29,28 +30,39 @@ def simulate_command(
 ) -> None:
     """Simulate a scenario on the physical actuator model."""
     from ..sim.scenarios import run_scenario
+    from ..sim.preflight import check_scenario_size, nyquist_warnings
 
     extra = {"scenario.name": json.dumps(scenario)}
     if controller is not None:
         extra["controller.name"] = json.dumps(controller)
     cfg = config_from(config, set_, **extra)
+    result_file = output_files(out, ["result.json"])
+    if plot:  # checked now, written after the run
+        target = output_files(out or Path("out"), [f"{scenario}-{cfg.controller.name}.png"])[0]
+    check_scenario_size(cfg)
+    warn(nyquist_warnings(cfg))
     _warn_condition_15(cfg)
     run = run_scenario(cfg)
     data = run.to_dict()
-    if out is not None:
-        output_dir(out)
-        (out / "result.json").write_text(to_json(data, indent=1))
+    if result_file:
+        write_output(result_file[0], to_json(data, indent=1))
     if plot:
         from ..plots.sim import plot_tracking
 
-        target = (out or Path("out")) / f"{scenario}-{run.design.name}.png"
         plot_tracking({run.design.name: run}, target,
                       title=f"{scenario}, {run.design.name}")
         if not json_out:
             typer.echo(f"wrote {target}")
     if json_out:
         typer.echo(to_json(data))
-        return
+    else:
+        _print_text(scenario, run)
+    if run.result.diverged:
+        exit_diverged(f"the simulation diverged in revolution {run.diverged_at_revolution} "
+                      f"(|y| or |u| beyond the simulator's limit)")
+
+
+def _print_text(scenario, run) -> None:
     typer.echo(f"{scenario} with {run.design.name}: {len(run.revolutions)} revolutions, "
                f"{run.result.sim_time_s:.3f} s simulated in {run.result.wall_s * 1e3:.1f} ms "
                f"({run.result.real_time_factor:.0f}x real time)"

@@ -8,7 +8,8 @@ from pathlib import Path
 import typer
 
 from . import app
-from .options import CONFIG, SET, config_from, output_dir, to_json
+from .guards import output_files, write_output
+from .options import CONFIG, SET, config_from, to_json
 
 __all__ = ["stability_command", "parse_speed_range", "parse_vary"]
 
@@ -96,6 +97,13 @@ def stability_command(
     cfg = config_from(config, set_, **extra)
     speeds = parse_speed_range(speed_rps)
     plants = parse_vary(vary) or None
+    if plants:
+        from ..analysis.loop_models import check_plant_grid
+
+        check_plant_grid(plants)
+    json_file = output_files(out, ["stability.json"])
+    if plot:  # checked now, written after the analysis
+        target = output_files(out or Path("out"), [f"stability-{cfg.controller.name}.png"])[0]
     design = design_controller(cfg.controller, cfg.nominal.plant())
     report = stability_report(design, plants, speeds_rps=speeds, config=cfg)
     data = report.to_dict()
@@ -108,13 +116,11 @@ def stability_command(
         lifted_rho = _lifted(design, report)
         for row, x in zip(data["condition_15"], lifted_rho.ravel(), strict=True):
             row["rho_lifted"] = float(x)
-    if out is not None:
-        output_dir(out)
-        (out / "stability.json").write_text(to_json(data, indent=1))
+    if json_file:
+        write_output(json_file[0], to_json(data, indent=1))
     if plot:
         from ..plots.stability import plot_stability
 
-        target = (out or Path("out")) / f"stability-{design.name}.png"
         plot_stability(report, target, lifted=lifted_rho)
         if not json_out:
             typer.echo(f"wrote {target}")

@@ -40,7 +40,7 @@ from .experiment import (
     shaped_multisine,
     simulate_experiment,
 )
-from .fit import WEIGHTINGS, RationalFit, fit_rational
+from .fit import WEIGHTINGS, RationalFit, check_orders, fit_rational
 from .frf import HOLDS, FrfData, TimeData, estimate_frf_h1, estimate_frf_periodic, hold_response
 from .model_file import FORMAT, StoredModel, load_model, read_model, save_model
 
@@ -49,7 +49,7 @@ __all__ = [
     "shaped_multisine",
     "MultisineParams", "ChirpParams", "Excitation", "multisine", "log_chirp",
     "TimeData", "FrfData", "HOLDS", "estimate_frf_h1", "estimate_frf_periodic", "hold_response",
-    "WEIGHTINGS", "RationalFit", "fit_rational",
+    "WEIGHTINGS", "RationalFit", "check_orders", "fit_rational",
     "FORMAT", "StoredModel", "save_model", "read_model", "load_model",
     "HEADERS", "read_csv", "write_csv",
     "DEFAULT_MULTISINE", "DEFAULT_NOISE_STD", "nominal_realization", "simulate_experiment",

@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import DataError, ParameterError
 from .frf import FrfData, TimeData
 
-__all__ = ["HEADERS", "read_csv", "write_csv"]
+__all__ = ["HEADERS", "MAX_ABS", "read_csv", "write_csv"]
 
 #: The accepted header forms, each a tuple of column names.
 HEADERS = {
@@ -34,6 +34,9 @@ HEADERS = {
     "frf_complex": ("freq_hz", "re", "im"),
     "frf_polar": ("freq_hz", "mag_db", "phase_deg"),
 }
+#: Largest magnitude of a value in a data file: squares and sums over a million samples
+#: stay finite in float64 (1e300 would overflow the FFT's power).
+MAX_ABS = 1e100
 _UNIFORM_TOL = 0.01  # relative spread of the time steps accepted as uniform sampling
 
 
@@ -71,7 +74,8 @@ def read_csv(path, *, min_points: int = 2) -> TimeData | FrfData:
     ------
     DataError
         Missing file, a header that is none of the three forms, a row with the
-        wrong number of fields or a non-number, NaN or infinite values, fewer
+        wrong number of fields or a non-number, NaN or infinite values, values
+        beyond +-:data:`MAX_ABS`, fewer
         than ``min_points`` rows, time not uniformly increasing, frequencies
         negative or not increasing.
 
@@ -111,6 +115,12 @@ def read_csv(path, *, min_points: int = 2) -> TimeData | FrfData:
         i, j = np.argwhere(bad)[0]
         raise DataError(f"{path}: line {rows[i + 1][0]}: {names[j]} must be finite, got "
                         f"{rows[i + 1][1][j].strip()}")
+    big = np.abs(data) > MAX_ABS
+    if np.any(big):
+        i, j = np.argwhere(big)[0]
+        raise DataError(f"{path}: line {rows[i + 1][0]}: {names[j]} must be within "
+                        f"+-{MAX_ABS:g} (larger values overflow the spectra), got "
+                        f"{rows[i + 1][1][j].strip()}")
     if data.shape[0] < min_points:
         raise DataError(f"{path}: need at least {min_points} data rows, got {data.shape[0]}")
     col = {name: data[:, j] for j, name in enumerate(names)}
@@ -129,6 +139,12 @@ def read_csv(path, *, min_points: int = 2) -> TimeData | FrfData:
     if kind == "frf_complex":
         h = col["re"] + 1j * col["im"]
     else:
+        db_max = 20 * np.log10(MAX_ABS)
+        big = np.abs(col["mag_db"]) > db_max
+        if np.any(big):
+            i = int(np.flatnonzero(big)[0])
+            raise DataError(f"{path}: line {lines[i]}: mag_db must be within +-{db_max:g} dB, "
+                            f"got {col['mag_db'][i]:g}")
         h = 10.0 ** (col["mag_db"] / 20.0) * np.exp(1j * np.deg2rad(col["phase_deg"]))
     return FrfData(f, h, method="given")
 

@@ -28,7 +28,7 @@ from ..errors import DataError, ParameterError
 from ..lti import DiscreteFilter, DiscreteLTI, discretize
 from ..lti.realize import as_zpk
 from .excitation import Excitation, MultisineParams
-from .fit import RationalFit, fit_rational
+from .fit import RationalFit, check_orders, fit_rational
 from .frf import FrfData, TimeData, estimate_frf_periodic
 
 __all__ = ["DEFAULT_MULTISINE", "DEFAULT_NOISE_STD", "DEFAULT_ACTUATOR_MULTISINE",
@@ -509,6 +509,7 @@ def select_num_order(frf: FrfData, order: int) -> RationalFit:
     >>> select_num_order(FrfData(f, paper.nominal_plant()(2j * np.pi * f)), 4).num_order
     0
     """
+    check_orders(order)
     fits = [fit_rational(frf, order, num_order=m) for m in range(order)]
     good_enough = max(NUM_ORDER_TOLERANCE * min(f.weighted_rms for f in fits), 1e-9)
     minimum_phase = [f for f in fits if np.all(f.zeros.real < 0)]

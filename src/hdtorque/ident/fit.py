@@ -24,7 +24,7 @@ import scipy.optimize
 from ..errors import DataError, ParameterError
 from .frf import FrfData
 
-__all__ = ["WEIGHTINGS", "RationalFit", "fit_rational"]
+__all__ = ["WEIGHTINGS", "RationalFit", "check_orders", "fit_rational"]
 
 #: Named weightings of :func:`fit_rational`.
 WEIGHTINGS = ("auto", "noise", "relative", "uniform")
@@ -222,6 +222,30 @@ def _residuals(theta, x, h, w, m):
     return np.concatenate([r.real, r.imag])
 
 
+def check_orders(order: int, num_order: int | None = None) -> tuple[int, int]:
+    """Validate the number of poles and the numerator degree of a fit, before any work.
+
+    Returns
+    -------
+    (int, int)
+        ``order`` (>= 1) and ``num_order`` (0 to ``order``; default ``order - 1``).
+
+    Examples
+    --------
+    >>> check_orders(4)
+    (4, 3)
+    >>> check_orders(0)
+    Traceback (most recent call last):
+    ...
+    hdtorque.errors.ParameterError: order must be an integer >= 1, got 0
+    """
+    n = _order("order", order, 1)
+    m = n - 1 if num_order is None else _order("num_order", num_order, 0)
+    if m > n:
+        raise ParameterError(f"num_order must be <= order = {n} (a proper model), got {m}")
+    return n, m
+
+
 def fit_rational(frf: FrfData, order: int, *, num_order: int | None = None,
                  weights="auto", omega_ref: float | None = None, stable: bool = True,
                  refine: bool = True, max_iter: int = 100, tol: float = 1e-10) -> RationalFit:
@@ -304,10 +328,7 @@ def fit_rational(frf: FrfData, order: int, *, num_order: int | None = None,
     """
     if not isinstance(frf, FrfData):
         raise ParameterError(f"frf must be an FrfData, got {type(frf).__name__}")
-    n = _order("order", order, 1)
-    m = n - 1 if num_order is None else _order("num_order", num_order, 0)
-    if m > n:
-        raise ParameterError(f"num_order must be <= order = {n} (a proper model), got {m}")
+    n, m = check_orders(order, num_order)
     max_iter = _order("max_iter", max_iter, 1)
     n_params = m + 1 + n
     if len(frf) < n_params:

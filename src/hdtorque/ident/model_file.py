@@ -28,6 +28,7 @@ import control
 import numpy as np
 import tomli_w
 
+from .._atomic import atomic_write
 from ..errors import DataError, ParameterError
 from .fit import RationalFit
 
@@ -119,8 +120,7 @@ def save_model(path, model, *, metadata: dict | None = None) -> Path:
         text = tomli_w.dumps(doc)
     except TypeError as exc:
         raise ParameterError(f"metadata must hold TOML values only: {exc}") from None
-    path.write_text(text, encoding="utf-8")
-    return path
+    return atomic_write(path, text)
 
 
 def _numbers(path, doc, key) -> tuple:
