@@ -42,7 +42,7 @@ def main(argv: list[str] | None = None) -> int:
     if not argv:  # `hdtorque` alone: the help, not an error
         argv = ["--help"]
     try:
-        app(args=argv, standalone_mode=False)
+        code = app(args=argv, standalone_mode=False)  # a typer.Exit's code is returned here
     except HdtorqueError as exc:
         print(f"hdtorque: error: {exc}", file=sys.stderr)
         return 2
@@ -57,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         print(f"hdtorque: error: {exc.format_message()}", file=sys.stderr)
         return 2
-    return 0
+    return code if isinstance(code, int) else 0
 
 
 if __name__ == "__main__":  # pragma: no cover
