@@ -34,8 +34,8 @@ def demo(
 ) -> None:
     """The experiments of section 3.3, IMC vs DOB-RLC and the baselines: table, figures, report."""
     from ..analysis.comparison import compare_runs, format_table
-    from ..sim.scenarios import run_scenario
     from ..sim.preflight import check_scenario_size, nyquist_warnings
+    from ..sim.scenarios import run_scenario
 
     names = [c.strip() for c in controllers.split(",") if c.strip()]
     if "imc" not in names:

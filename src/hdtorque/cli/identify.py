@@ -8,8 +8,8 @@ from typing import Annotated
 
 import typer
 
-from . import app
 from .._atomic import check_output_file
+from . import app
 from .guards import output_files
 from .options import CONFIG, SET, config_from, to_json
 

@@ -29,8 +29,8 @@ def simulate_command(
                                                     "default out/)."),
 ) -> None:
     """Simulate a scenario on the physical actuator model."""
-    from ..sim.scenarios import run_scenario
     from ..sim.preflight import check_scenario_size, nyquist_warnings
+    from ..sim.scenarios import run_scenario
 
     extra = {"scenario.name": json.dumps(scenario)}
     if controller is not None:

@@ -13,7 +13,6 @@ from ..errors import ParameterError
 from ..lti.kernels import make_bank
 from ..plant.linear import LinearPlant
 from .core import run_loop
-from .limits import buffer_samples, check_samples
 from .layout import (
     CH_DHAT,
     CH_LOAD_SPEED,
@@ -41,6 +40,7 @@ from .layout import (
     STOP_STEPS,
     STOP_VARIABLE_SPEED,
 )
+from .limits import buffer_samples, check_samples
 from .reference import Reference
 from .result import SimulationResult
 
