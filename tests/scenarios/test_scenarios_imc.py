@@ -44,7 +44,7 @@ def test_divergence_is_reported_without_nans():
     run = run_scenario(load_config(overrides=['controller.name="imc"', "controller.wc=20000"]))
     d = run.to_dict()
     assert d["diverged"] is True
-    assert d["diverged_at_revolution"] == 0
+    assert d["diverged_at_revolution"] == 1  # counted from 1, as the text output
     assert np.all(np.isfinite(run.result.y[:-1]))
     import json
 
