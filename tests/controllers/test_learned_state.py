@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 from hdtorque.controllers import learned_state
-from hdtorque.controllers.blocks import WEIGHTS, table_offset
+from hdtorque.controllers import layout
 from hdtorque.controllers.design import design_controller
+from hdtorque.controllers.layout import N_FIXED_STATES as WEIGHTS
 from hdtorque.controllers.layout import S_NUPD
 from hdtorque.controllers.settings import ControllerSettings
 from hdtorque.errors import DataError, ParameterError
@@ -34,7 +35,7 @@ def _learned(design, value=1.5, n=7):
         s[WEIGHTS] = value
         s[WEIGHTS + 1] = -value / 2
     if design.name in ("dob-rlc-memory", "rlc-error"):
-        off = int(table_offset(ctrl.program.ints))
+        off = int(layout.off_table.py_func(ctrl.program.ints))
         s[off: off + 5] = value
     ctrl.load_state(s)
     return ctrl
@@ -144,9 +145,9 @@ def test_table_cell_beyond_the_bound(designs, tmp_path):
     p = ctrl.save(tmp_path / "t.npz")
     with np.load(p) as f:
         state = f["state"].copy()
-    state[int(table_offset(ctrl.program.ints)) + 3] = -300.0
+    state[int(layout.off_table.py_func(ctrl.program.ints)) + 3] = -300.0
     _rewrite(p, state=state)
-    _assert_refused(_learned(designs["dob-rlc-memory"], 0.1), p, "memory table", "bound")
+    _assert_refused(_learned(designs["dob-rlc-memory"], 0.1), p, "(table)", "bound")
 
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])

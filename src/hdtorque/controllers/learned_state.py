@@ -32,7 +32,6 @@ import numpy as np
 from .._atomic import atomic_writer
 from ..errors import DataError, ParameterError
 from . import layout as L
-from .blocks import WEIGHTS, map_offset, schedule_offset, table_offset
 
 __all__ = ["FORMAT", "VERSION", "resolve_path", "fingerprint", "save", "load", "read"]
 
@@ -44,6 +43,18 @@ _RTOL = 1e-9      # relative tolerance of the fingerprint's float fields
 _BOUND_TOL = 1e-9  # relative slack of the bound (the kernels scale back to exactly the bound)
 _FIELDS = ("kind", "dt", "orders", "q_do", "gains", "table_cells", "map_bins", "map_range",
            "bound")
+
+
+_STATE_BLOCKS = ("weights", "weight_acc", "table", "table_signal", "table_angle",
+                 "table_scratch", "map_weights", "map_flags", "sched_speed_slopes",
+                 "sched_torque_slopes", "sched_targets", "sched_speed_cross",
+                 "sched_torque_cross")
+
+
+def _block(name, pi) -> tuple[int, int]:
+    """Start and length of a state block (the layout's generated offsets, run as Python)."""
+    return (int(getattr(L, f"off_{name}").py_func(pi)),
+            int(getattr(L, f"len_{name}").py_func(pi)))
 
 
 def resolve_path(path) -> Path:
@@ -94,7 +105,7 @@ def fingerprint(program) -> dict:
     else:
         q_do = np.zeros(0)
     pf, pi = program.floats, program.ints
-    tail = pf[L.N_FIXED_FLOATS + int(pi[L.I_NORD]):]
+    tail = pf[int(L.off_gain_speeds.py_func(pi)):]  # gain table, then the alpha kernel
     gains = np.concatenate([[pf[L.P_GAIN], pf[L.P_LEAK], float(pi[L.I_LEAD])], tail])
     return {"kind": str(program.name), "dt": np.float64(program.dt),
             "orders": np.asarray(program.orders, float), "q_do": q_do, "gains": gains,
@@ -262,33 +273,27 @@ def _entry(program, k) -> str:
     if k < L.N_FIXED_STATES:
         names = [n for n in dir(L) if n.startswith("S_") and getattr(L, n) == k]
         return f"state[{k}] ({names[0][2:].lower()})" if names else f"state[{k}]"
-    nord = int(pi[L.I_NORD])
-    blocks = [(WEIGHTS, "weights"), (WEIGHTS + 2 * nord, "weight accumulators"),
-              (int(table_offset(pi)), "memory table"), (int(map_offset(pi)), "speed map"),
-              (int(schedule_offset(pi)), "schedule")]
-    name = [b for start, b in blocks if k >= start][-1]
-    return f"state[{k}] ({name})"
+    for name in _STATE_BLOCKS:
+        start, n = _block(name, pi)
+        if start <= k < start + n:
+            return f"state[{k}] ({name.replace('_', ' ')})"
+    return f"state[{k}]"
 
 
 def _check_bounds(where, state, program) -> None:
     pf, pi = program.floats, program.ints
     wmax = float(pf[L.P_WMAX]) * (1 + _BOUND_TOL)
-    nord = int(pi[L.I_NORD])
-    pairs = [WEIGHTS + 2 * j for j in range(nord)]
-    nbins = int(pi[L.I_NMAP])
-    moff = int(map_offset(pi))
-    pairs += [moff + b * 2 * nord + 2 * j for b in range(nbins) for j in range(nord)]
-    if pi[L.I_SCHED]:
-        so = int(schedule_offset(pi))
-        pairs += [so + 2 * j for j in range(2 * nord)]
+    pairs = []  # (cos, sin) pairs bounded by the kernels: weights, map, schedule slopes
+    for name in ("weights", "map_weights", "sched_speed_slopes", "sched_torque_slopes"):
+        start, n = _block(name, pi)
+        pairs += list(range(start, start + n, 2))
     for i in pairs:
         mag = float(np.hypot(state[i], state[i + 1]))
         if mag > wmax:
             raise DataError(f"{where}: {_entry(program, i)} must be within the bound "
                             f"{pf[L.P_WMAX]:g} Nm, got a component of {mag:.4g} Nm")
-    n = int(pi[L.I_NGRID])
+    toff, n = _block("table", pi)
     if n:
-        toff = int(table_offset(pi))
         cells = np.abs(state[toff: toff + n])
         j = int(np.argmax(cells))
         if cells[j] > wmax:
