@@ -9,8 +9,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from hdtorque.controllers import learned_state
-from hdtorque.controllers import layout
+from hdtorque.controllers import layout, learned_state
 from hdtorque.controllers.design import design_controller
 from hdtorque.controllers.layout import N_FIXED_STATES as WEIGHTS
 from hdtorque.controllers.layout import S_NUPD
