@@ -11,6 +11,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from .._atomic import atomic_write
 from ..controllers import registry
 from .output import output_dir, to_json
 
@@ -18,12 +19,16 @@ if TYPE_CHECKING:
     from ..config import Config
     from .scenario import ScenarioRun
 
-__all__ = ["DEFAULT_CONTROLLERS", "DEMO_SCENARIOS", "DemoResult", "run_demo", "write_report"]
+__all__ = ["DEFAULT_CONTROLLERS", "DEMO_SCENARIOS", "OUTPUT_FILES", "demo_configs", "DemoResult",
+           "run_demo", "write_report"]
 
 #: Every registered controller kind, in registry order.
 DEFAULT_CONTROLLERS = registry.names()
 #: The two experiments of section 3.3 (Figs. 5 and 6).
 DEMO_SCENARIOS = ("quasi-constant", "variable-speed")
+#: Files the demo writes in its folder (checked before the first simulation).
+OUTPUT_FILES = ("report.md", "demo.json", "fig5-quasi-constant.png", "fig6-variable-speed.png",
+                "fig7-spectra.png", "order2-quasi-constant.png", "order2-variable-speed.png")
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -50,6 +55,26 @@ class DemoResult:
     json: Path
 
 
+def demo_configs(config: Config, controllers=DEFAULT_CONTROLLERS) -> dict:
+    """Every run's configuration, ``{(scenario, controller): Config}``, validated.
+
+    ``imc`` is added first when missing (the reference of every reduction).
+    Each configuration is checked for its size and learned orders before any
+    run starts (:mod:`hdtorque.app.preflight`).
+    """
+    from .preflight import check_scenario_size
+
+    names = list(controllers)
+    if "imc" not in names:
+        names.insert(0, "imc")
+    configs = {(scenario, name): config.replace("scenario", name=scenario)
+               .replace("controller", name=name)
+               for scenario in DEMO_SCENARIOS for name in names}
+    for cfg in configs.values():
+        check_scenario_size(cfg)
+    return configs
+
+
 def run_demo(config: Config, out: Path, *, controllers=DEFAULT_CONTROLLERS,
              progress: Callable[[str, str, ScenarioRun], None] | None = None) -> DemoResult:
     """Run both scenarios with every controller, compare them with IMC, write figures and report.
@@ -70,24 +95,18 @@ def run_demo(config: Config, out: Path, *, controllers=DEFAULT_CONTROLLERS,
     from ..analysis.comparison import compare_runs
     from .scenario import run_scenario
 
-    names = list(controllers)
-    if "imc" not in names:
-        names.insert(0, "imc")
+    configs = demo_configs(config, controllers)
     out = output_dir(Path(out))
-    runs: dict = {}
-    for scenario in DEMO_SCENARIOS:
-        runs[scenario] = {}
-        for name in names:
-            cfg = config.replace("scenario", name=scenario).replace("controller", name=name)
-            runs[scenario][name] = run_scenario(cfg)
-            if progress is not None:
-                progress(scenario, name, runs[scenario][name])
+    runs: dict = {scenario: {} for scenario in DEMO_SCENARIOS}
+    for (scenario, name), cfg in configs.items():
+        runs[scenario][name] = run_scenario(cfg)
+        if progress is not None:
+            progress(scenario, name, runs[scenario][name])
     tables = {scenario: compare_runs(scenario, r) for scenario, r in runs.items()}
     figures = write_figures(runs, out)
     report = write_report(runs, tables, figures, out)
-    json_path = out / "demo.json"
-    json_path.write_text(to_json({s: [r.to_dict() for r in rows] for s, rows in tables.items()},
-                                 indent=1))
+    json_path = atomic_write(out / "demo.json", to_json(
+        {s: [r.to_dict() for r in rows] for s, rows in tables.items()}, indent=1))
     return DemoResult(runs, tables, figures, report, json_path)
 
 
@@ -131,6 +150,4 @@ def write_report(runs: dict, tables: dict, figures, out: Path) -> Path:
                   markdown_table(scenario, rows), ""]
     for f in figures:
         lines += [f"![{f.stem}]({f.name})", ""]
-    path = out / "report.md"
-    path.write_text("\n".join(lines))
-    return path
+    return atomic_write(out / "report.md", "\n".join(lines))

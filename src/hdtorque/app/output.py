@@ -6,21 +6,14 @@ import json
 import math
 from pathlib import Path
 
-from ..errors import ParameterError
-
 __all__ = ["output_dir", "to_json"]
 
 
 def output_dir(path: Path) -> Path:
-    """Create the output folder ``path``; a clear error if a file stands there."""
-    path = Path(path)
-    if path.exists() and not path.is_dir():
-        raise ParameterError(f"--out must be a folder, but {str(path)!r} is a file")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ParameterError(f"cannot create the folder {str(path)!r}: {exc.strerror}") from None
-    return path
+    """Create the output folder ``path``; a clear error if it cannot be written."""
+    from .._atomic import check_output_dir
+
+    return check_output_dir(path, what="--out")
 
 
 def to_json(data, *, indent: int | None = None) -> str:

@@ -32,6 +32,7 @@ from ..plant.physical import PhysicalActuator
 from ..sim.reference import Reference
 from ..sim.result import SimulationResult
 from ..sim.run import simulate
+from .preflight import check_scenario_size
 
 __all__ = ["Scenario", "ScenarioRun", "nominal_model", "build_actuator", "build_reference",
            "build_design", "scenario_plant", "build_scenario", "run_scenario",
@@ -141,6 +142,7 @@ def build_scenario(config: Config, *, design: ControllerDesign | None = None) ->
     if sc.initial_speed_rps <= 0:
         raise ConfigError(f"scenario.initial_speed_rps = {sc.initial_speed_rps} never completes "
                           "a motor revolution (it must be > 0 rev/s)")
+    check_scenario_size(config)
     nominal = None
     if design is None:
         nominal = nominal_model(config)
@@ -164,16 +166,18 @@ class ScenarioRun:
 
     @property
     def diverged_at_revolution(self) -> int | None:
-        """Index of the revolution in which the run diverged (None if it did not)."""
+        """Number, counted from 1 as in the text output, of the revolution in which the run
+        diverged (None if it did not)."""
         if not self.result.diverged:
             return None
-        return sum(1 for m in self.revolutions if m.stop <= self.result.diverged_at)
+        return 1 + sum(1 for m in self.revolutions if m.stop <= self.result.diverged_at)
 
     def to_dict(self) -> dict:
         """The JSON of ``hdtorque simulate --json``."""
         res = self.result
         d = {"scenario": self.scenario, "controller": self.design.name,
-             "revolutions": [m.to_dict() for m in self.revolutions],
+             "revolutions": [{"revolution": m.index + 1, **m.to_dict()}
+                             for m in self.revolutions],
              "diverged": res.diverged, "diverged_at_revolution": self.diverged_at_revolution,
              "sim_time_s": res.sim_time_s, "wall_s": res.wall_s,
              "real_time_factor": res.real_time_factor}

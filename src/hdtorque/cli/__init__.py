@@ -37,8 +37,12 @@ def _register() -> None:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     _register()
+    if argv is None:
+        argv = sys.argv[1:]
+    if not argv:  # `hdtorque` alone: the help, not an error
+        argv = ["--help"]
     try:
-        app(args=argv, standalone_mode=False)
+        code = app(args=argv, standalone_mode=False)  # a typer.Exit's code is returned here
     except HdtorqueError as exc:
         print(f"hdtorque: error: {exc}", file=sys.stderr)
         return 2
@@ -48,11 +52,12 @@ def main(argv: list[str] | None = None) -> int:
     except typer.Exit as exc:
         return exc.exit_code
     except typer.exceptions.TyperException as exc:  # usage errors, bad parameters
-        if getattr(exc, "exit_code", 1) == 0:
+        if getattr(exc, "exit_code", 1) == 0 or type(exc).__name__ == "NoArgsIsHelpError":
+            # a command group alone (`hdtorque plant`): its help was printed
             return 0
         print(f"hdtorque: error: {exc.format_message()}", file=sys.stderr)
         return 2
-    return 0
+    return code if isinstance(code, int) else 0
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -10,6 +10,7 @@ import typer
 
 from ..app.demo import DEFAULT_CONTROLLERS
 from . import app
+from .guards import output_files, warn
 from .options import CONFIG, SET, config_from
 
 __all__ = ["demo", "DEFAULT_CONTROLLERS"]
@@ -25,16 +26,23 @@ def demo(
 ) -> None:
     """The experiments of section 3.3, IMC vs DOB-RLC and the baselines: table, figures, report."""
     from ..analysis.comparison import format_table
-    from ..app.demo import run_demo
+    from ..app.demo import OUTPUT_FILES, demo_configs, run_demo
+    from ..app.preflight import nyquist_warnings
 
     names = [c.strip() for c in controllers.split(",") if c.strip()]
+    base = config_from(config, set_)
+    # every input checked before the first simulation: names, configurations, sizes, outputs
+    configs = demo_configs(base, names)
+    output_files(out, OUTPUT_FILES)
+    for cfg in configs.values():
+        warn(f"{cfg.scenario.name}, {cfg.controller.name}: {w}" for w in nyquist_warnings(cfg))
     t0 = time.perf_counter()
 
     def progress(scenario, name, run):
         print(f"  {scenario:15s} {name:15s} {len(run.revolutions):3d} revolutions "
               f"({time.perf_counter() - t0:5.1f} s)", file=sys.stderr)
 
-    result = run_demo(config_from(config, set_), out, controllers=names, progress=progress)
+    result = run_demo(base, out, controllers=names, progress=progress)
     for scenario, rows in result.tables.items():
         typer.echo(f"\n{scenario} (order-2 error amplitude per phase, Nm; reduction vs IMC):")
         typer.echo(format_table(scenario, rows))

@@ -8,7 +8,9 @@ from typing import Annotated
 
 import typer
 
+from .._atomic import check_output_file
 from . import app
+from .guards import output_files
 from .options import CONFIG, SET, config_from, to_json
 
 __all__ = ["identify"]
@@ -95,12 +97,20 @@ def identify(
     """
     from ..app.identify import PLANTS, identify_file, identify_simulated
     from ..errors import ParameterError
+    from ..ident import check_orders
 
     if simulate == (file is not None):
         raise ParameterError("give either a CSV FILE or --simulate, got "
                              + ("both" if simulate else "neither"))
     if plant not in PLANTS:
         raise ParameterError(f"--plant must be one of {', '.join(PLANTS)}, got {plant!r}")
+    check_orders(order, num_order)
+    if out is not None:
+        check_output_file(out, what="--out")
+    plot_name = (f"identify_simulated_{plant}_bode.png" if simulate
+                 else f"{Path(file).stem}_bode.png")
+    if plot:
+        output_files(Path(plot_dir), [plot_name], option="--plot-dir")
     if simulate:
         run = identify_simulated(
             plant, config_from(config, set_) if plant == "actuator" else None, order=order,

@@ -22,3 +22,4 @@ def config_from(config_file: Path | None, overrides: list[str] | None, **extra):
     items = list(overrides or [])
     items += [f"{k}={v}" for k, v in extra.items() if v is not None]
     return load_config(config_file, items)
+

@@ -8,7 +8,8 @@ from pathlib import Path
 import typer
 
 from . import app
-from .options import CONFIG, SET, config_from, output_dir, to_json
+from .guards import output_files, write_output
+from .options import CONFIG, SET, config_from, to_json
 
 __all__ = ["stability_command", "parse_speed_range", "parse_vary"]
 
@@ -93,16 +94,22 @@ def stability_command(
     if controller is not None:
         extra["controller.name"] = json.dumps(controller)
     cfg = config_from(config, set_, **extra)
-    result = scenario_stability(cfg, speeds_rps=parse_speed_range(speed_rps),
-                                vary=parse_vary(vary) or None, lifted=lifted)
+    speeds = parse_speed_range(speed_rps)
+    plants = parse_vary(vary) or None
+    if plants:
+        from ..analysis.loop_models import check_plant_grid
+
+        check_plant_grid(plants)
+    json_file = output_files(out, ["stability.json"])
+    if plot:  # checked now, written after the analysis
+        target = output_files(out or Path("out"), [f"stability-{cfg.controller.name}.png"])[0]
+    result = scenario_stability(cfg, speeds_rps=speeds, vary=plants, lifted=lifted)
     report, data, lifted_rho = result.report, result.data, result.lifted
-    if out is not None:
-        output_dir(out)
-        (out / "stability.json").write_text(to_json(data, indent=1))
+    if json_file:
+        write_output(json_file[0], to_json(data, indent=1))
     if plot:
         from ..plots.stability import plot_stability
 
-        target = (out or Path("out")) / f"stability-{report.controller}.png"
         plot_stability(report, target, lifted=lifted_rho)
         if not json_out:
             typer.echo(f"wrote {target}")

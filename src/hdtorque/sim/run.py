@@ -41,6 +41,7 @@ from .layout import (
     STOP_STEPS,
     STOP_VARIABLE_SPEED,
 )
+from .limits import buffer_samples, check_samples
 from .reference import Reference
 from .result import SimulationResult
 from .revolutions import N_ROW_FIXED, metrics_state, rows_to_metrics
@@ -129,7 +130,8 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     stop[ST_N_WEIGHTS] = program.n_weights
     rev_per_sample = speed0 * dt / (2 * math.pi)
     if duration is not None:
-        n_max = int(round(positive("duration", duration, "s") / dt))
+        n_max = check_samples(round(positive("duration", duration, "s") / dt),
+                              f"duration = {duration:g} s at dt = {dt:g} s")
         stop[ST_MODE] = STOP_STEPS
         n_trace = n_max
         n_revs = int(1.5 * n_max * rev_per_sample) + 4
@@ -140,7 +142,8 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         stop[ST_MODE] = STOP_REVOLUTIONS
         stop[ST_REVS] = revolutions
         n_max = int(math.ceil(20 * (revolutions + 1) * 2 * math.pi / speed0 / dt)) + 10
-        n_trace = int(1.3 * (revolutions + 2) / rev_per_sample) + 64
+        n_trace = check_samples(buffer_samples(revolutions, speed0, dt),
+                                f"revolutions = {revolutions:g} at dt = {dt:g} s")
         n_revs = int(revolutions) + 4
     elif variable_speed_stop is not None:
         stop[ST_MODE] = STOP_VARIABLE_SPEED
@@ -148,11 +151,14 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         stop[ST_MAX_REVS] = max_revolutions
         n_max = int(min(math.ceil(20 * (max_revolutions + 1) * 2 * math.pi / max(speed0, 1e-3)
                                   / dt) + 10, 2**62))
+        check_samples(buffer_samples(max_revolutions, max(speed0, 1e-3), dt),
+                      f"max_revolutions = {max_revolutions:g} at dt = {dt:g} s")
         n_trace = _TRACE_CHUNK
         n_revs = int(min(max_revolutions, 64)) + 4
     else:
         raise ParameterError("give one of duration, revolutions or variable_speed_stop")
     n_trace = min(n_trace, n_max) if trace else 0
+    check_samples(n_trace, "the recorded trace", trace=True)
     rp = reference.array()
     while True:  # a buffer sized too small: grow it and run again (rare, deterministic)
         ctrl = controller_arrays(program)
