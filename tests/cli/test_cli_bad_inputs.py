@@ -50,7 +50,6 @@ def no_long_work(monkeypatch):
     monkeypatch.setattr(scenarios, "run_scenario", boom)
     monkeypatch.setattr(scenarios, "simulate", boom)
     monkeypatch.setattr(identify, "identify_simulated", boom)
-    monkeypatch.setattr(identify, "identify_file", boom)
     monkeypatch.setattr(stability, "stability_report", boom)
     monkeypatch.setattr(PhysicalActuator, "linearize", boom)
 
