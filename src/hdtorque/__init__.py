@@ -9,6 +9,7 @@ from . import (
     _numba_cache,  # noqa: F401  (first: drops a stale kernel cache on import)
     paper,
 )
+from ._deprecated import install as _install_deprecated
 from .controllers import Controller, ImcParams, design_imc
 from .errors import (
     ConfigError,
@@ -23,6 +24,8 @@ from .errors import (
 from .lti import DiscreteFilter, DiscreteLTI, discretize
 from .plant import Harmonic, LinearPlant
 from .sim import Reference, SimulationResult, simulate
+
+_install_deprecated()
 
 __version__ = "0.1.0"
 

@@ -14,7 +14,7 @@ import numpy as np
 from .._validate import in_range, nonnegative, positive
 from ..errors import ParameterError
 from ..lti.kernels import make_bank
-from . import layout, schema
+from . import kind_table, layout, schema
 from .kernels import controller_step
 from .layout import (
     I_KIND,
@@ -128,11 +128,9 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     schedule : Schedule, optional
         Speed and torque schedule of the Fourier weights (``dob-rlc-pc``).
     """
-    from . import registry  # the registry's kinds build programs: import it when called
-
-    if name not in registry.names():
-        raise ParameterError(f"name must be one of {', '.join(registry.names())}, got {name!r}")
-    stages = registry.kind(name).stages
+    if name not in kind_table.KINDS:
+        raise ParameterError(f"name must be one of {', '.join(kind_table.KINDS)}, got {name!r}")
+    stages = kind_table.lookup(name).stages
     orders = tuple(float(m) for m in orders)
     _check_program(name, stages, orders, gain_speeds, n_grid, map_bins, map_range, dt)
     if schedule is not None and not stages.schedule:
@@ -143,7 +141,7 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     kre = np.ones((ns, nord)) if gain_re is None else np.asarray(gain_re, float).reshape(ns, nord)
     kim = np.zeros((ns, nord)) if gain_im is None else np.asarray(gain_im, float).reshape(ns, nord)
     ints = np.zeros(N_INTS, np.int64)
-    ints[I_KIND] = registry.index(name)
+    ints[I_KIND] = kind_table.position(name)
     for flag, value in stages.flags().items():
         ints[getattr(layout, "I_" + flag)] = value
     ints[I_NORD] = nord

@@ -18,7 +18,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 
-from ..errors import ParameterError
+from .kind_table import KINDS, lookup, position
 from .kinds import dob_afc, dob_feedback, dob_rlc, dob_rlc_memory, dob_rlc_pc, imc, rlc_error
 from .kinds.base import ControllerKind
 
@@ -36,7 +36,8 @@ _BUILTIN = (
     dob_rlc_pc.KIND,
 )
 
-_KINDS: dict = {k.name: k for k in _BUILTIN}
+_KINDS = KINDS
+_KINDS.update({k.name: k for k in _BUILTIN})
 
 
 def names() -> tuple:
@@ -46,16 +47,12 @@ def names() -> tuple:
 
 def kind(name: str) -> ControllerKind:
     """The registered kind called ``name``."""
-    try:
-        return _KINDS[name]
-    except KeyError:
-        raise ParameterError(f"controller name must be one of {', '.join(_KINDS)}, "
-                             f"got {name!r}") from None
+    return lookup(name)
 
 
 def index(name: str) -> int:
     """Position of ``name`` in the registry (the program's ``I_KIND``)."""
-    return names().index(kind(name).name)
+    return position(name)
 
 
 def select(**stages) -> tuple:
@@ -66,11 +63,10 @@ def select(**stages) -> tuple:
 
 def register(new: ControllerKind) -> None:
     """Add a kind (its parameters must be fields of :class:`~.settings.ControllerSettings`)."""
-    from .settings import ControllerSettings
-
     if new.name in _KINDS:
         raise ValueError(f"controller kind {new.name!r} is already registered")
-    known = {f.name for f in dataclasses.fields(ControllerSettings)}
+    # the [controller] section is the union of the built-in kinds' parameters
+    known = {f.name for k in _BUILTIN for f in dataclasses.fields(k.params)}
     missing = [f.name for f in dataclasses.fields(new.params) if f.name not in known]
     if missing:
         raise ValueError(f"kind {new.name!r} has parameters outside [controller]: {missing}")
