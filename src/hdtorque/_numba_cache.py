@@ -21,8 +21,11 @@ def guard_cache() -> None:
     digest = hashlib.sha256()
     for d in _KERNEL_DIRS:
         for f in sorted((_ROOT / d).glob("*.py")):
+            source = f.read_bytes()
+            if b"njit" not in source and "layout" not in f.name:  # no kernel, no constants
+                continue
             digest.update(f.name.encode())
-            digest.update(f.read_bytes())
+            digest.update(source)
     stamp_dir = _ROOT / "__pycache__"
     stamp = stamp_dir / "numba-kernels.sha256"
     value = digest.hexdigest()
