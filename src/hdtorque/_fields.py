@@ -5,6 +5,7 @@ unit and the text from the field's metadata, so each is written once.
 """
 
 import dataclasses
+import functools
 
 __all__ = ["documented", "Documented"]
 
@@ -20,4 +21,10 @@ class Documented:
     @classmethod
     def unit(cls, name: str) -> str:
         """Unit of the field ``name`` ("" if it has none)."""
-        return {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(cls)}[name]
+        return _units(cls)[name]
+
+
+@functools.cache
+def _units(cls) -> dict:
+    """Field name -> unit of a dataclass (read once per class: validation calls it often)."""
+    return {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(cls)}

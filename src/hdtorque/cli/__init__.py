@@ -26,7 +26,8 @@ def _root() -> None:
 def _register() -> None:
     import importlib
 
-    for module in ("demo", "simulate", "config_cmd", "plant_cmd", "identify", "stability"):
+    for module in ("demo", "simulate", "config_cmd", "plant_cmd", "identify", "stability",
+                   "sweep"):
         try:
             importlib.import_module(f"{__name__}.{module}")
         except ModuleNotFoundError as exc:  # a command whose module is not there yet

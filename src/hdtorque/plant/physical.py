@@ -150,14 +150,21 @@ class ActuatorParams(Documented):
     delay_samples: int = _f(0, "samples", "computation delay, 0 or 1 (assumption: none)")
     substeps: int = _f(1, "-", "RK4 sub-steps per sample period (1 already gives 4e-8 Nm)")
     seed: int = _f(1, "-", "seed of the sensor noise")
+    stiffness_scale: float = _f(1.0, "-", "factor on gear_k1..k3 and sensor_stiffness, on top "
+                                          "of their values (unit-to-unit tolerance)")
+    inertia_scale: float = _f(1.0, "-", "factor on motor_inertia and load_inertia, on top of "
+                                        "their values (payload, tolerance)")
+    ke_scale: float = _f(1.0, "-", "factor on every kinematic-error amplitude (the ripple's "
+                                   "unit-to-unit tolerance)")
 
     def __post_init__(self):
         for name in ("gear_ratio", "motor_inertia", "load_inertia", "coulomb_speed",
                      "gear_k1", "gear_k2", "gear_k3", "gear_t1", "gear_t2",
-                     "sensor_stiffness", "electronics_hz", "electronics_damping", "dac_range"):
+                     "sensor_stiffness", "electronics_hz", "electronics_damping", "dac_range",
+                     "stiffness_scale", "inertia_scale"):
             positive(name, getattr(self, name), self.unit(name))
         for name in ("gravity_torque", "viscous_friction", "coulomb_friction",
-                     "structural_damping", "sensor_noise", "sensor_resolution"):
+                     "structural_damping", "sensor_noise", "sensor_resolution", "ke_scale"):
             nonnegative(name, getattr(self, name), self.unit(name))
         if self.gear_t2 <= self.gear_t1:
             raise ParameterError(f"gear_t2 must be > gear_t1 = {self.gear_t1} Nm, "
@@ -198,10 +205,32 @@ class ActuatorParams(Documented):
             gear_k3=self.gear_k3 * stiffness, sensor_stiffness=self.sensor_stiffness * stiffness,
             motor_inertia=self.motor_inertia * inertia, load_inertia=self.load_inertia * inertia)
 
+    def resolved(self) -> ActuatorParams:
+        """These parameters with ``stiffness_scale``, ``inertia_scale`` and ``ke_scale``
+        folded into the stiffnesses, inertias and kinematic-error amplitudes (factors 1).
+
+        Examples
+        --------
+        >>> p = ActuatorParams(motor_inertia=0.2, inertia_scale=1.5, ke_scale=0.5).resolved()
+        >>> round(p.motor_inertia, 3), p.inertia_scale, round(p.ke_amplitudes[1] * 1e4, 3)
+        (0.3, 1.0, 0.65)
+        """
+        if self.stiffness_scale == self.inertia_scale == self.ke_scale == 1.0:
+            return self
+        c, j = self.stiffness_scale, self.inertia_scale
+        return dataclasses.replace(
+            self, gear_k1=self.gear_k1 * c, gear_k2=self.gear_k2 * c, gear_k3=self.gear_k3 * c,
+            sensor_stiffness=self.sensor_stiffness * c, motor_inertia=self.motor_inertia * j,
+            load_inertia=self.load_inertia * j,
+            ke_amplitudes=tuple(a * self.ke_scale for a in self.ke_amplitudes),
+            stiffness_scale=1.0, inertia_scale=1.0, ke_scale=1.0)
+
     def stiffness_segments(self):
         """Series stiffnesses (Nm/rad) and the twist breakpoints (rad) of gear + sensor."""
-        ks = self.sensor_stiffness
-        k = [1.0 / (1.0 / kg + 1.0 / ks) for kg in (self.gear_k1, self.gear_k2, self.gear_k3)]
+        c = self.stiffness_scale
+        ks = self.sensor_stiffness * c
+        k = [1.0 / (1.0 / (kg * c) + 1.0 / ks)
+             for kg in (self.gear_k1, self.gear_k2, self.gear_k3)]
         d1 = self.gear_t1 / k[0]
         d2 = d1 + (self.gear_t2 - self.gear_t1) / k[1]
         return k, d1, d2
@@ -242,7 +271,7 @@ class PhysicalActuator:
                  load: str = "pendulum"):
         if load not in LOADS:
             raise ParameterError(f"load must be one of {', '.join(LOADS)}, got {load!r}")
-        self.params = params
+        self.params = params.resolved()  # the scale factors act on top of the explicit values
         self.initial_speed_rps = finite("initial_speed_rps", initial_speed_rps, "rev/s")
         self.q0 = finite("q0", q0, "rad")
         self.load = load

@@ -1,0 +1,134 @@
+"""One case of a sweep, on a worker: every controller's ``hdtorque simulate`` run and its row.
+
+A run is exactly the command's: the configuration comes from
+:func:`hdtorque.config.load_config` with the same ``--set`` items
+(:meth:`SweepSpec.set_items`) and is simulated by
+:func:`hdtorque.sim.scenarios.run_scenario`. The design (from the nominal model,
+never from the perturbed plant) is built once per worker and controller
+settings and passed to ``run_scenario``, which would build the same one.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+__all__ = ["ROW_FIELDS", "run_chunk", "run_case", "row_metrics"]
+
+#: Columns of every row, after ``case``, ``controller`` and the swept keys.
+ROW_FIELDS = ("diverged", "diverged_at_revolution", "order1_nm", "order2_nm", "order4_nm",
+              "imc_order2_nm", "reduction_db", "rho_15", "converged", "wall_s", "error")
+
+_DESIGNS: dict = {}  # per worker process: (controller settings, nominal settings) -> design
+
+
+def _design(cfg):
+    from ..controllers.design import design_controller
+
+    key = (cfg.controller, cfg.nominal)
+    if key not in _DESIGNS:
+        if len(_DESIGNS) > 64:
+            _DESIGNS.clear()
+        _DESIGNS[key] = design_controller(cfg.controller, cfg.nominal.plant())
+    return _DESIGNS[key]
+
+
+def _config_path(spec):
+    """The ``--config`` file, or (on a worker that cannot read it) a copy of its text."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    if not spec.config_file or os.access(spec.config_file, os.R_OK):
+        return spec.config_file
+    key = ("config", spec.config_text)
+    if key not in _DESIGNS:
+        fd, path = tempfile.mkstemp(suffix=".toml", prefix="hdtorque-sweep-")
+        os.close(fd)
+        Path(path).write_text(spec.config_text)
+        _DESIGNS[key] = path
+    return _DESIGNS[key]
+
+
+def row_metrics(revolutions, last: int) -> dict:
+    """Mean order-1, -2 and -4 amplitudes (Nm) over the last ``last`` complete revolutions."""
+    sel = revolutions[-last:]
+    if not sel:
+        return {f"order{m}_nm": math.nan for m in (1, 2, 4)}
+    return {f"order{m}_nm": float(np.mean([r.order_amplitude_nm[m] for r in sel]))
+            for m in (1, 2, 4)}
+
+
+def _rho_15(design, plant, speed_rps: float) -> float:
+    """Condition (15)'s rho at order 2 and the scenario's speed (discrete); NaN if n/a."""
+    from ..analysis import condition_15
+    from ..errors import HdtorqueError
+
+    if 2.0 not in tuple(float(m) for m in (design.orders or ())):
+        return math.nan
+    try:
+        return float(condition_15(design, plant, speeds_rps=[speed_rps], orders=[2.0]).rho[0, 0])
+    except HdtorqueError:
+        return math.nan
+
+
+def _error_row(exc: BaseException) -> dict:
+    msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    return {"diverged": None, "diverged_at_revolution": None, "order1_nm": math.nan,
+            "order2_nm": math.nan, "order4_nm": math.nan, "rho_15": math.nan,
+            "converged": False, "error": f"{type(exc).__name__}: {msg}"}
+
+
+def run_case(spec, case) -> list[dict]:
+    """The rows of one case: IMC first, then each learning controller."""
+    from ..analysis.loop_models import FOURIER_KINDS, scenario_plant
+    from ..config import load_config
+    from ..sim.scenarios import run_scenario
+
+    rows = []
+    plant = None  # linearized once per case (the plant is the same for every controller)
+    for name in spec.controllers:
+        t0 = time.perf_counter()
+        row = {"case": case.index, "controller": name, **dict(case.values)}
+        try:
+            cfg = load_config(_config_path(spec), spec.set_items(case, name))
+            design = _design(cfg)
+            run = run_scenario(cfg, design=design)
+            res = run.result
+            resets = int(getattr(res, "supervisor_resets", 0) or 0)  # when the runtime has one
+            row.update(row_metrics(run.revolutions, spec.last))
+            row.update(diverged=bool(res.diverged),
+                       diverged_at_revolution=run.diverged_at_revolution,
+                       converged=not res.diverged and resets == 0, error=None)
+            row["rho_15"] = math.nan
+            if name in FOURIER_KINDS:
+                if plant is None:
+                    plant = scenario_plant(cfg)
+                row["rho_15"] = _rho_15(design, plant, cfg.scenario.initial_speed_rps)
+        except Exception as exc:  # noqa: BLE001 - a case's failure is its row, the sweep goes on
+            row.update(_error_row(exc))
+        row["wall_s"] = time.perf_counter() - t0
+        rows.append(row)
+    imc = rows[0].get("order2_nm", math.nan)
+    for row in rows:
+        row["imc_order2_nm"] = imc
+        o2 = row.get("order2_nm", math.nan)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            row["reduction_db"] = (float(20.0 * np.log10(o2 / imc))
+                                   if o2 == o2 and imc == imc and imc > 0 and o2 > 0
+                                   else math.nan)
+    return rows
+
+
+def run_chunk(spec, indices) -> list[dict]:
+    """Run the cases ``indices`` of ``spec`` in this process (a Dask task)."""
+    import warnings
+
+    rows = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # a run's numerical warnings are not a sweep's output
+        for case in spec.cases(indices):
+            rows.extend(run_case(spec, case))
+    return rows
