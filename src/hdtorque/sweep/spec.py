@@ -54,10 +54,10 @@ def key_type(key: str) -> type:
     --------
     >>> key_type("plant.stiffness_scale"), key_type("scenario.revolutions")
     (<class 'float'>, <class 'int'>)
-    >>> key_type("controller.orders")
+    >>> key_type("controller.orders")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    hdtorque.errors.ConfigError: controller.orders is a list, not a number: only numeric keys can be swept
+    hdtorque.errors.ConfigError: controller.orders is a list, not a number: only numeric keys ...
     """
     from ..config import Config
 

@@ -1,0 +1,82 @@
+"""Real components: a `dask scheduler` and a `dask worker` process reached by address, and a
+sweep process killed mid-run then resumed by the same command."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+
+from hdtorque.sweep import run_sweep
+
+BIN = Path(sys.executable).parent
+
+
+def _wait(pred, timeout, what):
+    t0 = time.monotonic()
+    while not pred():
+        if time.monotonic() - t0 > timeout:
+            raise AssertionError(f"timed out waiting for {what}")
+        time.sleep(0.05)
+
+
+def test_scheduler_and_worker_processes(tmp_path):
+    import json
+
+    sched_file = tmp_path / "scheduler.json"
+    sched = subprocess.Popen([str(BIN / "dask"), "scheduler", "--host", "127.0.0.1", "--port",
+                              "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    worker = None
+    try:
+        _wait(sched_file.exists, 120, "the scheduler file")
+        time.sleep(0.2)
+        address = json.loads(sched_file.read_text())["address"]
+        worker = subprocess.Popen([str(BIN / "dask"), "worker", address, "--nthreads", "1",
+                                   "--nworkers", "1", "--no-dashboard", "--no-nanny"],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        df = run_sweep("constant-speed", controllers="dob-rlc", n=2, last=1,
+                       overrides=["scenario.revolutions=2"], scheduler=address)
+        assert len(df) == 4 and df["error"].isna().all()
+        assert df.loc[df["controller"] == "imc", "order2_nm"].nunique() == 2  # two noise seeds
+    finally:
+        for p in (worker, sched):
+            if p is not None:
+                p.terminate()
+        for p in (worker, sched):
+            if p is not None:
+                try:
+                    p.wait(timeout=30)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait()
+
+
+def test_kill_and_resume(tmp_path, address):
+    out = tmp_path / "kr"
+    parts_dir = out / "results.parquet"
+    cmd = [str(BIN / "hdtorque"), "sweep", "constant-speed", "-c", "dob-rlc", "--n", "16",
+           "--sample", "plant.stiffness_scale=uniform:0.9:1.1", "--last", "1",
+           "--set", "scenario.revolutions=2", "--scheduler", address, "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        _wait(lambda: len(list(parts_dir.glob("part-*.parquet"))) >= 2, 300, "two part files")
+    finally:
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+    first = {p.name for p in parts_dir.glob("part-*.parquet")}
+    done = pd.concat([pd.read_parquet(parts_dir / p) for p in first])
+    assert 0 < done["case"].nunique() < 16, "the sweep must be killed mid-run"
+    res = subprocess.run(cmd + ["--json"], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    parts = {p.name for p in parts_dir.glob("part-*.parquet")}
+    assert first <= parts  # what was done is kept
+    again = pd.concat([pd.read_parquet(parts_dir / p) for p in parts - first])
+    assert set(again["case"]).isdisjoint(done["case"])  # only the missing cases ran
+    rows = pd.read_parquet(parts_dir)
+    assert len(rows) == 32 and not rows.duplicated(["case", "controller"]).any()
+    assert sorted(rows["case"].unique()) == list(range(16))
+    assert not list(parts_dir.glob(".*"))  # no temporary file left behind
