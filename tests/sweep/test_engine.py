@@ -55,7 +55,7 @@ def test_random_row_equals_simulate(small, capsys):
     row = df.iloc[random.randrange(len(df))]
     argv = ["simulate", "quasi-constant", "-c", row["controller"], "--json", "--set", SHORT[0]]
     for key in ("plant.stiffness_scale", "plant.inertia_scale"):
-        argv += ["--set", f"{key}={row[key]!r}"]
+        argv += ["--set", f"{key}={float(row[key])!r}"]
     argv += ["--set", f"plant.seed={1 + int(row['case'])}"]
     assert main(argv) == 0
     d = json.loads(capsys.readouterr().out)
@@ -63,6 +63,22 @@ def test_random_row_equals_simulate(small, capsys):
     for m in (1, 2, 4):
         assert row[f"order{m}_nm"] == np.mean([r["order_amplitude_nm"][str(m)] for r in revs])
     assert row["diverged"] == d["diverged"]
+
+
+def test_every_row_equals_its_run(small):
+    """All rows (a worker reuses its designs across cases) equal run_scenario of the config."""
+    from hdtorque.config import load_config
+    from hdtorque.sim.scenarios import run_scenario
+
+    df, _ = small
+    for _, row in df.iterrows():
+        items = [*SHORT, *(f"{k}={float(row[k])!r}" for k in ("plant.stiffness_scale",
+                                                               "plant.inertia_scale")),
+                 f"plant.seed={1 + int(row['case'])}", "scenario.name=\"quasi-constant\"",
+                 f"controller.name=\"{row['controller']}\""]
+        run = run_scenario(load_config(None, items))
+        revs = run.revolutions[-2:]
+        assert row["order2_nm"] == np.mean([r.order_amplitude_nm[2] for r in revs])
 
 
 def test_resume_runs_only_missing_cases(small, cluster):

@@ -36,7 +36,7 @@ def test_scheduler_and_worker_processes(tmp_path):
         time.sleep(0.2)
         address = json.loads(sched_file.read_text())["address"]
         worker = subprocess.Popen([str(BIN / "dask"), "worker", address, "--nthreads", "1",
-                                   "--nworkers", "1", "--no-dashboard", "--no-nanny"],
+                                   "--no-dashboard", "--no-nanny"],
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         df = run_sweep("constant-speed", controllers="dob-rlc", n=2, last=1,
                        overrides=["scenario.revolutions=2"], scheduler=address)

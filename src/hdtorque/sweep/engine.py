@@ -20,7 +20,7 @@ from ..errors import ConfigError
 __all__ = ["connect", "run_chunks", "chunk_size", "default_workers", "CONNECT_TIMEOUT_S"]
 
 #: Seconds to wait for a ``--scheduler`` to answer.
-CONNECT_TIMEOUT_S = 5.0
+CONNECT_TIMEOUT_S = 10.0
 
 
 def default_workers() -> int:
