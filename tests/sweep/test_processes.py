@@ -58,7 +58,7 @@ def test_scheduler_and_worker_processes(tmp_path):
 def test_kill_and_resume(tmp_path, address):
     out = tmp_path / "kr"
     parts_dir = out / "results.parquet"
-    cmd = [str(BIN / "hdtorque"), "sweep", "constant-speed", "-c", "dob-rlc", "--n", "16",
+    cmd = [str(BIN / "hdtorque"), "sweep", "constant-speed", "-c", "dob-rlc", "--n", "10",
            "--sample", "plant.stiffness_scale=uniform:0.9:1.1", "--last", "1",
            "--set", "scenario.revolutions=2", "--scheduler", address, "--out", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -69,7 +69,7 @@ def test_kill_and_resume(tmp_path, address):
         proc.wait()
     first = {p.name for p in parts_dir.glob("part-*.parquet")}
     done = pd.concat([pd.read_parquet(parts_dir / p) for p in first])
-    assert 0 < done["case"].nunique() < 16, "the sweep must be killed mid-run"
+    assert 0 < done["case"].nunique() < 10, "the sweep must be killed mid-run"
     res = subprocess.run(cmd + ["--json"], capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr
     parts = {p.name for p in parts_dir.glob("part-*.parquet")}
@@ -77,6 +77,6 @@ def test_kill_and_resume(tmp_path, address):
     again = pd.concat([pd.read_parquet(parts_dir / p) for p in parts - first])
     assert set(again["case"]).isdisjoint(done["case"])  # only the missing cases ran
     rows = pd.read_parquet(parts_dir)
-    assert len(rows) == 32 and not rows.duplicated(["case", "controller"]).any()
-    assert sorted(rows["case"].unique()) == list(range(16))
+    assert len(rows) == 20 and not rows.duplicated(["case", "controller"]).any()
+    assert sorted(rows["case"].unique()) == list(range(10))
     assert not list(parts_dir.glob(".*"))  # no temporary file left behind

@@ -178,7 +178,8 @@ class _progress:
                 return Text(f"{task.completed / dt if dt > 0 else 0.0:.1f} cases/s")
 
         self.bar = Progress(TextColumn("cases"), BarColumn(), MofNCompleteColumn(), Rate(),
-                            TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(),
+                            TextColumn("elapsed"), TimeElapsedColumn(), TextColumn("left"),
+                            TimeRemainingColumn(),
                             console=Console(stderr=True), transient=False)
         self.bar.start()
         label = f"resuming: {self.already} done" if self.already else "sweep"
