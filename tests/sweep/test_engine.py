@@ -67,8 +67,8 @@ def test_random_row_equals_simulate(small, capsys):
 
 def test_every_row_equals_its_run(small):
     """All rows (a worker reuses its designs across cases) equal run_scenario of the config."""
+    from hdtorque.app.scenario import run_scenario
     from hdtorque.config import load_config
-    from hdtorque.sim.scenarios import run_scenario
 
     df, _ = small
     for _, row in df.iterrows():

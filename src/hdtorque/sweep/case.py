@@ -3,9 +3,10 @@
 A run is exactly the command's: the configuration comes from
 :func:`hdtorque.config.load_config` with the same ``--set`` items
 (:meth:`SweepSpec.set_items`) and is simulated by
-:func:`hdtorque.sim.scenarios.run_scenario`. The design (from the nominal model,
-never from the perturbed plant) is built once per worker and controller
-settings and passed to ``run_scenario``, which would build the same one.
+:func:`hdtorque.app.scenario.run_scenario` (without a trace), as the command
+does. The design (from the nominal model, never from the perturbed plant) is
+built once per worker and controller settings and passed to
+``build_scenario``, which would build the same one.
 """
 
 from __future__ import annotations
@@ -25,13 +26,14 @@ _DESIGNS: dict = {}  # per worker process: (controller settings, nominal setting
 
 
 def _design(cfg):
-    from ..controllers.design import design_controller
+    """The configured design (``build_design``), built once per worker and settings."""
+    from ..app.scenario import build_design
 
     key = (cfg.controller, cfg.nominal)
     if key not in _DESIGNS:
         if len(_DESIGNS) > 64:
             _DESIGNS.clear()
-        _DESIGNS[key] = design_controller(cfg.controller, cfg.nominal.plant())
+        _DESIGNS[key] = build_design(cfg)
     return _DESIGNS[key]
 
 
@@ -83,9 +85,10 @@ def _error_row(exc: BaseException) -> dict:
 
 def run_case(spec, case) -> list[dict]:
     """The rows of one case: IMC first, then each learning controller."""
-    from ..analysis.loop_models import FOURIER_KINDS, scenario_plant
+    from ..analysis.loop_models import FOURIER_KINDS
+    from ..app.preflight import check_scenario_size
+    from ..app.scenario import build_scenario, run_scenario, scenario_plant
     from ..config import load_config
-    from ..sim.scenarios import run_scenario
 
     rows = []
     plant = None  # linearized once per case (the plant is the same for every controller)
@@ -94,8 +97,9 @@ def run_case(spec, case) -> list[dict]:
         row = {"case": case.index, "controller": name, **dict(case.values)}
         try:
             cfg = load_config(_config_path(spec), spec.set_items(case, name))
-            design = _design(cfg)
-            run = run_scenario(cfg, design=design)
+            check_scenario_size(cfg)  # as `hdtorque simulate` refuses an oversized run
+            built = build_scenario(cfg, design=_design(cfg))
+            run = run_scenario(built, trace=False)
             res = run.result
             resets = int(getattr(res, "supervisor_resets", 0) or 0)  # when the runtime has one
             row.update(row_metrics(run.revolutions, spec.last))
@@ -105,8 +109,8 @@ def run_case(spec, case) -> list[dict]:
             row["rho_15"] = math.nan
             if name in FOURIER_KINDS:
                 if plant is None:
-                    plant = scenario_plant(cfg)
-                row["rho_15"] = _rho_15(design, plant, cfg.scenario.initial_speed_rps)
+                    plant = scenario_plant(cfg, built.actuator)
+                row["rho_15"] = _rho_15(built.design, plant, cfg.scenario.initial_speed_rps)
         except Exception as exc:  # noqa: BLE001 - a case's failure is its row, the sweep goes on
             row.update(_error_row(exc))
         row["wall_s"] = time.perf_counter() - t0
