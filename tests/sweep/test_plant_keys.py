@@ -11,8 +11,8 @@ from hdtorque.plant.physical import ActuatorParams, PhysicalActuator
 
 
 def _arrays(params):
-    pp, x0, io = PhysicalActuator(params).sim_arrays(1e-4)
-    return pp, x0
+    act = PhysicalActuator(params)
+    return act.parameter_array(), act.initial_state()
 
 
 def test_scales_act_on_top_of_explicit_values():
