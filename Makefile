@@ -3,7 +3,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test check-long bench lint clean
+.PHONY: demo test check-long bench lint clean check-long-sweep check-long-tests
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -20,15 +20,22 @@ test: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples
 	$(BIN)/python -m pytest
 
+# check-long: every long check, each its own target (compose by adding a prerequisite)
+check-long: check-long-sweep check-long-tests
+
 # the 1000-plant Monte-Carlo sweep (issue 16): stiffness and inertia scales +-10 %,
 # quasi-constant, 12 revolutions, dob-rlc and IMC, 2 local workers
-check-long: $(STAMP)
+check-long-sweep: $(STAMP)
 	rm -rf out/check-long
 	/usr/bin/time -f "check-long: %e s wall, including the cluster's start" \
 		$(BIN)/hdtorque sweep quasi-constant -c dob-rlc --n 1000 --seed 1 \
 		--sample plant.stiffness_scale=uniform:0.9:1.1 \
 		--sample plant.inertia_scale=uniform:0.9:1.1 \
 		--set scenario.revolutions=12 --workers 2 --out out/check-long
+
+# every test marked ``long`` (fault injection over every kind, >= 1e6 closed-loop steps, ...)
+check-long-tests: $(STAMP)
+	$(BIN)/python -m pytest -m long -p no:cacheprovider
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py

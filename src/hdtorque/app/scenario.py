@@ -180,7 +180,8 @@ class ScenarioRun:
                              for m in self.revolutions],
              "diverged": res.diverged, "diverged_at_revolution": self.diverged_at_revolution,
              "sim_time_s": res.sim_time_s, "wall_s": res.wall_s,
-             "real_time_factor": res.real_time_factor}
+             "real_time_factor": res.real_time_factor, "faults": dict(res.faults),
+             "supervisor_events": [dict(e) for e in res.supervisor_events]}
         if self.design.name in registry.learning_kinds():
             d["learned_weights"] = learned_weights(self)
         return d

@@ -20,6 +20,11 @@ Learning in the motor-angle domain (section 3.3): one cycle is one motor
 revolution, between two multiples of 2 pi. A revolution is complete when it
 is left through the boundary opposite to the one it was entered by; only then
 is the learning updated, so reversals and stops never update on partial data.
+
+Safety (issue 12): every sample passes the guard of :mod:`.guard_kernel`
+(invalid samples feed no filter and no learner, a fault ramps the command to
+zero, the command is limited) and every learning update the supervisor of
+:mod:`.supervisor_kernel`.
 """
 
 import math
@@ -27,7 +32,8 @@ import math
 import numba as nb
 
 from ..lti.kernels import bank_output, bank_update
-from .bound_kernel import bound_pair
+from .bound_kernel import bound_pair, clamp
+from .guard_kernel import guard_command, guard_inputs, guard_update
 from .layout import (
     F_K,
     F_MODEL,
@@ -40,6 +46,7 @@ from .layout import (
     I_NMAP,
     I_NORD,
     I_NSPEED,
+    I_NX,
     I_SCHED,
     I_SIGNAL,
     I_STORE,
@@ -64,11 +71,16 @@ from .layout import (
     W_DHAT,
     W_E,
     W_EVENT,
+    W_Q,
+    W_R,
     W_U,
     W_UFB,
     W_UFF,
+    W_UIN,
+    W_Y,
     W_YM,
     off_alpha,
+    off_bank_dc,
     off_gain_im,
     off_gain_re,
     off_gain_speeds,
@@ -91,6 +103,7 @@ from .schedule_kernel import (
 )
 from .stages import (
     DOB_IN_LOOP,
+    DOB_NONE,
     DOB_OBSERVER,
     SIGNAL_DHAT,
     SIGNAL_ERROR,
@@ -98,6 +111,7 @@ from .stages import (
     STORE_NONE,
     STORE_TABLE,
 )
+from .supervisor_kernel import sup_gain, supervise
 
 __all__ = ["controller_output", "controller_update", "controller_step", "controller_run"]
 
@@ -164,8 +178,14 @@ def _table_readout(pi, s, q):
 
 @nb.njit(cache=True, inline="always")
 def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
-    """Command u for this sample (no state change). See the module notes."""
+    """Command u for this sample (no state change). See the module notes.
+
+    r, y, q are the raw inputs; the guard (:func:`.guard_kernel.guard_inputs`)
+    substitutes the last valid ones on an invalid sample, and the command
+    leaves limited (:func:`.guard_kernel.guard_command`).
+    """
     store = pi[I_STORE]
+    r, y, q = guard_inputs(pf, s, work, r, y, q)
     u_fb = _imc_output(A, B, C, D, order, X, r, y, work)
     u_ff = 0.0
     u = u_fb
@@ -175,14 +195,14 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
         u = (u_fb - qyx + qux) / (1.0 - D[F_QU])
         work[W_DHAT] = qux + D[F_QU] * u - qyx  # the sign of eq. (6): Q u - Q P_n^-1 y
     elif store == STORE_FOURIER:
-        u_ff = _fourier_synthesis(pf, pi, s, q, r)
+        # the schedule's slope terms included, u_ff stays within max_feedforward_nm
+        u_ff = clamp(_fourier_synthesis(pf, pi, s, q, r), pf[P_WMAX])
         u = u_fb + u_ff
     elif store == STORE_TABLE:
         u_ff = _table_readout(pi, s, q)
         u = u_fb + u_ff
     work[W_UFF] = u_ff
-    work[W_U] = u
-    return u
+    return guard_command(pf, s, work, u, u_fb)
 
 
 @nb.njit(cache=True, inline="always")
@@ -240,11 +260,30 @@ def _fourier_update(pf, pi, s, speed):
         kre, kim = _gain_at_speed(pf, pi, j, speed)
         if speed < 0.0:
             kim = -kim  # e^{j m q} turns the other way when q_m decreases
-        da = kre * a + kim * b
-        db = kre * b - kim * a
+        g = sup_gain(pi, s, j)
+        da = g * (kre * a + kim * b)
+        db = g * (kre * b - kim * a)
         s[w + 2 * j] = (1.0 - leak) * s[w + 2 * j] + da
         s[w + 2 * j + 1] = (1.0 - leak) * s[w + 2 * j + 1] + db
         bound_pair(pf, s, w + 2 * j)
+        supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j), False)
+
+
+@nb.njit(cache=True, inline="always")
+def _at_bound(pf, s, i):
+    """True when the (cos, sin) pair at s[i] sits at the bound max_feedforward_nm."""
+    return s[i] * s[i] + s[i + 1] * s[i + 1] >= (pf[P_WMAX] * (1.0 - 1e-9)) ** 2
+
+
+@nb.njit(cache=True, inline="always")
+def _supervise_continuous(pf, pi, s):
+    """dob-afc after a complete revolution: its orders' |theta| over the revolution."""
+    nord, w, acc = _fourier_offsets(pi)
+    scale = 2.0 / s[S_ACC_LEN]
+    for j in range(nord):
+        a = s[acc + 2 * j] * scale
+        b = s[acc + 2 * j + 1] * scale
+        supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j), False)
 
 
 @nb.njit(cache=True, inline="always")
@@ -305,18 +344,25 @@ def _table_update(pf, pi, s, gain, lead):
     tmp = off_table_scratch(pi)
     ko = off_alpha(pi)
     leak = pf[P_LEAK]
+    wmax = pf[P_WMAX]
+    gain *= sup_gain(pi, s, 0)
     for j in range(n):
         acc = 0.0
         for k in range(n):
             acc += pf[ko + k] * s[off + (j - k) % n]
         s[tmp + j] = acc
+    err2 = 0.0
+    at_bound = False
     for j in range(n):
         k = (j + lead) % n
         length = s[ang + k]
         inc = s[sig + k] / length if length > 0.0 else 0.0
-        v = (1.0 - leak) * s[tmp + j] + gain * inc
-        s[off + j] = min(max(v, -pf[P_WMAX]), pf[P_WMAX])
+        err2 += inc * inc
+        v = clamp((1.0 - leak) * s[tmp + j] + gain * inc, wmax)
+        at_bound = at_bound or abs(v) >= wmax * (1.0 - 1e-9)
+        s[off + j] = v
     _table_reset_acc(pi, s)
+    supervise(pf, pi, s, 0, math.sqrt(err2 / n), at_bound, True)
 
 
 @nb.njit(cache=True, inline="always")
@@ -330,6 +376,20 @@ def _table_reset_acc(pi, s):
 
 
 @nb.njit(cache=True, inline="always")
+def _reinit_filters(pf, pi, X, dob, y):
+    """After a fault: the IMC loop at rest (the command was ramped to zero), the DOB's
+    filters at their steady state for the measured torque y (Q_do acting on a zero command)."""
+    for f in range(X.shape[0]):
+        for i in range(X.shape[1]):
+            X[f, i] = 0.0
+    if dob != DOB_NONE:
+        nx = pi[I_NX]
+        dc = off_bank_dc(pi) + F_QY * nx
+        for i in range(nx):
+            X[F_QY, i] = pf[dc + i] * y
+
+
+@nb.njit(cache=True, inline="always")
 def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """Advance the controller's filters and learning after :func:`controller_output`.
 
@@ -339,11 +399,19 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     was updated, else 0.
     """
     store = pi[I_STORE]
-    u_fb = work[W_UFB]
+    work[W_EVENT] = 0.0
+    valid, resumed, gap = guard_update(pf, s, work, y, q)
+    if not valid:  # fed to no filter and no learner
+        return 0
+    r = work[W_R]
+    y = work[W_Y]
+    q = work[W_Q]
+    dob = pi[I_DOB]
+    if resumed:
+        _reinit_filters(pf, pi, X, dob, y)
+    u_fb = work[W_UIN]  # the feedback part of the applied (limited) command
     bank_update(A, B, C, D, order, X, F_K, work[W_E], tmp)
     bank_update(A, B, C, D, order, X, F_MODEL, u_fb, tmp)
-    work[W_EVENT] = 0.0
-    dob = pi[I_DOB]
     if dob == DOB_IN_LOOP:
         bank_update(A, B, C, D, order, X, F_QU, work[W_U], tmp)
         bank_update(A, B, C, D, order, X, F_QY, y, tmp)
@@ -365,27 +433,34 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         return 0
     dq = abs(q - s[S_QPREV])
     dt = pf[P_DT]
+    steps = gap + 1.0  # samples since the last valid one
     sig = d_hat if pi[I_SIGNAL] == SIGNAL_DHAT else (r - y if pi[I_SIGNAL] == SIGNAL_ERROR
                                                       else 0.0)
     per_revolution = pi[I_CONTINUOUS] == 0
     if pi[I_SCHED]:
-        schedule_track(pf, s, r, dq, q - s[S_QPREV])
+        schedule_track(pf, s, r, dq, (q - s[S_QPREV]) / steps)
     if store == STORE_FOURIER and not per_revolution:
         # Lu and Lin [5]: weights adapted continuously from the signal
         nord, w, _ = _fourier_offsets(pi)
         mo = off_orders(pi)
+        acc = off_weight_acc(pi)
         g = pf[P_GAIN] * dt
         for j in range(nord):
             m = pf[mo + j]
-            s[w + 2 * j] += g * sig * math.cos(m * q)
-            s[w + 2 * j + 1] += g * sig * math.sin(m * q)
+            c = math.cos(m * q)
+            sn = math.sin(m * q)
+            gj = g * sup_gain(pi, s, j)
+            s[w + 2 * j] += gj * sig * c
+            s[w + 2 * j + 1] += gj * sig * sn
             bound_pair(pf, s, w + 2 * j)
+            s[acc + 2 * j] += sig * c * dq  # for the supervisor
+            s[acc + 2 * j + 1] += sig * sn * dq
     elif store == STORE_FOURIER:
         _fourier_accumulate(pf, pi, s, sig, q, dq)
     else:
         _table_accumulate(pi, s, sig, q, dq)
     s[S_ACC_LEN] += dq
-    s[S_NSAMP] += 1.0
+    s[S_NSAMP] += steps
     signed = q - s[S_QPREV]
     s[S_QPREV] = q
     cell = math.floor(q / TWO_PI)
@@ -408,9 +483,11 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
             # the lead looks ahead along the direction of rotation
             lead = pi[I_LEAD] if speed > 0.0 else -pi[I_LEAD]
             _table_update(pf, pi, s, pf[P_GAIN], lead)
+        else:
+            _supervise_continuous(pf, pi, s)
         s[S_NUPD] += 1.0
         event = 1
-    if store == STORE_FOURIER and per_revolution:
+    if store == STORE_FOURIER:
         _fourier_reset_acc(pi, s)
     elif store == STORE_TABLE:
         _table_reset_acc(pi, s)

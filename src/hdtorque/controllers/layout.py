@@ -27,6 +27,8 @@ __all__ = [
     "I_SIGNAL",
     "I_STORE",
     "I_CONTINUOUS",
+    "I_NSUP",
+    "I_NX",
     "N_INTS",
     "P_DT",
     "P_GAIN",
@@ -39,6 +41,17 @@ __all__ = [
     "P_SCHED_SPEED",
     "P_SCHED_TORQUE",
     "P_SPEED_ALPHA",
+    "P_MAX_U",
+    "P_MAX_Y",
+    "P_MAX_DQ",
+    "P_FAULT_N",
+    "P_STUCK_N",
+    "P_STUCK_DU",
+    "P_RAMP_STEP",
+    "P_REHOME_N",
+    "P_SUP_REVS",
+    "P_SUP_GROWTH",
+    "P_SUP_FLOOR",
     "N_FIXED_FLOATS",
     "S_ENTRY",
     "S_ENTRY_VALID",
@@ -63,6 +76,27 @@ __all__ = [
     "S_R12",
     "S_R22",
     "S_SCHED_SIGN",
+    "S_HAVE_VALID",
+    "S_VALID_R",
+    "S_VALID_Y",
+    "S_VALID_Q",
+    "S_GAP",
+    "S_FAULT",
+    "S_RAMP",
+    "S_Y_RAW",
+    "S_STUCK_N",
+    "S_STUCK_ULO",
+    "S_STUCK_UHI",
+    "S_Q_RAW",
+    "S_REHOME_N",
+    "S_INVALID",
+    "S_LIMITED",
+    "S_N_INVALID",
+    "S_N_FAULTS",
+    "S_N_LIMITED",
+    "S_N_TRIPS",
+    "S_N_REHOMED",
+    "S_N_EVENTS",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -71,6 +105,12 @@ __all__ = [
     "W_DHAT",
     "W_U",
     "W_EVENT",
+    "W_URAW",
+    "W_VALID",
+    "W_R",
+    "W_Y",
+    "W_Q",
+    "W_UIN",
     "N_WORK",
     "off_orders",
     "len_orders",
@@ -82,6 +122,8 @@ __all__ = [
     "len_gain_im",
     "off_alpha",
     "len_alpha",
+    "off_bank_dc",
+    "len_bank_dc",
     "floats_size",
     "off_weights",
     "len_weights",
@@ -109,6 +151,14 @@ __all__ = [
     "len_sched_speed_cross",
     "off_sched_torque_cross",
     "len_sched_torque_cross",
+    "off_sup_prev",
+    "len_sup_prev",
+    "off_sup_count",
+    "len_sup_count",
+    "off_sup_gain",
+    "len_sup_gain",
+    "off_sup_events",
+    "len_sup_events",
     "state_size",
 ]
 
@@ -147,8 +197,12 @@ I_SIGNAL = 8
 I_STORE = 9
 #: 1: Fourier weights adapted every sample instead of once per revolution
 I_CONTINUOUS = 10
+#: learned units the supervisor watches: NORD (Fourier), 1 (table), 0 (none)
+I_NSUP = 11
+#: state length of each filter of the bank (its padded order)
+I_NX = 12
 #: length of the fixed part of ints
-N_INTS = 12
+N_INTS = 16
 
 # floats
 #: sample period, s
@@ -173,8 +227,30 @@ P_SCHED_SPEED = 8
 P_SCHED_TORQUE = 9
 #: smoothing factor of the speed estimate per sample, min(dt/tau, 1)
 P_SPEED_ALPHA = 10
+#: guard: command limit max_command_nm, Nm
+P_MAX_U = 11
+#: guard: largest valid |y| (max_measurement_nm), Nm; |r| is clipped to it
+P_MAX_Y = 12
+#: guard: largest possible q_m step per sample, max_speed x dt x 2 pi x 1.5, rad
+P_MAX_DQ = 13
+#: guard: consecutive invalid samples that make a fault (fault_ms / dt)
+P_FAULT_N = 14
+#: guard: samples of a bit-identical y (while the command changes) that are invalid (stuck_ms / dt)
+P_STUCK_N = 15
+#: guard: command change that counts as changing, Nm
+P_STUCK_DU = 16
+#: guard: command-scale change per sample of the fault ramp (dt / 10 ms)
+P_RAMP_STEP = 17
+#: guard: samples of a self-consistent offset q_m before it is taken as the new angle
+P_REHOME_N = 18
+#: supervisor: consecutive bad revolutions that trip an order (0: off)
+P_SUP_REVS = 19
+#: supervisor: relative growth per revolution of an error that counts
+P_SUP_GROWTH = 20
+#: supervisor: error below which no growth counts, Nm
+P_SUP_FLOOR = 21
 #: length of the fixed part of floats
-N_FIXED_FLOATS = 12
+N_FIXED_FLOATS = 28
 
 # state
 #: revolution boundary (units of 2 pi) through which the current one was entered
@@ -223,8 +299,50 @@ S_R12 = 20
 S_R22 = 21
 #: schedule: direction of rotation the slopes were learned in
 S_SCHED_SIGN = 22
+#: guard: 1 once a valid sample was seen
+S_HAVE_VALID = 23
+#: guard: r of the last valid sample, Nm
+S_VALID_R = 24
+#: guard: y of the last valid sample, Nm
+S_VALID_Y = 25
+#: guard: q_m of the last valid sample, rad
+S_VALID_Q = 26
+#: guard: consecutive invalid samples
+S_GAP = 27
+#: guard: 1 while in fault (command ramped to zero, learning frozen)
+S_FAULT = 28
+#: guard: scale of the command in [0, 1] (1 outside a fault and its ramps)
+S_RAMP = 29
+#: guard: y of the previous sample as received
+S_Y_RAW = 30
+#: guard: consecutive samples with a bit-identical y
+S_STUCK_N = 31
+#: guard: lowest command since y got stuck, Nm
+S_STUCK_ULO = 32
+#: guard: highest command since y got stuck, Nm
+S_STUCK_UHI = 33
+#: guard: q_m of the previous sample as received
+S_Q_RAW = 34
+#: guard: consecutive samples of a self-consistent offset q_m
+S_REHOME_N = 35
+#: status: 1 when the last sample was invalid
+S_INVALID = 36
+#: status: 1 when the last command was limited
+S_LIMITED = 37
+#: status: invalid samples so far
+S_N_INVALID = 38
+#: status: fault entries so far
+S_N_FAULTS = 39
+#: status: limited commands so far
+S_N_LIMITED = 40
+#: status: supervisor trips so far
+S_N_TRIPS = 41
+#: status: re-anchorings of the motor angle so far
+S_N_REHOMED = 42
+#: supervisor: events recorded in sup_events
+S_N_EVENTS = 43
 #: length of the fixed part of state
-N_FIXED_STATES = 24
+N_FIXED_STATES = 48
 
 # work
 #: IMC feedback command u_fb, Nm
@@ -241,8 +359,20 @@ W_DHAT = 4
 W_U = 5
 #: 1 when this sample completed a revolution and updated the learning
 W_EVENT = 6
+#: command before the limit and the fault ramp (divergence shows here), Nm
+W_URAW = 7
+#: guard: 1 when this sample is valid
+W_VALID = 8
+#: guard: the r the controller used (the last valid one on an invalid sample), Nm
+W_R = 9
+#: guard: the y the controller used, Nm
+W_Y = 10
+#: guard: the q_m the controller used, rad
+W_Q = 11
+#: IMC feedback part of the applied command: drives the internal model and the DOB (u_fb unless limited or ramped), Nm
+W_UIN = 12
 #: length of the fixed part of work
-N_WORK = 8
+N_WORK = 16
 
 
 @nb.njit(cache=True, inline="always")
@@ -306,9 +436,21 @@ def len_alpha(pi):
 
 
 @nb.njit(cache=True, inline="always")
+def off_bank_dc(pi):
+    """Start of bank_dc in floats: DC steady state per unit input of each bank filter, (I - A)^-1 B (the resume after a fault)."""
+    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 2 * pi[I_NORD] * pi[I_NSPEED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_bank_dc(pi):
+    """Length of bank_dc in floats (4*NX)."""
+    return 4 * pi[I_NX]
+
+
+@nb.njit(cache=True, inline="always")
 def floats_size(pi):
     """Length of the floats array of a program with these ints."""
-    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 2 * pi[I_NORD] * pi[I_NSPEED]
+    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 4 * pi[I_NX] + 2 * pi[I_NORD] * pi[I_NSPEED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -468,6 +610,54 @@ def len_sched_torque_cross(pi):
 
 
 @nb.njit(cache=True, inline="always")
+def off_sup_prev(pi):
+    """Start of sup_prev in state: supervisor: compensation error of the last revolution."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_sup_prev(pi):
+    """Length of sup_prev in state (NSUP)."""
+    return pi[I_NSUP]
+
+
+@nb.njit(cache=True, inline="always")
+def off_sup_count(pi):
+    """Start of sup_count in state: supervisor: consecutive bad revolutions."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + pi[I_NSUP] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_sup_count(pi):
+    """Length of sup_count in state (NSUP)."""
+    return pi[I_NSUP]
+
+
+@nb.njit(cache=True, inline="always")
+def off_sup_gain(pi):
+    """Start of sup_gain in state: supervisor: factor on the learning gain (1, 1/2, 0)."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NSUP] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_sup_gain(pi):
+    """Length of sup_gain in state (NSUP)."""
+    return pi[I_NSUP]
+
+
+@nb.njit(cache=True, inline="always")
+def off_sup_events(pi):
+    """Start of sup_events in state: supervisor: (revolution, unit, action) of each event (at most two per unit)."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NSUP] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_sup_events(pi):
+    """Length of sup_events in state (6*NSUP)."""
+    return 6 * pi[I_NSUP]
+
+
+@nb.njit(cache=True, inline="always")
 def state_size(pi):
     """Length of the state array of a program with these ints."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]

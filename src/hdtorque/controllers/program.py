@@ -23,23 +23,37 @@ from .layout import (
     I_NMAP,
     I_NORD,
     I_NSPEED,
+    I_NSUP,
+    I_NX,
     I_SCHED,
     I_STORE,
     N_FIXED_FLOATS,
     N_INTS,
     N_WORK,
     P_DT,
+    P_FAULT_N,
     P_GAIN,
     P_LEAK,
     P_MAP_HI,
     P_MAP_LO,
+    P_MAX_DQ,
+    P_MAX_U,
+    P_MAX_Y,
+    P_RAMP_STEP,
+    P_REHOME_N,
     P_SCHED_FORGET,
     P_SCHED_RIDGE,
     P_SCHED_SPEED,
     P_SCHED_TORQUE,
     P_SPEED_ALPHA,
+    P_STUCK_DU,
+    P_STUCK_N,
+    P_SUP_FLOOR,
+    P_SUP_GROWTH,
+    P_SUP_REVS,
     P_WMAX,
     S_NUPD,
+    S_RAMP,
     W_DHAT,
     W_UFB,
     W_UFF,
@@ -48,7 +62,17 @@ from .layout import (
 )
 from .stages import STORE_TABLE
 
-__all__ = ["ControllerProgram", "Controller", "Schedule", "build_program"]
+__all__ = ["ControllerProgram", "Controller", "Schedule", "Safety", "build_program",
+           "runtime_status", "fault_counters",
+           "SUPERVISOR_GROWTH", "SUPERVISOR_FLOOR", "RAMP_S"]
+
+#: Supervisor: relative growth of a revolution's compensation error over the last one's that
+#: makes the revolution bad.
+SUPERVISOR_GROWTH = 0.05
+#: Supervisor: errors below this fraction of ``max_feedforward_nm`` never count as growing.
+SUPERVISOR_FLOOR = 0.02
+#: Duration of the command's ramp to zero in a fault, and back in after it, s.
+RAMP_S = 0.010
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -91,7 +115,8 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
                   gain_re=None, gain_im=None, n_grid: int = 0, lead_cells: int = 0,
                   gain: float = 0.0, alpha_kernel=None, leak: float = 0.0,
                   map_bins: int = 0, map_range=(0.0, 0.0), bound: float = 1e9,
-                  schedule: Schedule | None = None) -> ControllerProgram:
+                  schedule: Schedule | None = None,
+                  safety: Safety | None = None) -> ControllerProgram:
     """Pack a controller's realizations and parameters into a :class:`ControllerProgram`.
 
     Parameters
@@ -127,6 +152,8 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         Speed-indexed map of learned weights (number of bins, |speed| range rad/s).
     schedule : Schedule, optional
         Speed and torque schedule of the Fourier weights (``dob-rlc-pc``).
+    safety : Safety, optional
+        Guard, command limit and supervisor (default :class:`Safety` ()).
     """
     if name not in kind_table.KINDS:
         raise ParameterError(f"name must be one of {', '.join(kind_table.KINDS)}, got {name!r}")
@@ -150,12 +177,16 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     ints[I_LEAD] = lead_cells
     ints[I_NMAP] = map_bins
     ints[I_SCHED] = schedule is not None
+    ints[I_NSUP] = nord if stages.store == "fourier" else int(stages.store == "table")
+    bank = make_bank(list(realizations))
+    ints[I_NX] = bank[1].shape[1]
     fixed = np.zeros(N_FIXED_FLOATS)
     fixed[P_DT] = dt
     fixed[P_GAIN] = gain
     fixed[P_LEAK] = leak
     fixed[P_WMAX] = bound
     fixed[P_MAP_LO], fixed[P_MAP_HI] = map_range
+    (safety or Safety()).pack(fixed, dt, bound)
     if schedule is not None:
         fixed[P_SCHED_FORGET] = schedule.forgetting
         fixed[P_SCHED_RIDGE] = schedule.ridge
@@ -171,16 +202,109 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     if alpha_kernel.shape != (n_grid,):
         raise ValueError(f"alpha_kernel must have length n_grid = {n_grid}")
     blocks = {"orders": np.asarray(orders, float), "gain_speeds": speeds, "gain_re": kre.ravel(),
-              "gain_im": kim.ravel(), "alpha": alpha_kernel}
+              "gain_im": kim.ravel(), "alpha": alpha_kernel, "bank_dc": _bank_dc(bank)}
     floats = np.zeros(floats_size(ints))
     floats[:N_FIXED_FLOATS] = fixed
     for b in schema.BLOCKS:
         if b.array == "floats":
             start = getattr(layout, "off_" + b.name)(ints)
             floats[start:start + schema.block_length(b, ints)] = blocks[b.name]
-    n_state = state_size(ints)
-    bank = make_bank(list(realizations))
-    return ControllerProgram(name, bank, ints, floats, np.zeros(n_state), dt, orders)
+    state0 = np.zeros(state_size(ints))
+    state0[S_RAMP] = 1.0
+    gains = layout.off_sup_gain(ints)
+    state0[gains:gains + layout.len_sup_gain(ints)] = 1.0
+    return ControllerProgram(name, bank, ints, floats, state0, dt, orders)
+
+
+def fault_counters(state) -> dict:
+    """The ``faults`` counters of ``simulate --json`` from a controller state array."""
+    return {"invalid_samples": int(state[layout.S_N_INVALID]),
+            "fault_entries": int(state[layout.S_N_FAULTS]),
+            "limited_commands": int(state[layout.S_N_LIMITED]),
+            "supervisor_trips": int(state[layout.S_N_TRIPS])}
+
+
+def supervisor_events(program: ControllerProgram, state) -> list:
+    """The supervisor's events recorded in ``state``: [{revolution, order, action}]."""
+    ints = program.ints
+    off = layout.off_sup_events(ints)
+    out = []
+    for k in range(int(state[layout.S_N_EVENTS])):
+        rev, unit, action = state[off + 3 * k:off + 3 * k + 3]
+        order = None if unit < 0 else program.orders[int(unit)]
+        out.append({"revolution": int(rev), "order": order,
+                    "action": "halve" if action == 1.0 else "reset"})
+    return out
+
+
+def runtime_status(program: ControllerProgram, state) -> dict:
+    """:meth:`Controller.status` of a program's state array."""
+    return {"invalid": bool(state[layout.S_INVALID]), "fault": bool(state[layout.S_FAULT]),
+            "limited": bool(state[layout.S_LIMITED]), **fault_counters(state),
+            "rehomings": int(state[layout.S_N_REHOMED]),
+            "supervisor_events": supervisor_events(program, state)}
+
+
+def _bank_dc(bank) -> np.ndarray:
+    """(I - A)^-1 B of each filter, padded to the ``bank_dc`` block (zeros where singular)."""
+    A, B, _, _, order = bank
+    nx = B.shape[1]
+    out = np.zeros(4 * nx)
+    for f in range(min(A.shape[0], 4)):
+        n = int(order[f])
+        if n == 0:
+            continue
+        try:
+            x = np.linalg.solve(np.eye(n) - A[f, :n, :n], B[f, :n])
+        except np.linalg.LinAlgError:
+            continue
+        if np.all(np.isfinite(x)):
+            out[f * nx:f * nx + n] = x
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class Safety:
+    """Guard, command limit and supervisor of a program (:class:`~.kinds.base.SafetyParams`).
+
+    Attributes
+    ----------
+    max_command_nm, max_measurement_nm : float
+        Command limit and largest valid |y|, Nm.
+    max_speed_rps : float
+        Largest motor speed, rev/s.
+    fault_ms, stuck_ms : float
+        Invalid time that makes a fault; bit-identical y time that is invalid, ms.
+    supervisor_revolutions : int
+        Bad revolutions that trip the supervisor (0: off).
+    """
+
+    max_command_nm: float = 60.0
+    max_measurement_nm: float = 120.0
+    max_speed_rps: float = 120.0
+    fault_ms: float = 10.0
+    stuck_ms: float = 20.0
+    supervisor_revolutions: int = 3
+
+    @classmethod
+    def from_settings(cls, settings) -> Safety:
+        """The safety fields of a :class:`~.settings.ControllerSettings` (or a kind's params)."""
+        return cls(**{f.name: getattr(settings, f.name) for f in dataclasses.fields(cls)})
+
+    def pack(self, fixed: np.ndarray, dt: float, bound: float) -> None:
+        """Write the guard's and the supervisor's entries of the fixed floats."""
+        fixed[P_MAX_U] = self.max_command_nm
+        fixed[P_MAX_Y] = self.max_measurement_nm
+        fixed[P_MAX_DQ] = self.max_speed_rps * dt * 2 * np.pi * 1.5
+        fault_n = max(1.0, round(self.fault_ms * 1e-3 / dt))
+        fixed[P_FAULT_N] = fault_n
+        fixed[P_STUCK_N] = max(1.0, round(self.stuck_ms * 1e-3 / dt))
+        fixed[P_STUCK_DU] = self.max_command_nm * 2.0 ** -15  # one LSB of a 16-bit D/A
+        fixed[P_RAMP_STEP] = min(dt / RAMP_S, 1.0)
+        fixed[P_REHOME_N] = max(2.0, fault_n // 4)
+        fixed[P_SUP_REVS] = self.supervisor_revolutions
+        fixed[P_SUP_GROWTH] = SUPERVISOR_GROWTH
+        fixed[P_SUP_FLOOR] = SUPERVISOR_FLOOR * bound
 
 
 @dataclasses.dataclass(frozen=True)
@@ -301,6 +425,21 @@ class Controller:
     def revolutions_learned(self) -> int:
         """Number of learning updates so far."""
         return int(self._s[S_NUPD])
+
+    def status(self) -> dict:
+        """Flags, counters and supervisor events of the guard and the supervisor (issue 12).
+
+        Returns
+        -------
+        dict
+            ``invalid`` (the last sample was invalid), ``fault`` (in fault),
+            ``limited`` (the last command was limited), the counters
+            ``invalid_samples``, ``fault_entries``, ``limited_commands``,
+            ``supervisor_trips``, ``rehomings``, and ``supervisor_events``, a
+            list of ``{"revolution", "order", "action"}`` (order None for a
+            table learner; action "halve" or "reset").
+        """
+        return runtime_status(self.program, self._s)
 
     def learned_state(self) -> np.ndarray:
         """Copy of the full learning state (weights, tables, map)."""

@@ -67,7 +67,7 @@ class Block:
     doc: str
 
 
-INTS = FixedArray("ints", "I_", "N_INTS", 12, (
+INTS = FixedArray("ints", "I_", "N_INTS", 16, (
     ("KIND", "index of the controller kind in the registry"),
     ("NORD", "number M of learned orders (Fourier store)"),
     ("NSPEED", "points of the speed grid of the learning-gain table"),
@@ -80,9 +80,11 @@ INTS = FixedArray("ints", "I_", "N_INTS", 12, (
     ("SIGNAL", "what is learned from: 0 nothing, 1 d_hat, 2 the tracking error r - y"),
     ("STORE", "0: nothing learned; 1: Fourier weights; 2: angle table"),
     ("CONTINUOUS", "1: Fourier weights adapted every sample instead of once per revolution"),
+    ("NSUP", "learned units the supervisor watches: NORD (Fourier), 1 (table), 0 (none)"),
+    ("NX", "state length of each filter of the bank (its padded order)"),
 ))
 
-FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 12, (
+FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 28, (
     ("DT", "sample period, s"),
     ("GAIN", "learning gain (table update: dimensionless; continuous Fourier: 1/s)"),
     ("WMAX", "bound of each learned component (cos/sin pair magnitude, table cell), Nm"),
@@ -94,9 +96,22 @@ FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 12, (
     ("SCHED_SPEED", "schedule: speed feature scale, rad/s (0: no speed feature)"),
     ("SCHED_TORQUE", "schedule: torque feature scale, Nm (0: no torque feature)"),
     ("SPEED_ALPHA", "smoothing factor of the speed estimate per sample, min(dt/tau, 1)"),
+    ("MAX_U", "guard: command limit max_command_nm, Nm"),
+    ("MAX_Y", "guard: largest valid |y| (max_measurement_nm), Nm; |r| is clipped to it"),
+    ("MAX_DQ", "guard: largest possible q_m step per sample, max_speed x dt x 2 pi x 1.5, rad"),
+    ("FAULT_N", "guard: consecutive invalid samples that make a fault (fault_ms / dt)"),
+    ("STUCK_N", "guard: samples of a bit-identical y (while the command changes) that are "
+                "invalid (stuck_ms / dt)"),
+    ("STUCK_DU", "guard: command change that counts as changing, Nm"),
+    ("RAMP_STEP", "guard: command-scale change per sample of the fault ramp (dt / 10 ms)"),
+    ("REHOME_N", "guard: samples of a self-consistent offset q_m before it is taken as the "
+                 "new angle"),
+    ("SUP_REVS", "supervisor: consecutive bad revolutions that trip an order (0: off)"),
+    ("SUP_GROWTH", "supervisor: relative growth per revolution of an error that counts"),
+    ("SUP_FLOOR", "supervisor: error below which no growth counts, Nm"),
 ))
 
-STATE = FixedArray("state", "S_", "N_FIXED_STATES", 24, (
+STATE = FixedArray("state", "S_", "N_FIXED_STATES", 48, (
     ("ENTRY", "revolution boundary (units of 2 pi) through which the current one was entered"),
     ("ENTRY_VALID", "1 when S_ENTRY is known"),
     ("CELL", "floor(q_m / 2 pi) at the previous sample"),
@@ -120,9 +135,30 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 24, (
     ("R12", "schedule: information matrix, (1, 2)"),
     ("R22", "schedule: information matrix, (2, 2)"),
     ("SCHED_SIGN", "schedule: direction of rotation the slopes were learned in"),
+    ("HAVE_VALID", "guard: 1 once a valid sample was seen"),
+    ("VALID_R", "guard: r of the last valid sample, Nm"),
+    ("VALID_Y", "guard: y of the last valid sample, Nm"),
+    ("VALID_Q", "guard: q_m of the last valid sample, rad"),
+    ("GAP", "guard: consecutive invalid samples"),
+    ("FAULT", "guard: 1 while in fault (command ramped to zero, learning frozen)"),
+    ("RAMP", "guard: scale of the command in [0, 1] (1 outside a fault and its ramps)"),
+    ("Y_RAW", "guard: y of the previous sample as received"),
+    ("STUCK_N", "guard: consecutive samples with a bit-identical y"),
+    ("STUCK_ULO", "guard: lowest command since y got stuck, Nm"),
+    ("STUCK_UHI", "guard: highest command since y got stuck, Nm"),
+    ("Q_RAW", "guard: q_m of the previous sample as received"),
+    ("REHOME_N", "guard: consecutive samples of a self-consistent offset q_m"),
+    ("INVALID", "status: 1 when the last sample was invalid"),
+    ("LIMITED", "status: 1 when the last command was limited"),
+    ("N_INVALID", "status: invalid samples so far"),
+    ("N_FAULTS", "status: fault entries so far"),
+    ("N_LIMITED", "status: limited commands so far"),
+    ("N_TRIPS", "status: supervisor trips so far"),
+    ("N_REHOMED", "status: re-anchorings of the motor angle so far"),
+    ("N_EVENTS", "supervisor: events recorded in sup_events"),
 ))
 
-WORK = FixedArray("work", "W_", "N_WORK", 8, (
+WORK = FixedArray("work", "W_", "N_WORK", 16, (
     ("UFB", "IMC feedback command u_fb, Nm"),
     ("YM", "internal-model output, Nm"),
     ("E", "IMC feedback signal r - (y - y_model), Nm"),
@@ -130,6 +166,13 @@ WORK = FixedArray("work", "W_", "N_WORK", 8, (
     ("DHAT", "DOB estimate of the compensation error, eq. (6), Nm"),
     ("U", "total command, Nm"),
     ("EVENT", "1 when this sample completed a revolution and updated the learning"),
+    ("URAW", "command before the limit and the fault ramp (divergence shows here), Nm"),
+    ("VALID", "guard: 1 when this sample is valid"),
+    ("R", "guard: the r the controller used (the last valid one on an invalid sample), Nm"),
+    ("Y", "guard: the y the controller used, Nm"),
+    ("Q", "guard: the q_m the controller used, rad"),
+    ("UIN", "IMC feedback part of the applied command: drives the internal model and the "
+            "DOB (u_fb unless limited or ramped), Nm"),
 ))
 
 BANK = FixedArray("bank", "F_", "N_FILTERS", 4, (
@@ -147,6 +190,8 @@ BLOCKS = (
     Block("floats", "gain_re", "NSPEED*NORD", "real part of the gain per (speed, order)"),
     Block("floats", "gain_im", "NSPEED*NORD", "imaginary part of the gain per (speed, order)"),
     Block("floats", "alpha", "NGRID", "circular convolution kernel of the table's alpha"),
+    Block("floats", "bank_dc", "4*NX", "DC steady state per unit input of each bank filter, "
+                                       "(I - A)^-1 B (the resume after a fault)"),
     Block("state", "weights", "2*NORD", "learned cos/sin weights per order, Nm"),
     Block("state", "weight_acc", "2*NORD", "their accumulators over the revolution, eq. (12)"),
     Block("state", "table", "NGRID", "angle table of the learned feedforward, Nm"),
@@ -160,6 +205,11 @@ BLOCKS = (
     Block("state", "sched_targets", "SCHED*2*NORD", "schedule: last revolution's target"),
     Block("state", "sched_speed_cross", "SCHED*2*NORD", "schedule: cross terms of b_v's LSQ"),
     Block("state", "sched_torque_cross", "SCHED*2*NORD", "schedule: cross terms of b_x's LSQ"),
+    Block("state", "sup_prev", "NSUP", "supervisor: compensation error of the last revolution"),
+    Block("state", "sup_count", "NSUP", "supervisor: consecutive bad revolutions"),
+    Block("state", "sup_gain", "NSUP", "supervisor: factor on the learning gain (1, 1/2, 0)"),
+    Block("state", "sup_events", "6*NSUP", "supervisor: (revolution, unit, action) of each event "
+                                          "(at most two per unit)"),
 )
 
 _FIXED = {a.array: a for a in ARRAYS}

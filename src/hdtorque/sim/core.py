@@ -12,7 +12,7 @@ import math
 import numba as nb
 
 from ..controllers.kernels import FASTMATH, controller_output, controller_update
-from ..controllers.layout import N_FIXED_STATES, W_DHAT, W_EVENT, W_UFF
+from ..controllers.layout import N_FIXED_STATES, W_DHAT, W_EVENT, W_UFF, W_URAW
 from ..plant.kernel import (
     dac_write,
     linear_disturbance,
@@ -201,7 +201,9 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
             status = STATUS_ROWS_FULL
             k += 1
             break
-        if not (abs(y_true) < y_limit and abs(u) < y_limit):
+        # divergence: |y_true| beyond the limit or a non-finite state (the command is limited,
+        # so its value before the limit shows it)
+        if not (abs(y_true) < y_limit and abs(cwork[W_URAW]) < math.inf):
             diverged = k
             k += 1
             break

@@ -50,6 +50,11 @@ class SimulationResult:
     revolutions : list of RevolutionMetrics
         Metrics of each complete motor revolution, computed as the run went
         (:func:`hdtorque.analysis.revolution_metrics` of the trace).
+    faults : dict
+        The controller's guard counters at the end (``invalid_samples``,
+        ``fault_entries``, ``limited_commands``, ``supervisor_trips``).
+    supervisor_events : list of dict
+        ``{"revolution", "order", "action"}`` of every supervisor trip.
     """
 
     weights: np.ndarray
@@ -59,6 +64,8 @@ class SimulationResult:
     wall_s: float
     samples: int
     revolutions: list = dataclasses.field(default_factory=list)
+    faults: dict = dataclasses.field(default_factory=dict)
+    supervisor_events: list = dataclasses.field(default_factory=list)
     t: np.ndarray | None = None
     q_m: np.ndarray | None = None
     speed: np.ndarray | None = None
@@ -99,7 +106,8 @@ class SimulationResult:
         """Plain-JSON summary; ``signals=True`` adds the sampled arrays."""
         d = {"controller": self.controller, "dt": self.dt, "samples": self.samples,
              "diverged": self.diverged, "sim_time_s": self.sim_time_s, "wall_s": self.wall_s,
-             "real_time_factor": self.real_time_factor}
+             "real_time_factor": self.real_time_factor, "faults": dict(self.faults),
+             "supervisor_events": [dict(e) for e in self.supervisor_events]}
         if signals:
             if not self.has_trace:
                 raise DataError("signals=True needs a run with a trace, got trace=False")

@@ -10,7 +10,8 @@ import time
 import numpy as np
 
 from .._validate import positive
-from ..controllers.program import ControllerProgram
+from ..controllers.layout import N_WORK, P_MAX_Y
+from ..controllers.program import ControllerProgram, fault_counters, supervisor_events
 from ..errors import ParameterError
 from .core import run_loop
 from .layout import (
@@ -60,7 +61,7 @@ def controller_arrays(program: ControllerProgram) -> tuple:
     """Fresh ``(A, B, C, D, order, X, pf, pi, s, work, tmp)`` of a controller program."""
     cA, cB, cC, cD, corder = program.bank
     return (cA, cB, cC, cD, corder, np.zeros_like(cB), program.floats, program.ints,
-            program.state0.copy(), np.zeros(8), np.zeros(cA.shape[1]))
+            program.state0.copy(), np.zeros(N_WORK), np.zeros(cA.shape[1]))
 
 
 _announced = False
@@ -83,7 +84,7 @@ def _announce_compile(dispatcher) -> None:
 def simulate(plant, controller, reference: Reference | None = None, *,
              duration: float | None = None, revolutions: float | None = None,
              variable_speed_stop: tuple | None = None, max_revolutions: float = 1e9,
-             ideal_tracking: bool = False, y_limit: float = 1e4,
+             ideal_tracking: bool = False, y_limit: float | None = None,
              trace: bool = True) -> SimulationResult:
     """Simulate a controller on a plant in closed loop.
 
@@ -107,8 +108,10 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         Bound for ``variable_speed_stop``.
     ideal_tracking : bool
         Physical plant only: impose y = r on a rigid transmission.
-    y_limit : float
-        |y| or |u| above this (Nm) counts as divergence.
+    y_limit : float, optional
+        |y_true| above this (Nm) counts as divergence, as does a non-finite
+        controller command before its limit (a non-finite state); default the
+        controller's ``max_measurement_nm``.
     trace : bool
         Record the sampled signals (``t``, ``y``, ...). Without a trace the
         run's memory does not grow with its length: the per-revolution metrics
@@ -126,6 +129,8 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         raise ParameterError(f"plant program dt must be the controller's {dt} s, got {pprog.dt}")
     speed0 = abs(pprog.initial_speed)
     stop = np.zeros(N_STOP)
+    if y_limit is None:
+        y_limit = float(program.floats[P_MAX_Y])
     stop[ST_Y_LIMIT] = positive("y_limit", y_limit, "Nm")
     stop[ST_N_WEIGHTS] = program.n_weights
     rev_per_sample = speed0 * dt / (2 * math.pi)
@@ -189,4 +194,5 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     return SimulationResult(
         **signals, weights=weights[:n_upd, : program.n_weights].copy(), dt=dt,
         controller=program.name, diverged_at=None if div < 0 else int(div), wall_s=wall,
-        samples=int(n), revolutions=rows_to_metrics(rows[:n_rows]))
+        samples=int(n), revolutions=rows_to_metrics(rows[:n_rows]),
+        faults=fault_counters(ctrl[8]), supervisor_events=supervisor_events(program, ctrl[8]))

@@ -22,12 +22,43 @@ from ..imc import DEFAULT_WC, DT_RULES, WC_RULES
 from ..params import BelowNyquist, Integer, Interval, OneOf, Orders, Positive, param, validate
 from ..stages import Stages
 
-__all__ = ["ControllerKind", "ImcLoopParams", "DobParams", "LearnerParams", "FourierParams",
-           "TableParams", "alpha_of_order", "alpha_kernel"]
+__all__ = ["ControllerKind", "SafetyParams", "ImcLoopParams", "DobParams", "LearnerParams",
+           "FourierParams", "TableParams", "alpha_of_order", "alpha_kernel"]
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
-class ImcLoopParams:
+class SafetyParams:
+    """The runtime's guard, command limit and learning supervisor: one spec for every kind.
+
+    Shared by every kind (issue 12): the compiled guard
+    (:mod:`hdtorque.controllers.guard_kernel`) refuses impossible samples and
+    faults, the command never leaves +-``max_command_nm``, and the supervisor
+    (:mod:`hdtorque.controllers.supervisor_kernel`) halves, then resets, a
+    learned order that grows.
+    """
+
+    max_command_nm: float = param(60.0, "Nm", "limit of every command (the built-in actuator's "
+                                  "D/A range)", Positive(), kind="every kind")
+    max_measurement_nm: float = param(120.0, "Nm", "largest valid |y|; beyond it a sample is "
+                                      "invalid (and |r| is clipped to it)", Positive(),
+                                      kind="every kind")
+    max_speed_rps: float = param(120.0, "rev/s", "largest motor speed: a q_m step above "
+                                 "max_speed x dt x 2 pi x 1.5 is impossible", Positive(),
+                                 kind="every kind")
+    fault_ms: float = param(10.0, "ms", "consecutive invalid samples that make a fault (the "
+                            "command then ramps to zero within 10 ms)", Positive(),
+                            kind="every kind")
+    stuck_ms: float = param(20.0, "ms", "a y bit-identical this long while the command changes "
+                            "is invalid", Positive(), kind="every kind")
+    supervisor_revolutions: int = param(3, "-", "consecutive revolutions of a growing error (or "
+                                        "of weights at their bound) that trip the supervisor "
+                                        "(0: off)", Integer(0, 1000), kind="learning kinds")
+
+    __post_init__ = validate
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class ImcLoopParams(SafetyParams):
     """The IMC real-time loop every kind runs (section 2.2)."""
 
     dt: float = param(paper.TS, "s", "sample period", *DT_RULES, source="paper: 0.1024 ms")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..program import build_program
+from ..program import Safety, build_program
 from ..stages import Stages
 from .base import ControllerKind, FourierParams
 
@@ -13,7 +13,8 @@ def learner_program(design, **kw):
     """IMC + DOB realizations with the learning bounds every learner shares."""
     s = design.settings
     reals = [design.imc.k, design.imc.model, design.dob.q_do, design.dob.q_do_pinv]
-    return build_program(design.name, reals, s.dt, bound=s.max_feedforward_nm, leak=s.leak, **kw)
+    return build_program(design.name, reals, s.dt, bound=s.max_feedforward_nm, leak=s.leak,
+                         safety=Safety.from_settings(s), **kw)
 
 
 def program(design):

@@ -31,7 +31,9 @@ class PcParams(LearnerParams):
     """Gains, speed range, map and schedule of the phase-compensated learner."""
 
     pc_gamma: float = param(1.0, "-", "fraction gamma of the (robust) inverse learning gain, "
-                            "in (0, 1]", Interval(0.0, 1.0, lo_open=True), kind=_K)
+                            "in (0, 4]: the update contracts at rate |1 - gamma| on P_n, so a "
+                            "gamma above 2 diverges on purpose (the supervisor's test case)",
+                            Interval(0.0, 4.0, lo_open=True), kind=_K)
     pc_resonance_uncertainty: float = param(0.0, "-", "relative uncertainty of P_n's resonance "
                                             "frequency the gains are made robust to (0: nominal "
                                             "inverse)", Interval(0.0, 2.0), kind=_K)

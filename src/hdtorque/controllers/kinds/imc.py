@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..program import build_program
+from ..program import Safety, build_program
 from ..stages import Stages
 from .base import ControllerKind, ImcLoopParams
 
@@ -11,7 +11,8 @@ __all__ = ["KIND", "program"]
 
 def program(design):
     """K = Q_im P_n^-1 and the internal model P_n, nothing learned."""
-    return build_program("imc", [design.imc.k, design.imc.model], design.dt)
+    return build_program("imc", [design.imc.k, design.imc.model], design.dt,
+                         safety=Safety.from_settings(design.settings))
 
 
 KIND = ControllerKind(

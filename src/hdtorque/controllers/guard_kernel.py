@@ -1,0 +1,197 @@
+"""Compiled sample guard: what the controller accepts as a measurement, faults, the limit.
+
+One rule set for every kind (issue 12, items 1-2). A sample (r, y, q_m) is
+**invalid** when
+
+* r, y or q_m is not finite (or |q_m| >= 1e12 rad, where a double no longer
+  resolves one sample's motion);
+* |y| > ``max_measurement_nm`` (``P_MAX_Y``);
+* q_m moved more than physically possible since the last valid sample:
+  ``(gap + 1) x max_speed x dt x 2 pi x 1.5`` (``P_MAX_DQ`` per sample);
+* y stayed bit-identical for ``stuck_ms`` (``P_STUCK_N`` samples) while the
+  command changed (by more than ``P_STUCK_DU``).
+
+An invalid sample is fed to no filter and no learner (the current
+revolution is not learned from); the command is computed from the last valid
+r, y, q_m. After ``fault_ms`` of consecutive invalid samples the controller
+is in **fault**: the command ramps to zero within 10 ms. The first valid
+sample ends the fault: the filters are re-initialized (IMC at rest, the DOB's
+filters at their steady state for the measured torque), the command ramps
+back in over 10 ms, the learned weights are kept.
+
+A q_m offset that lasts (``P_REHOME_N`` samples moving consistently among
+themselves, e.g. an encoder re-homed by a whole number of turns) is taken as
+the new angle: the revolution counting re-anchors on it, the weights are kept.
+A reference beyond ``max_measurement_nm`` is clipped to it (no measurement can
+show it tracked).
+
+The command is limited to +-``max_command_nm`` (``P_MAX_U``); the internal
+model and the DOB are driven by the part of the *applied* command that is
+feedback (``W_UIN``), so nothing winds up.
+"""
+
+import math
+
+import numba as nb
+
+from .bound_kernel import clamp
+from .layout import (
+    P_FAULT_N,
+    P_MAX_DQ,
+    P_MAX_U,
+    P_MAX_Y,
+    P_RAMP_STEP,
+    P_REHOME_N,
+    P_STUCK_DU,
+    P_STUCK_N,
+    S_ENTRY_VALID,
+    S_FAULT,
+    S_GAP,
+    S_HAVE_VALID,
+    S_INIT,
+    S_INVALID,
+    S_LIMITED,
+    S_N_FAULTS,
+    S_N_INVALID,
+    S_N_LIMITED,
+    S_N_REHOMED,
+    S_Q_RAW,
+    S_RAMP,
+    S_REHOME_N,
+    S_STUCK_N,
+    S_STUCK_UHI,
+    S_STUCK_ULO,
+    S_VALID_Q,
+    S_VALID_R,
+    S_VALID_Y,
+    S_Y_RAW,
+    W_Q,
+    W_R,
+    W_U,
+    W_UIN,
+    W_URAW,
+    W_VALID,
+    W_Y,
+)
+
+__all__ = ["guard_inputs", "guard_command", "guard_update", "Q_LIMIT", "VALID", "REHOMED"]
+
+#: |q_m| at and beyond which an angle is refused, rad.
+Q_LIMIT = 1e12
+#: ``W_VALID`` of a valid sample, and of a valid sample that re-anchors the angle.
+VALID = 1.0
+REHOMED = 2.0
+
+
+@nb.njit(cache=True, inline="always")
+def guard_inputs(pf, s, work, r, y, q):
+    """Classify the sample and choose the values the controller uses (no state change).
+
+    Writes ``W_VALID`` (0, :data:`VALID` or :data:`REHOMED`) and ``W_R``,
+    ``W_Y``, ``W_Q``; returns them.
+    """
+    have = s[S_HAVE_VALID] != 0.0
+    valid = abs(y) <= pf[P_MAX_Y] and abs(r) < math.inf and abs(q) < Q_LIMIT
+    flag = VALID
+    if valid and have:
+        if not abs(q - s[S_VALID_Q]) <= pf[P_MAX_DQ] * (s[S_GAP] + 1.0):
+            # impossible from the last valid angle; a lasting offset is a re-homing
+            valid = (s[S_REHOME_N] + 1.0 >= pf[P_REHOME_N]
+                     and abs(q - s[S_Q_RAW]) <= pf[P_MAX_DQ])
+            flag = REHOMED
+        if (y == s[S_Y_RAW] and s[S_STUCK_N] + 1.0 >= pf[P_STUCK_N]
+                and s[S_STUCK_UHI] - s[S_STUCK_ULO] > pf[P_STUCK_DU]):
+            valid = False
+    if valid:
+        work[W_VALID] = flag
+        rr = clamp(r, pf[P_MAX_Y])
+        yy = y
+        qq = q
+    else:
+        work[W_VALID] = 0.0
+        rr = s[S_VALID_R]
+        yy = s[S_VALID_Y]
+        qq = s[S_VALID_Q]
+    work[W_R] = rr
+    work[W_Y] = yy
+    work[W_Q] = qq
+    return rr, yy, qq
+
+
+@nb.njit(cache=True, inline="always")
+def guard_command(pf, s, work, u_raw, u_fb):
+    """Limit and ramp the command; ``W_UIN`` is its feedback part (no state change)."""
+    work[W_URAW] = u_raw
+    u = clamp(u_raw, pf[P_MAX_U])
+    ramp = s[S_RAMP]
+    if u == u_raw and ramp == 1.0:
+        work[W_UIN] = u_fb
+    else:
+        u *= ramp
+        work[W_UIN] = u - ramp * clamp(u_raw - u_fb, pf[P_MAX_U])
+    work[W_U] = u
+    return u
+
+
+@nb.njit(cache=True, inline="always")
+def guard_update(pf, s, work, y, q):
+    """Counters, flags, stuck and re-homing tracking, the fault and its ramp.
+
+    Returns ``(valid, resumed, gap)``: whether the sample may be fed to the
+    filters and learners, whether it ends a fault (the caller then
+    re-initializes the filters), and the invalid samples just before it.
+    """
+    flag = work[W_VALID]
+    u = work[W_U]
+    if not (abs(work[W_URAW]) <= pf[P_MAX_U]):
+        s[S_N_LIMITED] += 1.0
+        s[S_LIMITED] = 1.0
+    else:
+        s[S_LIMITED] = 0.0
+    # a y that does not move (bit for bit) while the command does
+    if y == s[S_Y_RAW]:
+        s[S_STUCK_N] += 1.0
+        s[S_STUCK_ULO] = min(s[S_STUCK_ULO], u)
+        s[S_STUCK_UHI] = max(s[S_STUCK_UHI], u)
+    else:
+        s[S_STUCK_N] = 0.0
+        s[S_STUCK_ULO] = u
+        s[S_STUCK_UHI] = u
+    s[S_Y_RAW] = y
+    # raw angles that move consistently among themselves, away from the last valid one
+    if (abs(q) < Q_LIMIT and abs(q - s[S_Q_RAW]) <= pf[P_MAX_DQ]
+            and not abs(q - s[S_VALID_Q]) <= pf[P_MAX_DQ] * (s[S_GAP] + 1.0)):
+        s[S_REHOME_N] += 1.0
+    else:
+        s[S_REHOME_N] = 0.0
+    s[S_Q_RAW] = q
+    resumed = False
+    if flag == 0.0:
+        s[S_N_INVALID] += 1.0
+        s[S_INVALID] = 1.0
+        s[S_GAP] += 1.0
+        s[S_ENTRY_VALID] = 0.0  # the current revolution is not learned from
+        if s[S_FAULT] == 0.0 and s[S_GAP] >= pf[P_FAULT_N]:
+            s[S_FAULT] = 1.0
+            s[S_N_FAULTS] += 1.0
+        if s[S_FAULT] != 0.0:
+            s[S_RAMP] = max(s[S_RAMP] - pf[P_RAMP_STEP], 0.0)
+        return False, False, 0.0
+    if flag == REHOMED:
+        s[S_INIT] = 0.0  # the revolution counting re-anchors on this angle
+        s[S_ENTRY_VALID] = 0.0
+        s[S_N_REHOMED] += 1.0
+        s[S_REHOME_N] = 0.0
+    if s[S_FAULT] != 0.0:
+        s[S_FAULT] = 0.0
+        resumed = True
+    if s[S_RAMP] < 1.0:
+        s[S_RAMP] = min(s[S_RAMP] + pf[P_RAMP_STEP], 1.0)
+    gap = s[S_GAP]
+    s[S_GAP] = 0.0
+    s[S_INVALID] = 0.0
+    s[S_HAVE_VALID] = 1.0
+    s[S_VALID_R] = work[W_R]
+    s[S_VALID_Y] = work[W_Y]
+    s[S_VALID_Q] = work[W_Q]
+    return True, resumed, gap

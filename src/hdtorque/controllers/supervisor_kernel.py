@@ -1,0 +1,118 @@
+"""Compiled learning supervisor: catches a learner that grows (issue 12, item 3).
+
+It watches each learned order of the Fourier kinds and the whole learned
+signal of the table kinds (a *unit*). After every learning update, a unit's
+revolution is **bad** when
+
+* its compensation error (the order's |theta| of eq. (12), the DOB's order-m
+  content over the revolution; for a table, the rms of the revolution's
+  per-cell signal) grew by more than ``P_SUP_GROWTH`` over the last
+  revolution's and exceeds ``P_SUP_FLOOR``, or
+* its weights sit at their bound ``max_feedforward_nm``.
+
+``supervisor_revolutions`` (``P_SUP_REVS``) consecutive bad revolutions
+trip the unit: the first trip halves its learning gain ("halve"), the second
+resets its learned feedforward to zero and freezes it ("reset"). Each event
+is recorded as (revolution, unit, action) in the ``sup_events`` block; the
+revolution is the 1-based index of the learning update.
+"""
+
+import numba as nb
+
+from .layout import (
+    I_NMAP,
+    I_NORD,
+    I_NSUP,
+    I_SCHED,
+    P_SUP_FLOOR,
+    P_SUP_GROWTH,
+    P_SUP_REVS,
+    S_N_EVENTS,
+    S_N_TRIPS,
+    S_NUPD,
+    len_table,
+    off_map_weights,
+    off_sched_speed_cross,
+    off_sched_speed_slopes,
+    off_sched_targets,
+    off_sched_torque_cross,
+    off_sched_torque_slopes,
+    off_sup_count,
+    off_sup_events,
+    off_sup_gain,
+    off_sup_prev,
+    off_table,
+    off_weights,
+)
+
+__all__ = ["supervise", "sup_gain", "ACTION_HALVE", "ACTION_RESET"]
+
+ACTION_HALVE = 1.0
+ACTION_RESET = 2.0
+
+
+@nb.njit(cache=True, inline="always")
+def sup_gain(pi, s, unit):
+    """Factor on the learning gain of ``unit`` (1, then 1/2 after a trip, 0 when frozen)."""
+    return s[off_sup_gain(pi) + unit]
+
+
+@nb.njit(cache=True, inline="always")
+def _zero_order(pi, s, j):
+    """Zero order j's weights, its schedule and its map entries."""
+    w = off_weights(pi)
+    s[w + 2 * j] = 0.0
+    s[w + 2 * j + 1] = 0.0
+    if pi[I_SCHED]:
+        for o in (off_sched_speed_slopes(pi), off_sched_torque_slopes(pi),
+                  off_sched_targets(pi), off_sched_speed_cross(pi), off_sched_torque_cross(pi)):
+            s[o + 2 * j] = 0.0
+            s[o + 2 * j + 1] = 0.0
+    nw = 2 * pi[I_NORD]
+    mo = off_map_weights(pi)
+    for b in range(pi[I_NMAP]):
+        s[mo + b * nw + 2 * j] = 0.0
+        s[mo + b * nw + 2 * j + 1] = 0.0
+
+
+@nb.njit(cache=True, inline="always")
+def supervise(pf, pi, s, unit, error, at_bound, table):
+    """One unit after a learning update; returns 0, :data:`ACTION_HALVE` or :data:`ACTION_RESET`."""
+    if pf[P_SUP_REVS] <= 0.0 or unit >= pi[I_NSUP]:
+        return 0.0
+    g = off_sup_gain(pi) + unit
+    if s[g] == 0.0:
+        return 0.0
+    p = off_sup_prev(pi) + unit
+    c = off_sup_count(pi) + unit
+    prev = s[p]
+    grew = prev > 0.0 and error > pf[P_SUP_FLOOR] and error > prev * (1.0 + pf[P_SUP_GROWTH])
+    s[p] = error
+    if grew or at_bound:
+        s[c] += 1.0
+    else:
+        s[c] = 0.0
+    if s[c] < pf[P_SUP_REVS]:
+        return 0.0
+    s[c] = 0.0
+    if s[g] == 1.0:
+        s[g] = 0.5
+        action = ACTION_HALVE
+    else:
+        s[g] = 0.0
+        action = ACTION_RESET
+        if table:
+            t = off_table(pi)
+            for k in range(len_table(pi)):
+                s[t + k] = 0.0
+        else:
+            _zero_order(pi, s, unit)
+    s[S_N_TRIPS] += 1.0
+    n = int(s[S_N_EVENTS])
+    if n < 2 * pi[I_NSUP]:
+        e = off_sup_events(pi) + 3 * n
+        s[e] = s[S_NUPD] + 1.0
+        s[e + 1] = -1.0 if table else float(unit)
+        s[e + 2] = action
+        s[S_N_EVENTS] = n + 1.0
+    return action

@@ -1,0 +1,146 @@
+"""Fault injection on the physical actuator: a closed loop driven through ``Controller.step``.
+
+The actuator turns on the constant-speed dynamometer at 11.4 rev/s with
+r = 10 Nm; the controller learns, then one fault is injected into what it
+receives (r, y or q_m) while the plant keeps running on the true command.
+:func:`run_fault` measures what issue 12 asks: non-finite commands, commands
+beyond the limit, the tracking-error rms (r - y_true) of the second
+revolution after the fault against the one before it, and the learned
+weights then against before.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from hdtorque.controllers import ControllerSettings, design_controller, registry
+from hdtorque.plant import ActuatorParams, PhysicalActuator
+from hdtorque.plant.layout import X_WL
+from hdtorque.plant.physical_kernel import physical_advance, physical_measure, physical_motion
+
+SPEED_RPS = 11.4
+TORQUE = 10.0
+TWO_PI = 2 * math.pi
+
+
+@dataclasses.dataclass(frozen=True)
+class Fault:
+    """A fault: ``channel`` ("y", "r", "q", "reversal"), how, for ``samples`` samples."""
+
+    name: str
+    channel: str
+    mode: str  # "set": replace by value; "add": add value; "stuck": hold; "lasting": add for ever
+    value: float = 0.0
+    samples: int = 1
+
+
+FAULTS = (
+    Fault("y-nan", "y", "set", math.nan),
+    Fault("y-inf", "y", "set", math.inf),
+    Fault("y-minus-inf", "y", "set", -math.inf),
+    Fault("y-nan-burst", "y", "set", math.nan, 50),
+    Fault("y-inf-burst-fault", "y", "set", math.inf, 400),
+    Fault("r-nan", "r", "set", math.nan),
+    Fault("r-inf-burst", "r", "set", math.inf, 50),
+    Fault("r-nan-burst-fault", "r", "set", math.nan, 400),
+    Fault("q-nan-100", "q", "set", math.nan, 100),
+    Fault("y-spike-1e6", "y", "set", 1e6),
+    Fault("y-spike-burst", "y", "set", -1e6, 20),
+    Fault("y-stuck-1s", "y", "stuck", 0.0, int(round(1.0 / 1.024e-4))),
+    Fault("q-jump-plus-1000", "q", "add", 1000.0),
+    Fault("q-jump-minus-1000", "q", "add", -1000.0),
+    Fault("q-rehome-160-turns", "q", "lasting", 160 * TWO_PI),
+    Fault("reversal", "reversal", "ramp", 0.0, int(round(0.4 / 1.024e-4))),
+)
+
+
+@dataclasses.dataclass
+class FaultOutcome:
+    """What one fault run measured."""
+
+    steps: int
+    non_finite_commands: int
+    beyond_limit: int
+    rms_before: float
+    rms_after: float
+    weight_change: float  # ||w_after - w_before|| / ||w_before|| (0 for non-learners)
+    status: dict
+
+
+def _setup(name, **settings):
+    design = design_controller(ControllerSettings(name=name, **settings))
+    params = dataclasses.replace(ActuatorParams(), sensor_noise=0.0)
+    act = PhysicalActuator(params, initial_speed_rps=-SPEED_RPS, load="constant-speed")
+    pp, x, _ = act.sim_arrays(design.dt)
+    return design, pp, x.copy()
+
+
+def _weight_block(ctrl):
+    from hdtorque.controllers import layout
+
+    s = ctrl.learned_state()
+    ints = ctrl.program.ints
+    if registry.kind(ctrl.program.name).stages.store == "table":
+        return s[layout.off_table(ints):layout.off_table(ints) + layout.len_table(ints)].copy()
+    return s[layout.off_weights(ints):layout.off_weights(ints) + layout.len_weights(ints)].copy()
+
+
+def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3, **settings):
+    """Learn ``warm_revolutions``, inject ``fault``, run ``after_revolutions`` more."""
+    design, pp, x = _setup(name, **settings)
+    ctrl = design.controller()
+    limit = design.settings.max_command_nm
+    dt = design.dt
+    rev = int(round(1.0 / SPEED_RPS / dt))
+    n_warm = warm_revolutions * rev
+    n_fault = fault.samples
+    n_after = after_revolutions * rev
+    n = n_warm + n_fault + n_after
+    err = np.empty(n)
+    bad = 0
+    beyond = 0
+    stuck_y = 0.0
+    w_load = x[X_WL]
+    for k in range(n):
+        q, _, _ = physical_motion(pp, x)
+        y = physical_measure(pp, x)
+        r = TORQUE
+        err[k] = r - y
+        rr, yy, qq = r, y, q
+        in_fault = n_warm <= k < n_warm + n_fault
+        if k == n_warm:
+            stuck_y = y
+            w_before = _weight_block(ctrl)
+        if fault.channel == "reversal" and in_fault:
+            x[X_WL] = w_load * math.cos(math.pi * (k - n_warm + 1) / n_fault)
+        elif fault.mode == "lasting" and k >= n_warm:
+            qq = q + fault.value
+        elif in_fault:
+            if fault.mode == "stuck":
+                yy = stuck_y
+            elif fault.mode == "set":
+                if fault.channel == "y":
+                    yy = fault.value
+                elif fault.channel == "r":
+                    rr = fault.value
+                else:
+                    qq = fault.value
+            elif fault.mode == "add":
+                qq = q + fault.value
+        u = ctrl.step(rr, yy, qq)
+        if not math.isfinite(u):
+            bad += 1
+            u = 0.0
+        if abs(u) > limit:
+            beyond += 1
+        physical_advance(pp, x, u, r, dt, False)
+    before = float(np.sqrt(np.mean(err[n_warm - rev:n_warm] ** 2)))
+    a = n_warm + n_fault + rev
+    after = float(np.sqrt(np.mean(err[a:a + rev] ** 2)))
+    w_after = _weight_block(ctrl)
+    norm = float(np.linalg.norm(w_before))
+    change = float(np.linalg.norm(w_after - w_before) / norm) if norm > 0 else 0.0
+    return FaultOutcome(n, bad, beyond, before, after, change, ctrl.status())
