@@ -39,6 +39,9 @@ from hdtorque.lti import discretize
 from hdtorque.plant.linear import Harmonic, LinearPlant
 from hdtorque.sim.run import simulate
 
+#: the theory is linear: no command limit, no measurement bound, no supervisor
+UNGUARDED = {"max_command_nm": 1e9, "max_measurement_nm": 1e12, "supervisor_revolutions": 0}
+
 _, _PN_POLES, _PN_K = paper.nominal_plant_zpk()
 _MECH = _PN_POLES[np.argmin(np.abs(_PN_POLES))]
 _ELEC = _PN_POLES[np.argmax(np.abs(_PN_POLES))]
@@ -83,7 +86,8 @@ CASES = [
 
 @pytest.fixture(scope="module")
 def design():
-    return design_controller(ControllerSettings(name="dob-rlc", max_feedforward_nm=1e6))
+    return design_controller(ControllerSettings(name="dob-rlc", max_feedforward_nm=1e6,
+                                                **UNGUARDED))
 
 
 def measured_factor(design, plant, speed_rps, *, first=3, n=21):

@@ -39,12 +39,16 @@ from hdtorque.plant.physical import ActuatorParams, PhysicalActuator
 from hdtorque.sim.reference import Reference
 from hdtorque.sim.run import simulate
 
+#: the theory is linear: no command limit, no measurement bound, no supervisor
+UNGUARDED = {"max_command_nm": 1e9, "max_measurement_nm": 1e12, "supervisor_revolutions": 0}
+
 QUIET = {"sensor_noise": 0.0, "sensor_resolution": 0.0, "dac_bits": 0}
 
 
 @pytest.fixture(scope="module")
 def design():
-    return design_controller(ControllerSettings(name="dob-rlc", max_feedforward_nm=1e3))
+    return design_controller(ControllerSettings(name="dob-rlc", max_feedforward_nm=1e3,
+                                                **UNGUARDED))
 
 
 def order2_trend(design, params, speed_rps, revolutions=40):

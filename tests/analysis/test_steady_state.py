@@ -35,6 +35,9 @@ from hdtorque.plant.physical import PhysicalActuator
 from hdtorque.sim.reference import Reference
 from hdtorque.sim.run import simulate
 
+#: the theory is linear: no command limit, no measurement bound, no supervisor
+UNGUARDED = {"max_command_nm": 1e9, "max_measurement_nm": 1e12, "supervisor_revolutions": 0}
+
 TWO_PI = 2 * math.pi
 
 
@@ -59,7 +62,7 @@ def sine_fit(t, e, freqs):
 def memory_design(cells):
     return design_controller(ControllerSettings(
         name="dob-rlc-memory", memory_alpha=0.0, memory_alpha_order=0.0, memory_cells=cells,
-        max_feedforward_nm=1e6))
+        max_feedforward_nm=1e6, **UNGUARDED))
 
 
 def test_eq_11_imc_steady_state_matches_simulation():

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from hdtorque.analysis import revolution_bounds
-from hdtorque.controllers import ControllerSettings, design_controller, registry
+from hdtorque.controllers import ControllerSettings, design_controller, layout, registry
 from hdtorque.controllers.kernels import controller_run
 from hdtorque.controllers.layout import N_WORK
 from hdtorque.plant import ActuatorParams, Harmonic, LinearPlant, PhysicalActuator
@@ -127,10 +127,18 @@ def check_non_finite_angle_ignored(name):
     ctrl = _design(name).controller()
     for k in range(3000):
         ctrl.step(0.0, 0.1, -0.007 * k)
+    learned = _learned_block(ctrl)
     before = ctrl.learned_state()
     for bad in (math.nan, math.inf, -math.inf):
         ctrl.step(0.0, 0.1, bad)
-    assert np.array_equal(before, ctrl.learned_state())
+    assert np.array_equal(before[learned], ctrl.learned_state()[learned])
+    assert ctrl.status()["invalid_samples"] == 3
+
+
+def _learned_block(ctrl):
+    """Slice of the state from the weights to the end of the learning blocks."""
+    ints = ctrl.program.ints
+    return slice(layout.off_weights(ints), layout.off_sup_prev(ints))
 
 
 def check_converges_on_nominal(name):

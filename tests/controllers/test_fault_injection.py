@@ -22,7 +22,8 @@ def _check(name, fault, out):
     assert out.rms_after <= 1.5 * out.rms_before, (
         f"{name}/{fault.name}: rms {out.rms_before:.4f} -> {out.rms_after:.4f} Nm")
     if registry.kind(name).stages.learns:
-        assert out.weight_change <= 0.10, f"{name}/{fault.name}: weights moved {out.weight_change:.1%}"
+        assert out.weight_change <= 0.10, (
+            f"{name}/{fault.name}: weights moved {out.weight_change:.1%}")
 
 
 @pytest.mark.parametrize("fault", [f for f in FAULTS if f.name in SHORT], ids=lambda f: f.name)

@@ -351,18 +351,22 @@ def _table_update(pf, pi, s, gain, lead):
         for k in range(n):
             acc += pf[ko + k] * s[off + (j - k) % n]
         s[tmp + j] = acc
+    err1 = 0.0
     err2 = 0.0
     at_bound = False
     for j in range(n):
         k = (j + lead) % n
         length = s[ang + k]
         inc = s[sig + k] / length if length > 0.0 else 0.0
+        err1 += inc
         err2 += inc * inc
         v = clamp((1.0 - leak) * s[tmp + j] + gain * inc, wmax)
         at_bound = at_bound or abs(v) >= wmax * (1.0 - 1e-9)
         s[off + j] = v
     _table_reset_acc(pi, s)
-    supervise(pf, pi, s, 0, math.sqrt(err2 / n), at_bound, True)
+    # the supervisor watches the ripple: the rms about the revolution's mean (the DC part
+    # follows the load torque)
+    supervise(pf, pi, s, 0, math.sqrt(max(err2 / n - (err1 / n) ** 2, 0.0)), at_bound, True)
 
 
 @nb.njit(cache=True, inline="always")

@@ -5,8 +5,8 @@ signal of the table kinds (a *unit*). After every learning update, a unit's
 revolution is **bad** when
 
 * its compensation error (the order's |theta| of eq. (12), the DOB's order-m
-  content over the revolution; for a table, the rms of the revolution's
-  per-cell signal) grew by more than ``P_SUP_GROWTH`` over the last
+  content over the revolution; for a table, the rms about its mean of the
+  revolution's per-cell signal) grew by more than ``P_SUP_GROWTH`` over the last
   revolution's and exceeds ``P_SUP_FLOOR``, or
 * its weights sit at their bound ``max_feedforward_nm``.
 

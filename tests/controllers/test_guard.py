@@ -1,0 +1,91 @@
+"""Unit tests of the sample guard and the command limit (issue 12, items 1-2), every kind."""
+
+import math
+
+import numpy as np
+import pytest
+
+from hdtorque.controllers import ControllerSettings, design_controller, layout, registry
+
+DT = 1.024e-4
+
+
+def _learned(name, n=6000, **kw):
+    ctrl = design_controller(ControllerSettings(name=name, **kw)).controller()
+    for k in range(n):
+        q = -2 * math.pi * 11.4 * k * DT
+        ctrl.step(5.0, 5.0 + 0.3 * math.cos(2 * q), q)
+    return ctrl
+
+
+@pytest.mark.parametrize("name", registry.names())
+def test_an_invalid_sample_changes_no_filter_and_no_learner(name):
+    ctrl = _learned(name)
+    X = ctrl._X.copy()
+    ints = ctrl.program.ints
+    w = slice(layout.off_weights(ints), layout.off_weights(ints) + 2 * int(ints[layout.I_NORD]))
+    weights = ctrl.learned_state()[w]
+    q = ctrl.learned_state()[layout.S_VALID_Q]
+    for r, y, qq in ((5.0, math.nan, q), (math.inf, 5.0, q), (5.0, 5.0, math.nan),
+                     (5.0, 1e3, q), (5.0, 5.0, q + 1000.0)):
+        u = ctrl.step(r, y, qq)
+        assert math.isfinite(u)
+        assert ctrl.status()["invalid"]
+    assert np.array_equal(ctrl._X, X)
+    assert np.array_equal(ctrl.learned_state()[w], weights)
+    assert ctrl.status()["invalid_samples"] == 5
+    assert ctrl.status()["fault_entries"] == 0
+
+
+@pytest.mark.parametrize("name", registry.names())
+def test_a_lasting_fault_ramps_the_command_to_zero_and_resumes(name):
+    ctrl = _learned(name)
+    n_fault = round(10e-3 / DT)
+    u = [ctrl.step(5.0, math.nan, 0.0) for _ in range(n_fault + round(10e-3 / DT) + 5)]
+    assert ctrl.status()["fault"] and ctrl.status()["fault_entries"] == 1
+    assert u[-1] == 0.0
+    assert all(abs(b) <= abs(a) + 1e-12 for a, b in zip(u[n_fault:-1], u[n_fault + 1:],
+                                                                strict=True))
+    q = ctrl.learned_state()[layout.S_VALID_Q]
+    ctrl.step(5.0, 5.0, q - 0.01)
+    assert not ctrl.status()["fault"]
+
+
+@pytest.mark.parametrize("name", registry.names())
+def test_every_command_is_limited(name):
+    ctrl = design_controller(ControllerSettings(name=name, max_command_nm=7.0)).controller()
+    u = [ctrl.step(100.0, 0.0 if k % 2 else 0.1, -0.007 * k) for k in range(3000)]
+    assert max(abs(v) for v in u) <= 7.0
+    assert ctrl.status()["limited_commands"] > 0
+    assert ctrl.status()["limited"]
+
+
+def test_a_stuck_measurement_is_invalid_after_stuck_ms():
+    ctrl = _learned("dob-rlc")
+    q0 = ctrl.learned_state()[layout.S_VALID_Q]
+    n_stuck = round(20e-3 / DT)
+    for k in range(n_stuck + 10):
+        ctrl.step(5.0 + math.sin(k * 0.01), 4.0, q0 - 0.007 * (k + 1))
+    assert ctrl.status()["invalid_samples"] >= 10
+    # a measurement that does not move while the command does not either is valid
+    still = design_controller(ControllerSettings(name="imc")).controller()
+    for _ in range(5000):
+        still.step(0.0, 0.0, 0.0)
+    assert still.status()["invalid_samples"] == 0
+
+
+def test_a_rehomed_encoder_reanchors_and_keeps_the_weights():
+    ctrl = _learned("dob-rlc", n=20000)
+    ints = ctrl.program.ints
+    w = slice(layout.off_weights(ints), layout.off_weights(ints) + 2)
+    before = ctrl.learned_state()[w].copy()
+    q0 = ctrl.learned_state()[layout.S_VALID_Q]
+    offset = 160 * 2 * math.pi
+    for k in range(1, 4000):
+        q = q0 - 2 * math.pi * 11.4 * k * DT
+        ctrl.step(5.0, 5.0 + 0.3 * math.cos(2 * q), q + offset)
+    st = ctrl.status()
+    assert st["rehomings"] == 1 and st["fault_entries"] == 0
+    assert st["invalid_samples"] < 10
+    assert np.linalg.norm(ctrl.learned_state()[w] - before) <= 0.1 * np.linalg.norm(before)
+    assert ctrl.revolutions_learned > 0

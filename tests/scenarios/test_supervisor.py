@@ -1,0 +1,64 @@
+"""The learning supervisor on learners that diverge without it, and silence on nominal runs.
+
+Issue 12 ("Must show"): the paper's dob-rlc on quasi-constant at 40 and 50
+rev/s (condition (15) fails there) and dob-rlc-pc learning at an over-inverting
+gain (``controller.pc_gamma`` above 2) diverge without the supervisor; with it,
+the order-2 error over the last 5 of 30 revolutions is within IMC's + 1 dB and
+the events are reported. The paper's demo runs report no event.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from hdtorque.config import load_config
+from hdtorque.controllers import registry
+from hdtorque.sim.scenarios import run_scenario
+
+pytestmark = pytest.mark.slow
+
+CASES = {
+    "dob-rlc-40rps": ("quasi-constant", "dob-rlc", ["scenario.initial_speed_rps=40"]),
+    "dob-rlc-50rps": ("quasi-constant", "dob-rlc", ["scenario.initial_speed_rps=50"]),
+    "dob-rlc-pc-gamma": ("constant-speed", "dob-rlc-pc",
+                         ["scenario.initial_speed_rps=11.4", "controller.pc_gamma=2.2"]),
+}
+
+
+def _run(scenario, name, extra):
+    return run_scenario(load_config(overrides=[f'scenario.name="{scenario}"',
+                                               f'controller.name="{name}"',
+                                               "scenario.revolutions=30", *extra]))
+
+
+def _order2(run, last):
+    return float(np.mean([m.order_amplitude_nm[2] for m in run.revolutions[-last:]]))
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_supervisor_stops_a_diverging_learner(case):
+    scenario, name, extra = CASES[case]
+    imc = _order2(_run(scenario, "imc", extra), 5)
+    off = _run(scenario, name, extra + ["controller.supervisor_revolutions=0"])
+    on = _run(scenario, name, extra)
+    # without the supervisor the learner is far worse than IMC (or diverges) ...
+    assert off.result.diverged or _order2(off, 10) > 2 * imc
+    assert not off.result.supervisor_events
+    # ... with it, within IMC's + 1 dB, and it says what it did
+    assert not on.result.diverged
+    assert 20 * math.log10(_order2(on, 5) / imc) <= 1.0
+    events = on.result.supervisor_events
+    assert events and {e["action"] for e in events} <= {"halve", "reset"}
+    assert on.to_dict()["supervisor_events"] == events
+    assert on.to_dict()["faults"]["supervisor_trips"] == len(events)
+
+
+@pytest.mark.parametrize("scenario", ["quasi-constant", "variable-speed"])
+@pytest.mark.parametrize("name", registry.learning_kinds())
+def test_supervisor_silent_on_the_demo(scenario, name):
+    run = run_scenario(load_config(overrides=[f'scenario.name="{scenario}"',
+                                              f'controller.name="{name}"']))
+    assert run.result.supervisor_events == []
+    assert run.result.faults == {"invalid_samples": 0, "fault_entries": 0,
+                                 "limited_commands": 0, "supervisor_trips": 0}
