@@ -129,10 +129,11 @@ def check_non_finite_angle_ignored(name):
         ctrl.step(0.0, 0.1, -0.007 * k)
     learned = _learned_block(ctrl)
     before = ctrl.learned_state()
+    invalid = ctrl.status()["invalid_samples"]
     for bad in (math.nan, math.inf, -math.inf):
         ctrl.step(0.0, 0.1, bad)
     assert np.array_equal(before[learned], ctrl.learned_state()[learned])
-    assert ctrl.status()["invalid_samples"] == 3
+    assert ctrl.status()["invalid_samples"] == invalid + 3
 
 
 def _learned_block(ctrl):

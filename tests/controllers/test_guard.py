@@ -86,6 +86,6 @@ def test_a_rehomed_encoder_reanchors_and_keeps_the_weights():
         ctrl.step(5.0, 5.0 + 0.3 * math.cos(2 * q), q + offset)
     st = ctrl.status()
     assert st["rehomings"] == 1 and st["fault_entries"] == 0
-    assert st["invalid_samples"] < 10
+    assert st["invalid_samples"] <= 30  # the offset is confirmed within 2.5 ms
     assert np.linalg.norm(ctrl.learned_state()[w] - before) <= 0.1 * np.linalg.norm(before)
     assert ctrl.revolutions_learned > 0
