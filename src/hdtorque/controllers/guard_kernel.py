@@ -11,9 +11,11 @@ One rule set for every kind (issue 12, items 1-2). A sample (r, y, q_m) is
 * y stayed bit-identical for ``stuck_ms`` (``P_STUCK_N`` samples) while the
   command changed (by more than ``P_STUCK_DU``).
 
-An invalid sample is fed to no filter and no learner (the current
-revolution is not learned from); the command is computed from the last valid
-r, y, q_m. After ``fault_ms`` of consecutive invalid samples the controller
+An invalid sample is fed to no filter and no learner: the filters advance on
+the last valid r, y, q_m (the internal model on the applied command), so the
+command is computed from them; no revolution is learned from that contains
+an invalid sample or one of the ``4 x fault_ms`` after it (the filters'
+transient). After ``fault_ms`` of consecutive invalid samples the controller
 is in **fault**: the command ramps to zero within 10 ms. The first valid
 sample ends the fault: the filters are re-initialized (IMC at rest, the DOB's
 filters at their steady state for the measured torque), the command ramps
@@ -58,6 +60,7 @@ from .layout import (
     S_Q_RAW,
     S_RAMP,
     S_REHOME_N,
+    S_SETTLE,
     S_STUCK_N,
     S_STUCK_UHI,
     S_STUCK_ULO,
@@ -171,6 +174,7 @@ def guard_update(pf, s, work, y, q):
         s[S_INVALID] = 1.0
         s[S_GAP] += 1.0
         s[S_ENTRY_VALID] = 0.0  # the current revolution is not learned from
+        s[S_SETTLE] = 4.0 * pf[P_FAULT_N]
         if s[S_FAULT] == 0.0 and s[S_GAP] >= pf[P_FAULT_N]:
             s[S_FAULT] = 1.0
             s[S_N_FAULTS] += 1.0
@@ -187,6 +191,9 @@ def guard_update(pf, s, work, y, q):
         resumed = True
     if s[S_RAMP] < 1.0:
         s[S_RAMP] = min(s[S_RAMP] + pf[P_RAMP_STEP], 1.0)
+    if s[S_SETTLE] > 0.0:
+        s[S_SETTLE] -= 1.0
+        s[S_ENTRY_VALID] = 0.0
     gap = s[S_GAP]
     s[S_GAP] = 0.0
     s[S_INVALID] = 0.0

@@ -405,8 +405,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     store = pi[I_STORE]
     work[W_EVENT] = 0.0
     valid, resumed, gap = guard_update(pf, s, work, y, q)
-    if not valid:  # fed to no filter and no learner
-        return 0
+    # the filters advance on the values the command used (the last valid ones on an invalid
+    # sample); an invalid sample is never learned from
     r = work[W_R]
     y = work[W_Y]
     q = work[W_Q]
@@ -426,9 +426,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         bank_update(A, B, C, D, order, X, F_QU, u_fb, tmp)
         bank_update(A, B, C, D, order, X, F_QY, y, tmp)
         work[W_DHAT] = d_hat
-    if store == STORE_NONE:
-        return 0
-    if not abs(q) < 1e300:  # a non-finite angle (encoder fault) is never learned from
+    if store == STORE_NONE or not valid:
         return 0
     if s[S_INIT] == 0.0:
         s[S_INIT] = 1.0

@@ -89,6 +89,7 @@ __all__ = [
     "S_STUCK_UHI",
     "S_Q_RAW",
     "S_REHOME_N",
+    "S_SETTLE",
     "S_INVALID",
     "S_LIMITED",
     "S_N_INVALID",
@@ -325,22 +326,24 @@ S_STUCK_UHI = 33
 S_Q_RAW = 34
 #: guard: consecutive samples of a self-consistent offset q_m
 S_REHOME_N = 35
+#: guard: valid samples left before the learning trusts the filters again
+S_SETTLE = 36
 #: status: 1 when the last sample was invalid
-S_INVALID = 36
+S_INVALID = 37
 #: status: 1 when the last command was limited
-S_LIMITED = 37
+S_LIMITED = 38
 #: status: invalid samples so far
-S_N_INVALID = 38
+S_N_INVALID = 39
 #: status: fault entries so far
-S_N_FAULTS = 39
+S_N_FAULTS = 40
 #: status: limited commands so far
-S_N_LIMITED = 40
+S_N_LIMITED = 41
 #: status: supervisor trips so far
-S_N_TRIPS = 41
+S_N_TRIPS = 42
 #: status: re-anchorings of the motor angle so far
-S_N_REHOMED = 42
+S_N_REHOMED = 43
 #: supervisor: events recorded in sup_events
-S_N_EVENTS = 43
+S_N_EVENTS = 44
 #: length of the fixed part of state
 N_FIXED_STATES = 48
 

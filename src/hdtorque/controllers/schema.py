@@ -148,6 +148,7 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 48, (
     ("STUCK_UHI", "guard: highest command since y got stuck, Nm"),
     ("Q_RAW", "guard: q_m of the previous sample as received"),
     ("REHOME_N", "guard: consecutive samples of a self-consistent offset q_m"),
+    ("SETTLE", "guard: valid samples left before the learning trusts the filters again"),
     ("INVALID", "status: 1 when the last sample was invalid"),
     ("LIMITED", "status: 1 when the last command was limited"),
     ("N_INVALID", "status: invalid samples so far"),
