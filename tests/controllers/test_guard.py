@@ -43,8 +43,9 @@ def test_a_lasting_fault_ramps_the_command_to_zero_and_resumes(name):
     u = [ctrl.step(5.0, math.nan, 0.0) for _ in range(n_fault + round(10e-3 / DT) + 5)]
     assert ctrl.status()["fault"] and ctrl.status()["fault_entries"] == 1
     assert u[-1] == 0.0
-    assert all(abs(b) <= abs(a) + 1e-12 for a, b in zip(u[n_fault:-1], u[n_fault + 1:],
-                                                                strict=True))
+    limit = ctrl.program.floats[layout.P_MAX_U]
+    for i, v in enumerate(u[n_fault + 1:]):  # within the ramp's envelope from the fault on
+        assert abs(v) <= limit * max(0.0, 1.0 - (i - 1) * DT / 10e-3) + 1e-9
     q = ctrl.learned_state()[layout.S_VALID_Q]
     ctrl.step(5.0, 5.0, q - 0.01)
     assert not ctrl.status()["fault"]
@@ -74,17 +75,18 @@ def test_a_stuck_measurement_is_invalid_after_stuck_ms():
 
 
 def test_a_rehomed_encoder_reanchors_and_keeps_the_weights():
-    ctrl = _learned("dob-rlc", n=20000)
-    ints = ctrl.program.ints
+    ctrls = [_learned("dob-rlc", n=20000) for _ in range(2)]
+    ints = ctrls[0].program.ints
     w = slice(layout.off_weights(ints), layout.off_weights(ints) + 2)
-    before = ctrl.learned_state()[w].copy()
-    q0 = ctrl.learned_state()[layout.S_VALID_Q]
-    offset = 160 * 2 * math.pi
-    for k in range(1, 4000):
-        q = q0 - 2 * math.pi * 11.4 * k * DT
-        ctrl.step(5.0, 5.0 + 0.3 * math.cos(2 * q), q + offset)
-    st = ctrl.status()
+    q0 = ctrls[0].learned_state()[layout.S_VALID_Q]
+    for ctrl, offset in zip(ctrls, (0.0, 160 * 2 * math.pi), strict=True):
+        for k in range(1, 4000):
+            q = q0 - 2 * math.pi * 11.4 * k * DT
+            ctrl.step(5.0, 5.0 + 0.3 * math.cos(2 * q), q + offset)
+    st = ctrls[1].status()
     assert st["rehomings"] == 1 and st["fault_entries"] == 0
     assert st["invalid_samples"] <= 30  # the offset is confirmed within 2.5 ms
-    assert np.linalg.norm(ctrl.learned_state()[w] - before) <= 0.1 * np.linalg.norm(before)
-    assert ctrl.revolutions_learned > 0
+    # the re-homed controller learns on as the one that saw no offset (one revolution lost)
+    same, rehomed = (c.learned_state()[w] for c in ctrls)
+    assert np.linalg.norm(rehomed - same) <= 0.1 * np.linalg.norm(same)
+    assert ctrls[1].revolutions_learned >= ctrls[0].revolutions_learned - 1

@@ -64,13 +64,15 @@ from .stages import STORE_TABLE
 
 __all__ = ["ControllerProgram", "Controller", "Schedule", "Safety", "build_program",
            "runtime_status", "fault_counters",
-           "SUPERVISOR_GROWTH", "SUPERVISOR_FLOOR", "RAMP_S"]
+           "SUPERVISOR_GROWTH", "SUPERVISOR_FLOOR", "SUPERVISOR_FLOOR_TABLE", "RAMP_S"]
 
 #: Supervisor: relative growth of a revolution's compensation error over the last one's that
 #: makes the revolution bad.
 SUPERVISOR_GROWTH = 0.05
-#: Supervisor: errors below this fraction of ``max_feedforward_nm`` never count as growing.
+#: Supervisor: errors below this fraction of ``max_feedforward_nm`` never count as growing
+#: (orders of a Fourier learner; the whole signal of a table learner, which carries every order).
 SUPERVISOR_FLOOR = 0.02
+SUPERVISOR_FLOOR_TABLE = 0.1
 #: Duration of the command's ramp to zero in a fault, and back in after it, s.
 RAMP_S = 0.010
 
@@ -187,6 +189,8 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     fixed[P_WMAX] = bound
     fixed[P_MAP_LO], fixed[P_MAP_HI] = map_range
     (safety or Safety()).pack(fixed, dt, bound)
+    if stages.store == "table":
+        fixed[P_SUP_FLOOR] = SUPERVISOR_FLOOR_TABLE * bound
     if schedule is not None:
         fixed[P_SCHED_FORGET] = schedule.forgetting
         fixed[P_SCHED_RIDGE] = schedule.ridge
