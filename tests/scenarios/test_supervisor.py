@@ -12,9 +12,9 @@ import math
 import numpy as np
 import pytest
 
+from hdtorque.app.scenario import run_scenario
 from hdtorque.config import load_config
 from hdtorque.controllers import registry
-from hdtorque.sim.scenarios import run_scenario
 
 pytestmark = pytest.mark.slow
 
