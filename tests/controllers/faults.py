@@ -74,8 +74,7 @@ def _setup(name, **settings):
     design = design_controller(ControllerSettings(name=name, **settings))
     params = dataclasses.replace(ActuatorParams(), sensor_noise=0.0)
     act = PhysicalActuator(params, initial_speed_rps=-SPEED_RPS, load="constant-speed")
-    pp, x, _ = act.sim_arrays(design.dt)
-    return design, pp, x.copy()
+    return design, act.parameter_array(), np.array(act.initial_state(), float)
 
 
 def _weight_block(ctrl):
