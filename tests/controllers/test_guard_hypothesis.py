@@ -36,4 +36,5 @@ def test_any_float_gives_a_finite_limited_command(name, samples):
         u = ctrl.step(5.0 if r is None else r, 5.0 + 0.3 * math.cos(2 * q_nom) if y is None else y,
                       q_nom if q is None else q)
         assert math.isfinite(u) and abs(u) <= limit
-    assert np.all(np.isfinite(ctrl.learned_state()))
+    assert np.all(np.isfinite(ctrl.learned_state()))  # a saved state must load
+    assert np.all(np.isfinite(ctrl._X))

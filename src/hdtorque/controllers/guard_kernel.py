@@ -160,14 +160,16 @@ def guard_update(pf, s, work, y, q):
         s[S_STUCK_N] = 0.0
         s[S_STUCK_ULO] = u
         s[S_STUCK_UHI] = u
-    s[S_Y_RAW] = y
+    if abs(y) < math.inf:  # the state stays finite (a saved state must load)
+        s[S_Y_RAW] = y
     # raw angles that move consistently among themselves, away from the last valid one
     if (abs(q) < Q_LIMIT and abs(q - s[S_Q_RAW]) <= pf[P_MAX_DQ]
             and not abs(q - s[S_VALID_Q]) <= pf[P_MAX_DQ] * (s[S_GAP] + 1.0)):
         s[S_REHOME_N] += 1.0
     else:
         s[S_REHOME_N] = 0.0
-    s[S_Q_RAW] = q
+    if abs(q) < Q_LIMIT:
+        s[S_Q_RAW] = q
     resumed = False
     if flag == 0.0:
         s[S_N_INVALID] += 1.0
