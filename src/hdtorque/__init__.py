@@ -15,6 +15,7 @@ from .errors import (
     DataError,
     DesignError,
     HdtorqueError,
+    LearningWarning,
     NumericalWarning,
     ParameterError,
     SimulationDiverged,
@@ -31,4 +32,5 @@ __all__ = [
     "discretize", "Harmonic", "LinearPlant", "Reference", "SimulationResult", "simulate",
     "HdtorqueError", "ParameterError", "DesignError", "ConfigError", "DataError",
     "SimulationDiverged", "NumericalWarning", "StabilityWarning",
+    "LearningWarning",
 ]

@@ -13,6 +13,7 @@ __all__ = [
     "SimulationDiverged",
     "NumericalWarning",
     "StabilityWarning",
+    "LearningWarning",
 ]
 
 
@@ -46,3 +47,7 @@ class NumericalWarning(UserWarning):
 
 class StabilityWarning(UserWarning):
     """A robust stability condition of the paper fails for the given case."""
+
+
+class LearningWarning(UserWarning):
+    """A learned order is left out (or slowed) because its update would not contract."""

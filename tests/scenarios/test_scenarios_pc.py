@@ -43,8 +43,10 @@ def test_orders_1_and_4_reduced_with_order_2_kept():
     assert pc[2] <= only2[2] + 0.5
 
 
-def test_variable_speed_reduces_order_2_by_20db_from_revolution_3():
-    assert _reduction("variable-speed", "dob-rlc-pc", first=2)[2] <= -20.0
+def test_variable_speed_reduces_order_2_by_15db_from_revolution_3():
+    # issue 13: on the free pendulum the gain is slowed (pc_free_load_gamma) so that it
+    # converges at every speed; at 11.4 rps that costs 5 dB here (-24.1 -> -18.7 dB)
+    assert _reduction("variable-speed", "dob-rlc-pc", first=2)[2] <= -15.0
 
 
 def test_second_cycle_of_a_repeated_eq_18_reduced_by_20db_from_its_first_revolution():

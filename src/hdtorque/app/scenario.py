@@ -27,6 +27,7 @@ from ..analysis.orders import RevolutionMetrics
 from ..config import Config
 from ..controllers import registry
 from ..controllers.design import ControllerDesign, design_controller
+from ..controllers.pc_loop_gain import LoadOperatingPoints, operating_points
 from ..errors import ConfigError
 from ..plant.physical import PhysicalActuator
 from ..sim.reference import Reference
@@ -76,10 +77,22 @@ def build_reference(config: Config) -> Reference:
     return Reference(const=config.scenario.torque_nm, gear_ratio=n)
 
 
+def scenario_load(config: Config, reference: Reference | None = None) -> LoadOperatingPoints:
+    """The scenario's load and the operating points its run meets, for dob-rlc-pc's gains."""
+    sc = config.scenario
+    revs = sc.max_revolutions if sc.name == "variable-speed" else sc.revolutions
+    load = "clamped" if sc.name == "constant-speed" else "pendulum"
+    return operating_points(load, reference or build_reference(config),
+                            speed_rps=sc.initial_speed_rps, revolutions=revs,
+                            gear_ratio=config.plant.gear_ratio)
+
+
 def build_design(config: Config, nominal=None) -> ControllerDesign:
-    """The configured controller designed on ``nominal`` (default: :func:`nominal_model`)."""
+    """The configured controller designed on ``nominal`` (default: :func:`nominal_model`),
+    with dob-rlc-pc's gains from the scenario's own load (:func:`scenario_load`)."""
     return design_controller(config.controller,
-                             nominal_model(config) if nominal is None else nominal)
+                             nominal_model(config) if nominal is None else nominal,
+                             load=scenario_load(config))
 
 
 def scenario_plant(config: Config, actuator: PhysicalActuator | None = None) -> PlantCase:
@@ -144,7 +157,7 @@ def build_scenario(config: Config, *, design: ControllerDesign | None = None) ->
     nominal = None
     if design is None:
         nominal = nominal_model(config)
-        design = design_controller(config.controller, nominal)
+        design = design_controller(config.controller, nominal, load=scenario_load(config))
     return Scenario(config, build_actuator(config), build_reference(config), design, nominal)
 
 

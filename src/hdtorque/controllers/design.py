@@ -87,7 +87,7 @@ class ControllerDesign:
 
 
 def design_controller(settings: ControllerSettings | None = None, nominal=None,
-                      actuator=None) -> ControllerDesign:
+                      actuator=None, load=None) -> ControllerDesign:
     """Design the controller named in ``settings`` on a nominal plant.
 
     Parameters
@@ -103,6 +103,13 @@ def design_controller(settings: ControllerSettings | None = None, nominal=None,
         (``pc_robust_stiffness``, ``pc_robust_inertia``): the actuator model
         the design assumes; default the built-in actuator, the one P_n of
         eq. (1) describes. The simulated plant may lie anywhere in the box.
+    load : LoadOperatingPoints, optional
+        The scenario's load (clamped or the free pendulum) and the operating
+        points the run meets (:func:`.pc_loop_gain.operating_points`):
+        ``dob-rlc-pc``'s gains are then the minimax over the linearizations of
+        ``actuator`` on that load (:func:`.pc_loop_gain.design_on_load`); orders
+        that would not contract are left out with a
+        :class:`~hdtorque.errors.LearningWarning`. Default: P_n of eq. (1).
 
     Returns
     -------
@@ -123,6 +130,10 @@ def design_controller(settings: ControllerSettings | None = None, nominal=None,
     speeds = np.zeros(1)
     gain = np.ones((1, len(kind.orders(s))), complex)
     design = ControllerDesign(s, imc, dob, speeds, gain)
+    if kind.gain_table is not None and load is not None and s.name == "dob-rlc-pc":
+        from .pc_loop_gain import design_on_load
+
+        return design_on_load(design, actuator, load)
     if kind.gain_table is not None:
         speeds, gain = kind.gain_table(design, actuator)
         design = dataclasses.replace(design, gain_speeds=speeds, gain=gain)

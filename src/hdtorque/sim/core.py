@@ -209,7 +209,9 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
         k += 1
         travelled = abs(q - q_start)
         if mode == STOP_REVOLUTIONS:
-            if travelled >= stop[ST_REVS] * TWO_PI + TWO_PI * _first_boundary_gap(q_start, q):
+            # complete revolutions as the records count them: a pendulum that stalls or turns
+            # back completes none while it does, so a run asked for N has N records
+            if n_rows >= stop[ST_REVS]:
                 break
         elif mode == STOP_VARIABLE_SPEED:
             if q < stop[ST_Q_SWITCH]:
@@ -220,12 +222,3 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
             if travelled >= stop[ST_MAX_REVS] * TWO_PI:
                 break
     return k, n_upd, n_rows, diverged, status
-
-
-@nb.njit(cache=True)
-def _first_boundary_gap(q_start, q):
-    """Fraction of a revolution between the start and the first boundary in the direction of q."""
-    c = q_start / TWO_PI
-    if q < q_start:
-        return c - math.floor(c)
-    return math.floor(c) + 1.0 - c  # cells are [k, k+1): moving up, the next boundary is above

@@ -32,6 +32,10 @@ class PcParams(LearnerParams):
 
     pc_gamma: float = param(1.0, "-", "fraction gamma of the (robust) inverse learning gain, "
                             "in (0, 1]", Interval(0.0, 1.0, lo_open=True), kind=_K)
+    pc_free_load_gamma: float = param(0.5, "-", "further fraction of the gain on a free load "
+                                      "(the pendulum), where the per-order loop model omits the "
+                                      "load's coupling of the orders through the speed",
+                                      Interval(0.0, 1.0, lo_open=True), kind=_K)
     pc_resonance_uncertainty: float = param(0.0, "-", "relative uncertainty of P_n's resonance "
                                             "frequency the gains are made robust to (0: nominal "
                                             "inverse)", Interval(0.0, 2.0), kind=_K)

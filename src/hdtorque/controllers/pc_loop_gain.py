@@ -1,0 +1,282 @@
+"""dob-rlc-pc's learning gain from the loop the actuator really has (beyond the paper).
+
+The phase-compensated update of order m, ``w <- w + K_m theta`` with
+``theta = -G_d w + lambda`` (eq. (35) with a complex gain), contracts at the
+rate ``|1 - K_m G_d(j m v)|`` per revolution. P_n of eq. (1) is the drive
+against a held output; on the pendulum of Figs. 5-6 the load is free, its
+rigid-body mode and gravity slope ``G cos(q_L)`` change G_d at the low orders,
+and the series stiffness (a function of the transmitted torque) moves the
+free-load resonance over the orders the learner meets: at 17-20 rps, order 2,
+the free pendulum's G_d is up to 3.4 times the clamped one, so the clamped
+inverse diverges there.
+
+This module therefore takes the gain from the *nominal actuator model* on
+the *scenario's load* at every operating point the scenario will meet
+(load angle and transmitted torque over the run), never from the perturbed
+plant a simulation runs: per (speed, order), K_m minimises the worst
+contraction over that set of linearizations. An order whose best gain
+still does not contract (or contracts too slowly to learn within a run) at
+a speed is not learned there (K_m = 0), with a :class:`LearningWarning`
+when that happens inside the speed range the scenario meets.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import warnings
+
+import numpy as np
+
+from ..errors import LearningWarning, ParameterError
+
+__all__ = ["LoadOperatingPoints", "operating_points", "loop_plants", "loop_gain_table",
+           "LoopGainTable", "SLOW_CONTRACTION", "gain_table_from_samples",
+           "torque_feature_usable", "warn_left_out", "design_on_load"]
+
+#: Worst-case contraction per revolution above which an order is not learned
+#: at a speed (more than ~45 revolutions to lose 20 dB).
+SLOW_CONTRACTION = 0.95
+
+
+@dataclasses.dataclass(frozen=True)
+class LoadOperatingPoints:
+    """Operating points of the scenario's load that the learner will meet.
+
+    Attributes
+    ----------
+    load : {"clamped", "pendulum"}
+        The load the actuator drives: held (dynamometer) or the free pendulum.
+    torques_nm : tuple of float
+        Transmitted torque at each operating point, Nm.
+    load_angles_rad : tuple of float
+        Pendulum angle at each operating point, rad (0 for a clamped load).
+    speed_rps : float
+        Motor speed of the friction linearization, rev/s.
+    speed_range_rps : (float, float)
+        Motor speeds the run will meet, rev/s: orders left out inside it warn.
+    """
+
+    load: str
+    torques_nm: tuple
+    load_angles_rad: tuple
+    speed_rps: float
+    speed_range_rps: tuple
+
+    def __post_init__(self):
+        if self.load not in ("clamped", "pendulum"):
+            raise ParameterError(f"load must be 'clamped' or 'pendulum', got {self.load!r}")
+        if len(self.torques_nm) == 0 or len(self.torques_nm) != len(self.load_angles_rad):
+            raise ParameterError("torques_nm and load_angles_rad must be non-empty and of one "
+                                 f"length, got {len(self.torques_nm)} and "
+                                 f"{len(self.load_angles_rad)}")
+        lo, hi = self.speed_range_rps
+        if not 0 <= lo <= hi:
+            raise ParameterError(f"speed_range_rps must be 0 <= lo <= hi, got {(lo, hi)}")
+
+
+def operating_points(load: str, reference, *, speed_rps: float, revolutions: float,
+                     gear_ratio: float, speed_range_rps: tuple | None = None,
+                     points: int = 16) -> LoadOperatingPoints:
+    """Operating points of a run: the reference torque over the load angles it travels.
+
+    The motor turns ``revolutions`` times from q_m = 0 (negative direction, as
+    the scenarios), so the pendulum travels ``2 pi revolutions / N`` (capped at
+    one load revolution); the transmitted torque at each angle is the
+    reference's (eq. (18) or Fig. 5's r = -35.4 sin(q_m/N)), which is what
+    the IMC loop holds.
+
+    Parameters
+    ----------
+    load : {"clamped", "pendulum"}
+    reference : Reference
+        Anything with ``value(t, q_m)`` (Nm).
+    speed_rps : float
+        Initial motor speed, rev/s.
+    revolutions : float
+        Motor revolutions of the run.
+    gear_ratio : float
+        N.
+    speed_range_rps : (float, float), optional
+        Default: 0.5x to 1.6x ``speed_rps`` (the pendulum's drift).
+    points : int
+        Operating points along the travel.
+    """
+    span = min(2 * math.pi, 2 * math.pi * (revolutions + 1) / gear_ratio)
+    angles = -np.linspace(0.0, span, points, endpoint=span < 2 * math.pi)
+    torques = np.array([float(reference.value(0.0, gear_ratio * a)) for a in angles])
+    if load == "clamped":
+        angles = np.zeros(1)
+        torques = np.array([torques.mean()])
+    rng = speed_range_rps or (0.5 * speed_rps, 1.6 * speed_rps)
+    return LoadOperatingPoints(load, tuple(torques), tuple(angles), float(speed_rps),
+                               tuple(float(x) for x in rng))
+
+
+def loop_plants(actuator, ops: LoadOperatingPoints, *, stiffness: float = 0.0,
+                inertia: float = 0.0, box_points: int = 3) -> list:
+    """Linearizations of the nominal actuator on the scenario's load at its operating points.
+
+    Parameters
+    ----------
+    actuator : ActuatorParams
+        The actuator model the design assumes (never the simulated plant).
+    ops : LoadOperatingPoints
+    stiffness, inertia : float
+        Relative box of the robust design (``pc_robust_*``), 0: nominal only.
+    box_points : int
+        Values per uncertain parameter of the box.
+
+    Returns
+    -------
+    list of control.StateSpace
+    """
+    from ..plant.physical import PhysicalActuator
+
+    out = []
+    for ks in np.linspace(1 - stiffness, 1 + stiffness, box_points if stiffness > 0 else 1):
+        for js in np.linspace(1 - inertia, 1 + inertia, box_points if inertia > 0 else 1):
+            act = PhysicalActuator(actuator.scaled(ks, js), load="pendulum")
+            for tau, ang in zip(ops.torques_nm, ops.load_angles_rad, strict=True):
+                out.append(act.linearize(operating_torque=tau, operating_speed_rps=ops.speed_rps,
+                                         load=ops.load, load_angle=ang))
+    return out
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class LoopGainTable:
+    """Learning gains per (speed, order) and the worst contraction they give.
+
+    Attributes
+    ----------
+    speeds : ndarray
+        |motor speed|, rad/s.
+    orders : tuple
+    gain : ndarray
+        Complex K_m per (speed, order); 0 where the order is not learned.
+    contraction : ndarray
+        max over the plant set of |1 - K_m G_d| per (speed, order); 1 where not learned.
+    """
+
+    speeds: np.ndarray
+    orders: tuple
+    gain: np.ndarray
+    contraction: np.ndarray
+
+    def left_out(self, speed_range_rps) -> dict:
+        """Order -> speeds (rev/s) inside ``speed_range_rps`` where it is not learned."""
+        lo, hi = speed_range_rps
+        rps = self.speeds / (2 * math.pi)
+        sel = (rps >= lo) & (rps <= hi)
+        return {m: rps[sel & (self.gain[:, j] == 0)] for j, m in enumerate(self.orders)
+                if np.any(sel & (self.gain[:, j] == 0))}
+
+
+def loop_gain_table(design, plants, speeds, orders, gamma: float, *,
+                    slow: float = SLOW_CONTRACTION) -> LoopGainTable:
+    """Per (speed, order), the learning gain from the minimax over ``plants``.
+
+    G_d,p is the discrete learning gain of eq. (35) of the runtime's
+    realizations on plant p (:func:`hdtorque.analysis.loops.learning_gain_discrete`);
+    K* minimises ``rho* = max_p |1 - K G_d,p|``. Where ``rho* > slow`` the
+    order is not learned at that speed (K = 0). Elsewhere
+    ``K = gamma (1 - rho*) K*``: the wider the plant set's spread (near the
+    free load's resonance, where the stiffness breakpoint moves it), the
+    slower the update, since the spread also measures what the per-order
+    model leaves out.
+
+    Returns
+    -------
+    LoopGainTable
+        ``contraction`` is max_p |1 - K G_d,p| of the gain returned.
+    """
+    from ..analysis.loops import learning_gain_discrete
+
+    speeds = np.asarray(speeds, float)
+    omega = np.concatenate([m * speeds for m in orders])  # one discretization per plant
+    g_all = np.array([learning_gain_discrete(design, p, omega) for p in plants])
+    g = g_all.reshape(len(plants), len(orders), len(speeds)).transpose(0, 2, 1)
+    return gain_table_from_samples(speeds, orders, g, gamma, slow=slow)
+
+
+def gain_table_from_samples(speeds, orders, g, gamma: float, *,
+                            slow: float = SLOW_CONTRACTION) -> LoopGainTable:
+    """:func:`loop_gain_table` from the learning gains ``g[plant, speed, order]`` themselves."""
+    g = np.asarray(g, complex)
+    gain = np.zeros(g.shape[1:], complex)
+    worst = np.ones(g.shape[1:])
+    for j in range(g.shape[2]):
+        for i in range(g.shape[1]):
+            k, rho = _minimax(g[:, i, j])
+            if rho <= slow:
+                gain[i, j] = gamma * (1.0 - rho) * k
+                worst[i, j] = float(np.max(np.abs(1 - gain[i, j] * g[:, i, j])))
+    return LoopGainTable(np.asarray(speeds, float), tuple(orders), gain, worst)
+
+
+def torque_feature_usable(actuator, ops: LoadOperatingPoints) -> bool:
+    """False when the run's torques cross a stiffness breakpoint of the gear on a free load.
+
+    There the ripple's torque dependence is a step (the resonance jumps with
+    the stiffness segment), not the schedule's slope, and on the pendulum the
+    torque drifts with the angle revolution after revolution together with the
+    speed, so a slope fitted between revolutions mostly fits the learning's
+    own transient (measured at 8 rps: 23.5 Nm of order 2 with the torque
+    slope, 0.16 Nm without).
+    """
+    if ops.load != "pendulum":
+        return True
+    a = np.abs(np.asarray(ops.torques_nm))
+    return not any(a.min() < t < a.max() for t in (actuator.gear_t1, actuator.gear_t2))
+
+
+def _minimax(g):
+    """K minimising max |1 - K g| over the samples g.
+
+    Searched as K = e^(a + j phi) / ref around the set's geometric mean ref,
+    on a coarse (a, phi) grid refined three times around its best point.
+    """
+    ref = np.exp(np.mean(np.log(g)))            # a central gain of the set
+    ratio = g / ref
+    a0, p0, da, dp = math.log(0.3), 0.0, 1.5, math.pi
+    for _ in range(4):
+        a = a0 + np.linspace(-da, da, 25)
+        p = p0 + np.linspace(-dp, dp, 25)
+        cand = np.exp(a[:, None] + 1j * p[None, :]).ravel()
+        worst = np.max(np.abs(1 - cand[:, None] * ratio[None, :]), axis=1)
+        best = int(np.argmin(worst))
+        a0, p0 = a[best // 25], p[best % 25]
+        da, dp = da / 6, dp / 6
+    k = np.exp(a0 + 1j * p0) / ref
+    return k, float(np.max(np.abs(1 - k * g)))
+
+
+def design_on_load(design, actuator, load: LoadOperatingPoints):
+    """dob-rlc-pc's gain table on the scenario's load.
+
+    On a free load the gain is ``pc_free_load_gamma`` of the clamped one's
+    fraction, and the schedule's torque slope is dropped where the run's
+    torques cross a stiffness breakpoint (:func:`torque_feature_usable`); the
+    returned design's settings say so.
+    """
+    from ..plant.physical import ActuatorParams
+
+    s = design.settings
+    act = actuator or ActuatorParams()
+    speeds = 2 * math.pi * np.linspace(s.pc_speed_min_rps, s.pc_speed_max_rps, s.pc_speed_points)
+    plants = loop_plants(act, load, stiffness=s.pc_robust_stiffness,
+                         inertia=s.pc_robust_inertia, box_points=s.pc_robust_points)
+    gamma = s.pc_gamma * (s.pc_free_load_gamma if load.load == "pendulum" else 1.0)
+    table = loop_gain_table(design, plants, speeds, s.pc_orders, gamma)
+    warn_left_out(table, load.speed_range_rps)
+    if not torque_feature_usable(act, load):
+        s = dataclasses.replace(s, pc_schedule_torque_nm=0.0)
+    return dataclasses.replace(design, settings=s, gain_speeds=speeds, gain=table.gain)
+
+
+def warn_left_out(table: LoopGainTable, speed_range_rps) -> None:
+    """Warn (:class:`LearningWarning`) for every order not learned somewhere in the range."""
+    for m, rps in table.left_out(speed_range_rps).items():
+        warnings.warn(f"dob-rlc-pc: order {m:g} is not learned at {rps.size} speed(s) in "
+                      f"{rps.min():.1f}-{rps.max():.1f} rev/s: no gain contracts its update on "
+                      "the scenario's load there", LearningWarning, stacklevel=3)
