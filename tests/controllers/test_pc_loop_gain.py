@@ -4,9 +4,9 @@ import math
 
 import numpy as np
 import pytest
-from hdtorque.analysis.loops import learning_gain_discrete
 
 from hdtorque.controllers.design import design_controller
+from hdtorque.controllers.loops import learning_gain_discrete
 from hdtorque.controllers.pc_loop_gain import (
     LoadOperatingPoints,
     gain_table_from_samples,

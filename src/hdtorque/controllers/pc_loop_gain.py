@@ -177,7 +177,7 @@ def loop_gain_table(design, plants, speeds, orders, gamma: float, *,
     """Per (speed, order), the learning gain from the minimax over ``plants``.
 
     G_d,p is the discrete learning gain of eq. (35) of the runtime's
-    realizations on plant p (:func:`hdtorque.analysis.loops.learning_gain_discrete`);
+    realizations on plant p (:func:`hdtorque.controllers.loops.learning_gain_discrete`);
     K* minimises ``rho* = max_p |1 - K G_d,p|``. Where ``rho* > slow`` the
     order is not learned at that speed (K = 0). Elsewhere
     ``K = gamma (1 - rho*) K*``: the wider the plant set's spread (near the
@@ -190,7 +190,7 @@ def loop_gain_table(design, plants, speeds, orders, gamma: float, *,
     LoopGainTable
         ``contraction`` is max_p |1 - K G_d,p| of the gain returned.
     """
-    from ..analysis.loops import learning_gain_discrete
+    from .loops import learning_gain_discrete
 
     speeds = np.asarray(speeds, float)
     omega = np.concatenate([m * speeds for m in orders])  # one discretization per plant
