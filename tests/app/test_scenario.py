@@ -73,9 +73,9 @@ def test_build_scenario_designs_once_and_keeps_its_plant(monkeypatch):
     calls = []
     real = app_scenario.design_controller
 
-    def counting(*args):
+    def counting(*args, **kwargs):
         calls.append(args)
-        return real(*args)
+        return real(*args, **kwargs)
 
     monkeypatch.setattr(app_scenario, "design_controller", counting)
     scn = build_scenario(load_config(overrides=["scenario.name=constant-speed"]))
