@@ -35,7 +35,7 @@ check-long-sweep: $(STAMP)
 
 # every test marked ``long`` (fault injection over every kind, >= 1e6 closed-loop steps, ...)
 check-long-tests: $(STAMP)
-	$(BIN)/python -m pytest -m long -p no:cacheprovider
+	$(BIN)/python -m pytest -m 'long or check_long' -p no:cacheprovider
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py

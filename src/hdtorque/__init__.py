@@ -16,6 +16,7 @@ from .errors import (
     DataError,
     DesignError,
     HdtorqueError,
+    LearningWarning,
     NumericalWarning,
     ParameterError,
     SimulationDiverged,
@@ -34,4 +35,5 @@ __all__ = [
     "discretize", "Harmonic", "LinearPlant", "Reference", "SimulationResult", "simulate",
     "HdtorqueError", "ParameterError", "DesignError", "ConfigError", "DataError",
     "SimulationDiverged", "NumericalWarning", "StabilityWarning",
+    "LearningWarning",
 ]
