@@ -202,7 +202,13 @@ def test_read_only_folder(open_tmp):
         (work / d).chmod(0o555)
     env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "MPLCONFIGDIR": str(cache),
            "HOME": str(cache), "WORK": str(work)}
-    proc = subprocess.run([*_unprivileged(), sys.executable, "-c", _CHILD, json.dumps(READ_ONLY)],
+    prefix = _unprivileged()
+    probe = subprocess.run([*prefix, sys.executable, "-c", "import hdtorque"], cwd=work,
+                           env=env, capture_output=True, text=True, timeout=120)
+    if probe.returncode != 0:  # e.g. a checkout inside a 0700 folder the user cannot enter
+        pytest.skip("the unprivileged user cannot import hdtorque from this checkout: "
+                    + (probe.stderr.strip().splitlines() or ["?"])[-1])
+    proc = subprocess.run([*prefix, sys.executable, "-c", _CHILD, json.dumps(READ_ONLY)],
                           cwd=work, env=env, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
     results = json.loads(proc.stdout)
