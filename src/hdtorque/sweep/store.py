@@ -54,6 +54,8 @@ class ResultStore:
             raise ConfigError(f"--out must be a folder, but {str(self.out)!r} is a file")
         self.parts = self.out / "results.parquet"
         self.parts.mkdir(parents=True, exist_ok=True)
+        for stale in self.parts.glob(".*.tmp"):  # a part file a killed sweep left half-written
+            stale.unlink(missing_ok=True)
         self.spec = spec
         self.schema = schema(spec.keys)
         manifest = self.out / "sweep.json"
