@@ -326,6 +326,29 @@ class Controller:
 
         learned_state.load(self, path)
 
+    def learned_blob(self) -> np.ndarray:
+        """What was learned, as the flat array the C export's ``hdt_get_learned`` gives.
+
+        It starts with the design's fingerprint (:mod:`hdtorque.controllers.learned`).
+        """
+        from .learned import get_blob
+
+        return get_blob(self.program, self._s)
+
+    def set_learned_blob(self, a) -> None:
+        """Take a blob of :meth:`learned_blob` or ``hdt_get_learned``; filters restart.
+
+        Raises
+        ------
+        ParameterError
+            When the blob belongs to another design (fingerprint) or has the wrong length.
+        """
+        from .learned import state_from_blob
+
+        s = state_from_blob(self.program, a)
+        self.reset()
+        self._s[:] = s
+
     def load_state(self, state) -> None:
         """Restore a state saved with :meth:`learned_state`."""
         state = np.asarray(state, float)
