@@ -729,6 +729,11 @@ static void hdt__clear(hdt_controller *c)
     c->entry_valid = 0;
 }
 
+size_t hdt_controller_size(void)
+{
+    return sizeof(hdt_controller);
+}
+
 void hdt_init(hdt_controller *c)
 {
     hdt__clear(c);
