@@ -46,7 +46,7 @@ static const int hdt__order[HDT_NF] = HDT_FILTER_ORDERS;
 
 /* ---- filter bank (lti/kernels.py) ---------------------------------------------------- */
 
-static hdt_real hdt__bank_output(const hdt_controller *c, int f, hdt_real u)
+static inline hdt_real hdt__bank_output(const hdt_controller *c, int f, hdt_real u)
 {
     hdt_real y = hdt__design->D[f] * u;
     int i;
@@ -56,7 +56,7 @@ static hdt_real hdt__bank_output(const hdt_controller *c, int f, hdt_real u)
     return y;
 }
 
-static void hdt__bank_update(hdt_controller *c, int f, hdt_real u)
+static inline void hdt__bank_update(hdt_controller *c, int f, hdt_real u)
 {
     hdt_real tmp[HDT_NMAX];
     int n = hdt__order[f];
@@ -138,7 +138,7 @@ static hdt_real hdt__speed_feature(hdt_real speed)
 
 #if HDT_FOURIER
 /* CTFS, eqs. (13), (16); scheduled weights add slopes times the features' deviation. */
-static hdt_real hdt__fourier_synthesis(const hdt_controller *c, hdt_real q, hdt_real r)
+static hdt_real hdt__fourier_synthesis(hdt_controller *c, hdt_real q, hdt_real r)
 {
     hdt_real u = R(0.0);
     int j;
@@ -156,9 +156,28 @@ static hdt_real hdt__fourier_synthesis(const hdt_controller *c, hdt_real q, hdt_
         wa += S[HDT_SLOPE_V_OFF + 2 * j] * dv + S[HDT_SLOPE_X_OFF + 2 * j] * dx;
         wb += S[HDT_SLOPE_V_OFF + 2 * j + 1] * dv + S[HDT_SLOPE_X_OFF + 2 * j + 1] * dx;
 #endif
-        u += wa * HDT__COS(m * q) + wb * HDT__SIN(m * q);
+        hdt_real cq = HDT__COS(m * q);
+        hdt_real sq = HDT__SIN(m * q);
+        c->trig[2 * j] = cq;
+        c->trig[2 * j + 1] = sq;
+        u += wa * cq + wb * sq;
     }
+    c->trig_q = q;
+    c->trig_valid = 1;
     return u;
+}
+
+/* cos(m q), sin(m q) of order j: the output phase's values when q is the same */
+static void hdt__trig(const hdt_controller *c, int j, hdt_real q, hdt_real *cq, hdt_real *sq)
+{
+    if (c->trig_valid && c->trig_q == q) {
+        *cq = c->trig[2 * j];
+        *sq = c->trig[2 * j + 1];
+    } else {
+        hdt_real m = PF[HDT_PF_ORDERS + j];
+        *cq = HDT__COS(m * q);
+        *sq = HDT__SIN(m * q);
+    }
 }
 #endif
 
@@ -244,9 +263,10 @@ static void hdt__fourier_accumulate(hdt_controller *c, hdt_real sig, hdt_real q,
 {
     int j;
     for (j = 0; j < HDT_NORD; ++j) {
-        hdt_real m = PF[HDT_PF_ORDERS + j];
-        S[HDT_ACC_OFF + 2 * j] += sig * HDT__COS(m * q) * dq;
-        S[HDT_ACC_OFF + 2 * j + 1] += sig * HDT__SIN(m * q) * dq;
+        hdt_real cq, sq;
+        hdt__trig(c, j, q, &cq, &sq);
+        S[HDT_ACC_OFF + 2 * j] += sig * cq * dq;
+        S[HDT_ACC_OFF + 2 * j + 1] += sig * sq * dq;
     }
 }
 
@@ -623,9 +643,10 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
         hdt_real g = PF[HDT_P_GAIN] * dt;
         int j;
         for (j = 0; j < HDT_NORD; ++j) {
-            hdt_real m = PF[HDT_PF_ORDERS + j];
-            S[HDT_WEIGHTS + 2 * j] += g * d_hat * HDT__COS(m * q);
-            S[HDT_WEIGHTS + 2 * j + 1] += g * d_hat * HDT__SIN(m * q);
+            hdt_real cq, sq;
+            hdt__trig(c, j, q, &cq, &sq);
+            S[HDT_WEIGHTS + 2 * j] += g * d_hat * cq;
+            S[HDT_WEIGHTS + 2 * j + 1] += g * d_hat * sq;
             hdt__bound_pair(S, HDT_WEIGHTS + 2 * j);
         }
     }
@@ -727,6 +748,11 @@ static void hdt__clear(hdt_controller *c)
     c->cell = 0u;
     c->entry = 0u;
     c->entry_valid = 0;
+    for (i = 0; i < sizeof(c->trig) / sizeof(c->trig[0]); ++i) {
+        c->trig[i] = R(0.0);
+    }
+    c->trig_q = R(0.0);
+    c->trig_valid = 0;
 }
 
 size_t hdt_controller_size(void)
