@@ -39,10 +39,15 @@ class CSources:
         """Write the files into the folder ``out`` (created); returns their paths."""
         out = Path(out)
         paths = []
-        for name, text in self.files.items():
-            p = out / name
-            p.write_text(text)
-            paths.append(p)
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+            for name, text in self.files.items():
+                p = out / name
+                p.write_text(text)
+                paths.append(p)
+        except OSError as exc:
+            raise ParameterError(f"out must be a writable folder, cannot write into "
+                                 f"{str(out)!r}: {exc.strerror}") from None
         return paths
 
 

@@ -1,0 +1,51 @@
+"""Fixtures of the export tests: designs, exports compiled with the strict flags."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+
+from hdtorque.controllers import CONTROLLER_NAMES, ControllerSettings, design_controller
+from hdtorque.export.build import STRICT_FLAGS, CController, compile_shared
+from hdtorque.export.c_code import LIBRARY_FILES, write_c
+
+KINDS = tuple(CONTROLLER_NAMES)
+COMPILERS = tuple(c for c in ("gcc", "clang") if shutil.which(c))
+
+_programs = {}
+
+
+def program_of(kind: str):
+    """The default design's program of ``kind`` (cached)."""
+    if kind not in _programs:
+        _programs[kind] = design_controller(ControllerSettings(name=kind)).program()
+    return _programs[kind]
+
+
+@pytest.fixture(scope="session")
+def build(tmp_path_factory):
+    """``build(kind, precision="double", angle=None, compiler="gcc")`` -> shared library path."""
+    cache = {}
+
+    def _build(kind, precision="double", angle=None, compiler=None):
+        compiler = compiler or COMPILERS[0]
+        key = (kind, precision, angle, compiler)
+        if key not in cache:
+            d = tmp_path_factory.mktemp(f"{kind}-{precision}-{angle}-{compiler}")
+            write_c(program_of(kind), d, precision=precision, angle=angle)
+            cache[key] = compile_shared([d / f for f in LIBRARY_FILES], d / "libhdt.so",
+                                        compiler=compiler, flags=STRICT_FLAGS)
+        return cache[key]
+
+    return _build
+
+
+@pytest.fixture(scope="session")
+def c_controller(build):
+    """``c_controller(kind, precision="double", angle=None)`` -> a fresh CController."""
+
+    def _make(kind, precision="double", angle=None):
+        return CController(build(kind, precision, angle), precision)
+
+    return _make
