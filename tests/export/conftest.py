@@ -2,25 +2,11 @@
 
 from __future__ import annotations
 
-import shutil
-
 import pytest
+from export_helpers import COMPILERS, program_of
 
-from hdtorque.controllers import CONTROLLER_NAMES, ControllerSettings, design_controller
 from hdtorque.export.build import STRICT_FLAGS, CController, compile_shared
 from hdtorque.export.c_code import LIBRARY_FILES, write_c
-
-KINDS = tuple(CONTROLLER_NAMES)
-COMPILERS = tuple(c for c in ("gcc", "clang") if shutil.which(c))
-
-_programs = {}
-
-
-def program_of(kind: str):
-    """The default design's program of ``kind`` (cached)."""
-    if kind not in _programs:
-        _programs[kind] = design_controller(ControllerSettings(name=kind)).program()
-    return _programs[kind]
 
 
 @pytest.fixture(scope="session")

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import KINDS, program_of
+from export_helpers import KINDS, program_of
 from golden import golden_trace
 
 from hdtorque.controllers import Controller

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import program_of
+from export_helpers import program_of
 from golden import golden_trace
 
 from hdtorque.controllers import Controller, ControllerSettings, design_controller
