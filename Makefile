@@ -21,7 +21,8 @@ test: $(STAMP)
 	$(BIN)/python -m pytest
 
 # the 1000-plant Monte-Carlo sweep (issue 16): stiffness and inertia scales +-10 %,
-# quasi-constant, 12 revolutions, dob-rlc and IMC, 2 local workers
+# quasi-constant, 12 revolutions, dob-rlc and IMC, 2 local workers; then the back-to-back
+# replays of >= 2e5-sample golden traces (C export vs Python) and the long FMPy run
 check-long: $(STAMP)
 	rm -rf out/check-long
 	/usr/bin/time -f "check-long: %e s wall, including the cluster's start" \
@@ -29,10 +30,12 @@ check-long: $(STAMP)
 		--sample plant.stiffness_scale=uniform:0.9:1.1 \
 		--sample plant.inertia_scale=uniform:0.9:1.1 \
 		--set scenario.revolutions=12 --workers 2 --out out/check-long
+	$(BIN)/python -m pytest tests/export -m long -q
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/sweep.py
+	$(BIN)/python benchmarks/c_step.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples

@@ -19,7 +19,7 @@ from hdtorque.sim.scenarios import run_scenario
 SHORT = {"quasi-constant": ["scenario.revolutions=12"],
          "variable-speed": ["scenario.max_revolutions=15"]}
 LONG = {"quasi-constant": ["scenario.revolutions=240"],
-        "variable-speed": ["scenario.cycles=12", "scenario.max_revolutions=400"]}
+        "variable-speed": ["scenario.cycles=30", "scenario.max_revolutions=1000"]}
 
 
 @functools.lru_cache(maxsize=64)

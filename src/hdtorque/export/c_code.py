@@ -82,7 +82,9 @@ def _header(program, precision: str, angle: str) -> str:
     real = "float" if precision == "float" else "double"
     return _template("hdtorque_controller.h.in").format(
         name=program.name, real=real, float_flag=int(precision == "float"),
-        wrapped_flag=int(angle == "wrapped"), layout=decls, dt=_literal(program.dt, "double"),
+        wrapped_flag=int(angle == "wrapped"), layout=decls,
+        integer_orders=int(bool(program.orders) and all(
+            float(m).is_integer() and 1 <= m <= 1000 for m in program.orders)), dt=_literal(program.dt, "double"),
         angle_doc=(ANGLE_DOC_WRAPPED if angle == "wrapped" else ANGLE_DOC_UNWRAPPED))
 
 

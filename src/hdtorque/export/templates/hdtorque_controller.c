@@ -148,16 +148,35 @@ static hdt_real hdt__fourier_synthesis(hdt_controller *c, hdt_real q, hdt_real r
 #else
     (void)r;
 #endif
+#if HDT_INTEGER_ORDERS
+    /* integer orders: cos and sin of m q as powers of e^{i q} (one cos/sin pair per sample;
+     * they differ from cos(m q), sin(m q) by a few units in the last place) */
+    hdt_real c1 = HDT__COS(q);
+    hdt_real s1 = HDT__SIN(q);
+#endif
     for (j = 0; j < HDT_NORD; ++j) {
-        hdt_real m = PF[HDT_PF_ORDERS + j];
         hdt_real wa = S[HDT_WEIGHTS + 2 * j];
         hdt_real wb = S[HDT_WEIGHTS + 2 * j + 1];
+        hdt_real cq, sq;
+#if HDT_INTEGER_ORDERS
+        int k;
+        int m = (int)PF[HDT_PF_ORDERS + j];
+        cq = c1;
+        sq = s1;
+        for (k = 1; k < m; ++k) {
+            hdt_real cn = cq * c1 - sq * s1;
+            sq = sq * c1 + cq * s1;
+            cq = cn;
+        }
+#else
+        hdt_real m = PF[HDT_PF_ORDERS + j];
+        cq = HDT__COS(m * q);
+        sq = HDT__SIN(m * q);
+#endif
 #if HDT_SCHED
         wa += S[HDT_SLOPE_V_OFF + 2 * j] * dv + S[HDT_SLOPE_X_OFF + 2 * j] * dx;
         wb += S[HDT_SLOPE_V_OFF + 2 * j + 1] * dv + S[HDT_SLOPE_X_OFF + 2 * j + 1] * dx;
 #endif
-        hdt_real cq = HDT__COS(m * q);
-        hdt_real sq = HDT__SIN(m * q);
         c->trig[2 * j] = cq;
         c->trig[2 * j + 1] = sq;
         u += wa * cq + wb * sq;
