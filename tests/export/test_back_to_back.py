@@ -77,3 +77,14 @@ def test_instances_are_independent_and_reset_restarts(c_controller):
     np.testing.assert_array_equal(ua, a.run(r[:3000], y[:3000], q[:3000]))
     np.testing.assert_array_equal(ua, b.run(r[:3000], y[:3000], q[:3000]))
     assert a.status() == 0  # no safe-runtime rule sets a bit yet
+
+
+@pytest.mark.parametrize("kind", ["dob-rlc", "rlc-error", "dob-rlc-pc"])
+def test_wrapped_angle_build_equals_python_on_the_multi_turn_angle(kind, c_controller):
+    """With q_m passed within the turn, the C runtime counts the turns as Python's cells."""
+    r, y, q = golden_trace(kind, "variable-speed")
+    u_py, py = python_u(kind, r, y, q)
+    c = c_controller(kind, "double", "wrapped")
+    u_c = c.run(r, y, np.mod(q, 2 * np.pi))
+    assert np.max(np.abs(u_c - u_py)) <= TOL * np.max(np.abs(u_py))
+    assert c.counters()["learning_updates"] == py.revolutions_learned >= 5

@@ -84,7 +84,8 @@ def _header(program, precision: str, angle: str) -> str:
         name=program.name, real=real, float_flag=int(precision == "float"),
         wrapped_flag=int(angle == "wrapped"), layout=decls,
         integer_orders=int(bool(program.orders) and all(
-            float(m).is_integer() and 1 <= m <= 1000 for m in program.orders)), dt=_literal(program.dt, "double"),
+            float(m).is_integer() and 1 <= m <= 1000 for m in program.orders)),
+        dt=_literal(program.dt, "double"),
         angle_doc=(ANGLE_DOC_WRAPPED if angle == "wrapped" else ANGLE_DOC_UNWRAPPED))
 
 
