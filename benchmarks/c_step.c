@@ -31,6 +31,7 @@ int main(int argc, char **argv)
 {
     long n = argc > 1 ? atol(argv[1]) : 1000000L;
     long i, events = 0;
+    long long *ev_ns = (long long *)malloc((size_t)n * sizeof(long long));
     long long *dt_ns = (long long *)malloc((size_t)n * sizeof(long long));
     long long *clock_ns = (long long *)malloc((size_t)n * sizeof(long long));
     double *r = (double *)malloc((size_t)n * sizeof(double));
@@ -38,7 +39,7 @@ int main(int argc, char **argv)
     double *q = (double *)malloc((size_t)n * sizeof(double));
     volatile double sink = 0.0;
     hdt_controller c;
-    if (!dt_ns || !clock_ns || !r || !y || !q) {
+    if (!ev_ns || !dt_ns || !clock_ns || !r || !y || !q) {
         return 1;
     }
     for (i = 0; i < n; ++i) {
@@ -60,7 +61,9 @@ int main(int argc, char **argv)
         long long t1 = now_ns();
         dt_ns[i] = t1 - t0;
         sink += u;
-        events += hdt_work(&c, HDT_W_EVENT) > 0 ? 1 : 0;
+        if (hdt_work(&c, HDT_W_EVENT) > 0) { /* a revolution-boundary learning update */
+            ev_ns[events++] = t1 - t0;
+        }
     }
     for (i = 0; i < n; ++i) {
         long long t0 = now_ns();
@@ -69,10 +72,13 @@ int main(int argc, char **argv)
     }
     qsort(dt_ns, (size_t)n, sizeof(long long), cmp);
     qsort(clock_ns, (size_t)n, sizeof(long long), cmp);
+    qsort(ev_ns, (size_t)events, sizeof(long long), cmp);
     printf("{\"calls\": %ld, \"revolution_updates\": %ld, \"median_ns\": %lld, "
-           "\"p999_ns\": %lld, \"max_ns\": %lld, \"clock_median_ns\": %lld, \"sink\": %g}\n",
+           "\"p999_ns\": %lld, \"max_ns\": %lld, \"update_median_ns\": %lld, "
+           "\"update_max_ns\": %lld, \"clock_median_ns\": %lld, \"sink\": %g}\n",
            n, events, dt_ns[n / 2], dt_ns[(long)((double)n * 0.999)], dt_ns[n - 1],
-           clock_ns[n / 2], (double)sink);
+           events > 0 ? ev_ns[events / 2] : 0LL, events > 0 ? ev_ns[events - 1] : 0LL, clock_ns[n / 2], (double)sink);
+    free(ev_ns);
     free(dt_ns);
     free(clock_ns);
     free(r);

@@ -6,6 +6,7 @@ runs it: 1e6 calls, each timed with ``clock_gettime`` (its own overhead, ~30 ns,
 is included and reported), revolution-boundary learning updates among them.
 The machine is shared, so each binary runs ``--repeat`` times and the run with
 the lowest median is reported (its p99.9), with the maximum over all runs.
+The revolution-boundary updates' median and maximum are reported on their own.
 Beside it: Python's ``Controller.step`` per call (1e5 calls, perf_counter_ns).
 Writes ``out/bench_c.json``; exits 1 when a median misses 0.2 us.
 
@@ -85,7 +86,9 @@ def main(argv=None) -> int:
         print(f"{kind:11s} C hdt_step: median {c['median_ns'] / 1e3:.3f} us "
               f"(best of {args.repeat}: {c['medians_ns']} ns), p99.9 {c['p999_ns'] / 1e3:.3f} us, "
               f"max {c['max_ns_all_runs'] / 1e3:.1f} us over {c['calls']} calls with "
-              f"{c['revolution_updates']} revolution updates (clock {c['clock_median_ns']} ns); "
+              f"{c['revolution_updates']} revolution updates "
+              f"(median {c['update_median_ns'] / 1e3:.2f} us, "
+              f"max {c['update_max_ns'] / 1e3:.1f} us; clock {c['clock_median_ns']} ns); "
               f"Python step(): median {py['median_ns'] / 1e3:.3f} us, p99.9 "
               f"{py['p999_ns'] / 1e3:.3f} us, max {py['max_ns'] / 1e3:.1f} us"
               + ("" if hit else f"  [MISSED median <= {TARGET_MEDIAN_NS / 1e3} us]"))

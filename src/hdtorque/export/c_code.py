@@ -128,6 +128,19 @@ def c_sources(program, *, precision: str = "double", angle: str | None = None,
         stalls near 6e4 rad).
     settings : dict, optional
         The settings listed in the parameters' comment block.
+
+    Returns
+    -------
+    CSources
+
+    Examples
+    --------
+    >>> from hdtorque.controllers import ControllerSettings, design_controller
+    >>> src = c_sources(design_controller(ControllerSettings(name="dob-rlc")).program())
+    >>> sorted(src.files)[:3]
+    ['CMakeLists.txt', 'Makefile', 'README.md']
+    >>> "#define HDT_NORD 1" in src.files["hdtorque_controller.h"]
+    True
     """
     from .. import __version__
 
