@@ -18,7 +18,7 @@ from hdtorque.sim.scenarios import run_scenario
 #: Revolutions of each scenario: short (make test) and long (>= 2e5 samples, make check-long).
 SHORT = {"quasi-constant": ["scenario.revolutions=12"],
          "variable-speed": ["scenario.max_revolutions=15"]}
-LONG = {"quasi-constant": ["scenario.revolutions=240"],
+LONG = {"quasi-constant": ["scenario.revolutions=250"],
         "variable-speed": ["scenario.cycles=30", "scenario.max_revolutions=1000"]}
 
 
