@@ -861,8 +861,12 @@ int hdt_set_learned(hdt_controller *c, const hdt_real *in, size_t n)
             return -3;
         }
     }
-    /* filters and revolution tracking restart; the learned values are taken */
-    hdt__clear(c);
+    /* filters and revolution tracking restart; the learned values are taken; counters go on */
+    {
+        hdt_counters_t kept = c->counters;
+        hdt__clear(c);
+        c->counters = kept;
+    }
     for (i = 0; i < (size_t)HDT_N_LEARNED_FIXED; ++i) {
         c->s[hdt__learned_fixed[i]] = in[k++];
     }
