@@ -7,7 +7,7 @@ The blob is a flat float array:
 2. the fixed states that belong to what was learned (:data:`LEARNED_FIXED_STATES`:
    the update count, the last speeds, the map's and the schedule's anchors);
 3. every variable-length block of the state array (weights, tables, map,
-   schedule; :mod:`hdtorque.controllers.blocks`).
+   schedule; the state blocks of :mod:`hdtorque.controllers.schema`).
 
 The revolution tracking (entry boundary, previous angle, accumulated length)
 is not part of it: setting a blob restarts the filters and the tracking, as

@@ -1,26 +1,36 @@
-"""The one adapter between hdtorque's layout declarations and the C header.
+"""The one adapter between hdtorque's layout schema and the C header.
 
-Every index and block offset of the generated C comes from
-:func:`layout_declarations`: the fixed indices of
-:mod:`hdtorque.controllers.layout`, the block offsets of
-:mod:`hdtorque.controllers.blocks` (evaluated by the same functions the
-compiled kernels call, through their pure-Python ``py_func``), and the offsets
-of the float parameters' variable tail. When the layout becomes one
-declarative schema, only this module changes.
+Every index, stage flag and block offset of the generated C comes from
+:func:`layout_declarations`, which reads the tables of
+:mod:`hdtorque.controllers.schema` as data (:func:`~hdtorque.controllers.schema.declarations`
+and :func:`~hdtorque.controllers.schema.blocks`), the same tables the numba
+kernels' :mod:`hdtorque.controllers.layout` is generated from:
+
+* each fixed index as ``#define HDT_<constant> <index>`` (``HDT_S_NUPD``...);
+* each block's length as a C expression over the program's ints
+  (``#define HDT_LEN_WEIGHTS (2*HDT_NORD)``) and its offset as the fixed
+  size plus the lengths of the blocks before it, in layout order;
+* with a program, its ints (``HDT_NORD``, ``HDT_STORE``...) the expressions
+  are evaluated with, the bank's sizes, the learned blob's layout and the
+  fingerprint.
+
+No C file writes an offset by hand.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import inspect
 import re
 
-from ..controllers import blocks, kernels, layout, learned, schedule_kernel
+from ..controllers import learned, schema, stages
 
-__all__ = ["Declaration", "layout_declarations", "FIXED_PREFIXES"]
+__all__ = ["Declaration", "layout_declarations", "block_expressions", "STAGE_VALUES"]
 
-#: Prefixes of the fixed index constants of :mod:`hdtorque.controllers.layout` sent to C.
-FIXED_PREFIXES = ("KIND_", "F_", "I_", "P_", "S_", "W_", "N_")
+#: The stage flags' values (:mod:`hdtorque.controllers.stages`) the runtime compares with.
+STAGE_VALUES = ("DOB_NONE", "DOB_OBSERVER", "DOB_IN_LOOP", "SIGNAL_NONE", "SIGNAL_DHAT",
+                "SIGNAL_ERROR", "STORE_NONE", "STORE_FOURIER", "STORE_TABLE")
+
+_NAME = re.compile(r"[A-Z_][A-Z0-9_]*")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -33,82 +43,69 @@ class Declaration:
 
     def c(self) -> str:
         """The C line."""
-        tail = f"  /* {self.comment} */" if self.comment else ""
+        note = self.comment.replace("*/", "* /")
+        tail = f"  /* {note} */" if note else ""
         return f"#define HDT_{self.name} {self.value}{tail}"
 
 
-def _comments() -> dict:
-    """Trailing comments of ``NAME = value  # comment`` lines of the layout module."""
-    out = {}
-    for line in inspect.getsource(layout).splitlines():
-        m = re.match(r"^([A-Z][A-Z0-9_]*)\s*=\s*[-0-9]+\s*#\s*(.*)$", line)
-        if m:
-            out[m.group(1)] = m.group(2).replace("*/", "* /").strip()
-    return out
+def _c_expr(length: str) -> str:
+    """A schema block length (``"NMAP*2*NORD"``) as C over the ints' macros."""
+    return "(" + _NAME.sub(lambda m: "HDT_" + m.group(0), length.replace(" ", "")) + ")"
 
 
 def _fixed() -> list:
-    notes = _comments()
-    out = []
-    for name in layout.__all__:
-        value = getattr(layout, name)
-        if isinstance(value, int) and name.startswith(FIXED_PREFIXES):
-            out.append(Declaration(name, int(value), notes.get(name, "")))
-    out.append(Declaration("WEIGHTS", blocks.WEIGHTS, "start of the learned weights"))
-    out.append(Declaration("SCHEDULE_PER_ORDER", blocks.SCHEDULE_PER_ORDER,
-                           "schedule block length per learned order"))
+    out = [Declaration(name, int(index), doc) for _, name, index, doc in schema.declarations()]
+    out += [Declaration(name, int(getattr(stages, name)), "stage flag value")
+            for name in STAGE_VALUES]
     return out
 
 
-def _float_tail(ints) -> list:
-    """Offsets of the variable tail of the float parameters (see ``build_program``).
+def block_expressions() -> list:
+    """``HDT_OFF_<block>``, ``HDT_LEN_<block>`` and the arrays' sizes as C expressions.
 
-    The orders, then the gain table's speeds, real and imaginary parts (as
-    ``kernels._gain_at_speed`` reads them), then the alpha kernel at
-    ``kernels._alpha_offset``.
+    Returns
+    -------
+    list of (name, C expression, array, block name or None, doc)
+        In layout order; the sizes ``N_FLOATS`` and ``N_STATE`` close each array.
     """
-    nord = int(ints[layout.I_NORD])
-    ns = int(ints[layout.I_NSPEED])
-    orders = layout.N_FIXED_FLOATS
-    speeds = orders + nord
-    re_ = speeds + ns
-    im = re_ + ns * nord
-    alpha = int(kernels._alpha_offset.py_func(ints))
-    return [Declaration("PF_ORDERS", orders, "learned orders"),
-            Declaration("PF_SPEEDS", speeds, "speed grid of the learning-gain table, rad/s"),
-            Declaration("PF_GAIN_RE", re_, "real parts of the gain table (speed, order)"),
-            Declaration("PF_GAIN_IM", im, "imaginary parts of the gain table"),
-            Declaration("PF_ALPHA", alpha, "alpha kernel of the memory forms")]
+    sizes = {a.array: a.size_name for a in schema.ARRAYS}
+    out = []
+    for array, total in (("floats", "N_FLOATS"), ("state", "N_STATE")):
+        prev = "HDT_" + sizes[array]
+        for arr, name, length, doc in schema.blocks():
+            if arr != array:
+                continue
+            key = name.upper()
+            out.append((f"OFF_{key}", prev, array, name, f"start of {name}: {doc}"))
+            out.append((f"LEN_{key}", _c_expr(length), array, name, f"{length}"))
+            prev = f"(HDT_OFF_{key} + HDT_LEN_{key})"
+        out.append((total, prev, array, None, f"length of the {array} array"))
+    return out
+
+
+def _value(array: str, block: str | None, kind: str, ints) -> int:
+    """The expression of :func:`block_expressions` evaluated for ``ints`` (Python side)."""
+    fixed = {a.array: a.size for a in schema.ARRAYS}[array]
+    total = fixed
+    for b in schema.BLOCKS:
+        if b.array != array:
+            continue
+        n = schema.block_length(b, ints)
+        if b.name == block:
+            return total if kind == "OFF" else n
+        total += n
+    return total
 
 
 def _program(program) -> list:
     ints = program.ints
-    out = []
-    notes = _comments()
-    for name in layout.__all__:
-        if name.startswith("I_"):
-            key = name[2:]
-            out.append(Declaration(key, int(ints[getattr(layout, name)]),
-                                   notes.get(name, "")))
-    kind = int(ints[layout.I_KIND])
-    fourier = kind in (layout.KIND_DOB_RLC, layout.KIND_DOB_AFC, layout.KIND_DOB_RLC_PC)
-    out.append(Declaration("FOURIER", int(fourier), "1: learns Fourier weights"))
+    out = [Declaration(name, int(ints[i]), doc)
+           for i, (name, doc) in enumerate(schema.INTS.entries)]
     A, B, C, D, order = program.bank
     out.append(Declaration("NF", int(D.size), "filters of the bank"))
     out.append(Declaration("NMAX", int(B.shape[1]), "largest filter order (padding)"))
     out.append(Declaration("FILTER_ORDERS", "{" + ", ".join(str(int(n)) for n in order) + "}",
                            "true order of each filter"))
-    out.append(Declaration("N_FLOATS", int(program.floats.size), "float parameters"))
-    out.append(Declaration("N_STATE", int(program.state0.size), "learning state"))
-    out += _float_tail(ints)
-    _, _, acc = kernels._fourier_offsets.py_func(ints)
-    sv, sx = schedule_kernel.slope_offsets.py_func(ints)
-    out += [Declaration("ACC_OFF", int(acc), "Fourier accumulators"),
-            Declaration("TABLE_OFF", int(blocks.table_offset.py_func(ints)), "memory table"),
-            Declaration("MAP_OFF", int(blocks.map_offset.py_func(ints)), "speed map"),
-            Declaration("SCHED_OFF", int(blocks.schedule_offset.py_func(ints)), "schedule"),
-            Declaration("SLOPE_V_OFF", int(sv), "schedule: speed slopes"),
-            Declaration("SLOPE_X_OFF", int(sx), "schedule: torque slopes")]
     fixed = learned.learned_fixed_indices()
     out += [Declaration("N_LEARNED_FIXED", len(fixed), "fixed states in the learned blob"),
             Declaration("LEARNED_FIXED", "{" + ", ".join(map(str, fixed)) + "}",
@@ -121,21 +118,43 @@ def _program(program) -> list:
     return out
 
 
+def _blocks(program) -> list:
+    out = []
+    sizes = {"floats": program.floats.size, "state": program.state0.size}
+    for name, expr, array, block, doc in block_expressions():
+        note = doc
+        if program is not None:
+            kind = name[:3] if block else "N"
+            v = _value(array, block, kind, program.ints)
+            if block is None and v != sizes[array]:
+                raise AssertionError(f"{array} size from the schema {v} != program's "
+                                     f"{sizes[array]}")
+            note = f"= {v} here; {doc}"
+        out.append(Declaration(name, expr, note))
+    return out
+
+
 def layout_declarations(program=None) -> list:
     """Every ``#define`` of the C header's layout part.
 
     Parameters
     ----------
     program : ControllerProgram, optional
-        With a program, its integer parameters (as ``HDT_NORD``, ``HDT_NGRID``...),
-        bank sizes, block offsets, learned-blob layout and fingerprint follow
-        the fixed indices.
+        With a program, its ints (``HDT_NORD``, ``HDT_STORE``...), bank sizes,
+        block expressions (their values for this program in the comments),
+        learned-blob layout and fingerprint follow the fixed indices.
 
     Returns
     -------
     list of Declaration
+
+    Examples
+    --------
+    >>> d = {x.name: x.value for x in layout_declarations()}
+    >>> d["S_NUPD"], d["LEN_WEIGHTS"]
+    (6, '(2*HDT_NORD)')
     """
     out = _fixed()
-    if program is not None:
-        out += _program(program)
-    return out
+    if program is None:
+        return out + [Declaration(n, e, doc) for n, e, _, _, doc in block_expressions()]
+    return out + _program(program) + _blocks(program)

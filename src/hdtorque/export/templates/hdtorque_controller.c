@@ -36,7 +36,11 @@
 #define HDT__FINITE_LIMIT R(1e300)
 #endif
 
-#define HDT__LEARNS (HDT_KIND != HDT_KIND_IMC && HDT_KIND != HDT_KIND_DOB_FEEDBACK)
+/* the stage flags of the program (hdtorque.controllers.stages), as the kernel branches on */
+#define HDT__LEARNS (HDT_STORE != HDT_STORE_NONE)
+#define HDT__FOURIER (HDT_STORE == HDT_STORE_FOURIER)
+#define HDT__TABLE (HDT_STORE == HDT_STORE_TABLE)
+#define HDT__PER_REVOLUTION (HDT_CONTINUOUS == 0)
 
 #define PF (hdt__design->pf)
 #define S (c->s)
@@ -136,7 +140,7 @@ static hdt_real hdt__speed_feature(hdt_real speed)
 }
 #endif
 
-#if HDT_FOURIER
+#if HDT__FOURIER
 /* CTFS, eqs. (13), (16); scheduled weights add slopes times the features' deviation. */
 static hdt_real hdt__fourier_synthesis(hdt_controller *c, hdt_real q, hdt_real r)
 {
@@ -155,12 +159,12 @@ static hdt_real hdt__fourier_synthesis(hdt_controller *c, hdt_real q, hdt_real r
     hdt_real s1 = HDT__SIN(q);
 #endif
     for (j = 0; j < HDT_NORD; ++j) {
-        hdt_real wa = S[HDT_WEIGHTS + 2 * j];
-        hdt_real wb = S[HDT_WEIGHTS + 2 * j + 1];
+        hdt_real wa = S[HDT_OFF_WEIGHTS + 2 * j];
+        hdt_real wb = S[HDT_OFF_WEIGHTS + 2 * j + 1];
         hdt_real cq, sq;
 #if HDT_INTEGER_ORDERS
         int k;
-        int m = (int)PF[HDT_PF_ORDERS + j];
+        int m = (int)PF[HDT_OFF_ORDERS + j];
         cq = c1;
         sq = s1;
         for (k = 1; k < m; ++k) {
@@ -169,13 +173,13 @@ static hdt_real hdt__fourier_synthesis(hdt_controller *c, hdt_real q, hdt_real r
             cq = cn;
         }
 #else
-        hdt_real m = PF[HDT_PF_ORDERS + j];
+        hdt_real m = PF[HDT_OFF_ORDERS + j];
         cq = HDT__COS(m * q);
         sq = HDT__SIN(m * q);
 #endif
 #if HDT_SCHED
-        wa += S[HDT_SLOPE_V_OFF + 2 * j] * dv + S[HDT_SLOPE_X_OFF + 2 * j] * dx;
-        wb += S[HDT_SLOPE_V_OFF + 2 * j + 1] * dv + S[HDT_SLOPE_X_OFF + 2 * j + 1] * dx;
+        wa += S[HDT_OFF_SCHED_SPEED_SLOPES + 2 * j] * dv + S[HDT_OFF_SCHED_TORQUE_SLOPES + 2 * j] * dx;
+        wb += S[HDT_OFF_SCHED_SPEED_SLOPES + 2 * j + 1] * dv + S[HDT_OFF_SCHED_TORQUE_SLOPES + 2 * j + 1] * dx;
 #endif
         c->trig[2 * j] = cq;
         c->trig[2 * j + 1] = sq;
@@ -193,14 +197,14 @@ static void hdt__trig(const hdt_controller *c, int j, hdt_real q, hdt_real *cq, 
         *cq = c->trig[2 * j];
         *sq = c->trig[2 * j + 1];
     } else {
-        hdt_real m = PF[HDT_PF_ORDERS + j];
+        hdt_real m = PF[HDT_OFF_ORDERS + j];
         *cq = HDT__COS(m * q);
         *sq = HDT__SIN(m * q);
     }
 }
 #endif
 
-#if HDT_NGRID > 0
+#if HDT__TABLE
 /* Periodic linear interpolation of the memory table between cell centres. */
 static hdt_real hdt__table_readout(const hdt_controller *c, hdt_real q)
 {
@@ -212,7 +216,7 @@ static hdt_real hdt__table_readout(const hdt_controller *c, hdt_real q)
     int j1;
     j0 = ((j0 % n) + n) % n;
     j1 = (j0 + 1) % n;
-    return (R(1.0) - frac) * S[HDT_TABLE_OFF + j0] + frac * S[HDT_TABLE_OFF + j1];
+    return (R(1.0) - frac) * S[HDT_OFF_TABLE + j0] + frac * S[HDT_OFF_TABLE + j1];
 }
 #endif
 
@@ -221,7 +225,7 @@ static hdt_real hdt__output(hdt_controller *c, hdt_real r, hdt_real y, hdt_real 
     hdt_real u_fb = hdt__imc_output(c, r, y);
     hdt_real u_ff = R(0.0);
     hdt_real u = u_fb;
-#if HDT_KIND == HDT_KIND_DOB_FEEDBACK
+#if HDT_DOB == HDT_DOB_IN_LOOP
     {
         hdt_real qyx = hdt__bank_output(c, HDT_F_QY, y);
         hdt_real qux = hdt__bank_output(c, HDT_F_QU, R(0.0));
@@ -229,10 +233,10 @@ static hdt_real hdt__output(hdt_controller *c, hdt_real r, hdt_real y, hdt_real 
         W[HDT_W_DHAT] = qux + hdt__design->D[HDT_F_QU] * u - qyx;
     }
     (void)q;
-#elif HDT_FOURIER
+#elif HDT__FOURIER
     u_ff = hdt__fourier_synthesis(c, q, r);
     u = u_fb + u_ff;
-#elif HDT_NGRID > 0
+#elif HDT__TABLE
     u_ff = hdt__table_readout(c, q);
     u = u_fb + u_ff;
 #else
@@ -245,13 +249,13 @@ static hdt_real hdt__output(hdt_controller *c, hdt_real r, hdt_real y, hdt_real 
 
 /* ---- update phase (kernels.py: controller_update) -------------------------------------- */
 
-#if HDT_FOURIER && HDT_KIND != HDT_KIND_DOB_AFC
+#if HDT__FOURIER && HDT__PER_REVOLUTION
 static void hdt__gain_at_speed(int j, hdt_real speed, hdt_real *kre, hdt_real *kim)
 {
     const int ns = HDT_NSPEED;
-    const int so = HDT_PF_SPEEDS;
-    const int ro = HDT_PF_GAIN_RE;
-    const int io = HDT_PF_GAIN_IM;
+    const int so = HDT_OFF_GAIN_SPEEDS;
+    const int ro = HDT_OFF_GAIN_RE;
+    const int io = HDT_OFF_GAIN_IM;
     hdt_real sp = HDT__FABS(speed);
     hdt_real frac;
     int k;
@@ -284,8 +288,8 @@ static void hdt__fourier_accumulate(hdt_controller *c, hdt_real sig, hdt_real q,
     for (j = 0; j < HDT_NORD; ++j) {
         hdt_real cq, sq;
         hdt__trig(c, j, q, &cq, &sq);
-        S[HDT_ACC_OFF + 2 * j] += sig * cq * dq;
-        S[HDT_ACC_OFF + 2 * j + 1] += sig * sq * dq;
+        S[HDT_OFF_WEIGHT_ACC + 2 * j] += sig * cq * dq;
+        S[HDT_OFF_WEIGHT_ACC + 2 * j + 1] += sig * sq * dq;
     }
 }
 
@@ -296,8 +300,8 @@ static void hdt__fourier_update(hdt_controller *c, hdt_real speed)
     hdt_real leak = PF[HDT_P_LEAK];
     int j;
     for (j = 0; j < HDT_NORD; ++j) {
-        hdt_real a = S[HDT_ACC_OFF + 2 * j] * scale;
-        hdt_real b = S[HDT_ACC_OFF + 2 * j + 1] * scale;
+        hdt_real a = S[HDT_OFF_WEIGHT_ACC + 2 * j] * scale;
+        hdt_real b = S[HDT_OFF_WEIGHT_ACC + 2 * j + 1] * scale;
         hdt_real kre, kim, da, db;
         hdt__gain_at_speed(j, speed, &kre, &kim);
         if (speed < R(0.0)) {
@@ -305,9 +309,9 @@ static void hdt__fourier_update(hdt_controller *c, hdt_real speed)
         }
         da = kre * a + kim * b;
         db = kre * b - kim * a;
-        S[HDT_WEIGHTS + 2 * j] = (R(1.0) - leak) * S[HDT_WEIGHTS + 2 * j] + da;
-        S[HDT_WEIGHTS + 2 * j + 1] = (R(1.0) - leak) * S[HDT_WEIGHTS + 2 * j + 1] + db;
-        hdt__bound_pair(S, HDT_WEIGHTS + 2 * j);
+        S[HDT_OFF_WEIGHTS + 2 * j] = (R(1.0) - leak) * S[HDT_OFF_WEIGHTS + 2 * j] + da;
+        S[HDT_OFF_WEIGHTS + 2 * j + 1] = (R(1.0) - leak) * S[HDT_OFF_WEIGHTS + 2 * j + 1] + db;
+        hdt__bound_pair(S, HDT_OFF_WEIGHTS + 2 * j);
     }
 }
 
@@ -315,7 +319,7 @@ static void hdt__fourier_reset_acc(hdt_controller *c)
 {
     int j;
     for (j = 0; j < 2 * HDT_NORD; ++j) {
-        S[HDT_ACC_OFF + j] = R(0.0);
+        S[HDT_OFF_WEIGHT_ACC + j] = R(0.0);
     }
 }
 #endif
@@ -334,15 +338,18 @@ static void hdt__schedule_shift_torque(hdt_controller *c, hdt_real sign)
     hdt_real ax = sign * S[HDT_S_ANCHOR_X];
     int k;
     for (k = 0; k < 2 * HDT_NORD; ++k) {
-        S[HDT_WEIGHTS + k] += S[HDT_SLOPE_X_OFF + k] * ax;
+        S[HDT_OFF_WEIGHTS + k] += S[HDT_OFF_SCHED_TORQUE_SLOPES + k] * ax;
     }
 }
 
 static void hdt__schedule_update(hdt_controller *c, hdt_real speed)
 {
     const int n2 = 2 * HDT_NORD;
-    const int so = HDT_SLOPE_V_OFF;
-    const int sx = HDT_SLOPE_X_OFF;
+    const int so = HDT_OFF_SCHED_SPEED_SLOPES;
+    const int sx = HDT_OFF_SCHED_TORQUE_SLOPES;
+    const int tg = HDT_OFF_SCHED_TARGETS;
+    const int cvo = HDT_OFF_SCHED_SPEED_CROSS;
+    const int cxo = HDT_OFF_SCHED_TORQUE_CROSS;
     hdt_real length = S[HDT_S_ACC_LEN];
     hdt_real zv = hdt__speed_feature(S[HDT_S_ACC_V] / length);
     hdt_real zx = hdt__torque_feature(S[HDT_S_ACC_R] / length);
@@ -350,7 +357,8 @@ static void hdt__schedule_update(hdt_controller *c, hdt_real speed)
     hdt_real dv0, dx0, lam, dv, dx, eps, r11, r12, r22, det;
     int have, k, j;
     if (S[HDT_S_SCHED_SIGN] != sign) {
-        for (k = 0; k < HDT_SCHEDULE_PER_ORDER * HDT_NORD; ++k) {
+        /* the whole schedule block */
+        for (k = 0; k < HDT_OFF_SCHED_TORQUE_CROSS + HDT_LEN_SCHED_TORQUE_CROSS - so; ++k) {
             S[so + k] = R(0.0);
         }
         S[HDT_S_SCHED_HAVE] = R(0.0);
@@ -376,22 +384,22 @@ static void hdt__schedule_update(hdt_controller *c, hdt_real speed)
     r22 = S[HDT_S_R22] + eps;
     det = r11 * r22 - r12 * r12;
     for (k = 0; k < n2; ++k) {
-        hdt_real target = S[HDT_WEIGHTS + k] + S[so + k] * dv0 + S[sx + k] * dx0;
+        hdt_real target = S[HDT_OFF_WEIGHTS + k] + S[so + k] * dv0 + S[sx + k] * dx0;
         if (have) {
-            hdt_real change = target - S[so + 2 * n2 + k];
+            hdt_real change = target - S[tg + k];
             hdt_real cv, cx;
-            S[so + 3 * n2 + k] = lam * S[so + 3 * n2 + k] + dv * change;
-            S[so + 4 * n2 + k] = lam * S[so + 4 * n2 + k] + dx * change;
-            cv = S[so + 3 * n2 + k];
-            cx = S[so + 4 * n2 + k];
+            S[cvo + k] = lam * S[cvo + k] + dv * change;
+            S[cxo + k] = lam * S[cxo + k] + dx * change;
+            cv = S[cvo + k];
+            cx = S[cxo + k];
             S[so + k] = (r22 * cv - r12 * cx) / det;
             S[sx + k] = (r11 * cx - r12 * cv) / det;
         }
-        S[so + 2 * n2 + k] = target;
-        S[HDT_WEIGHTS + k] = target;
+        S[tg + k] = target;
+        S[HDT_OFF_WEIGHTS + k] = target;
     }
     for (j = 0; j < HDT_NORD; ++j) {
-        hdt__bound_pair(S, HDT_WEIGHTS + 2 * j);
+        hdt__bound_pair(S, HDT_OFF_WEIGHTS + 2 * j);
         hdt__bound_pair(S, so + 2 * j);
         hdt__bound_pair(S, sx + 2 * j);
     }
@@ -422,8 +430,8 @@ static hdt_real hdt__map_position(hdt_real speed)
 static void hdt__map_clear(hdt_controller *c)
 {
     int k;
-    for (k = 0; k < HDT_NMAP * (2 * HDT_NORD + 1); ++k) {
-        S[HDT_MAP_OFF + k] = R(0.0);
+    for (k = 0; k < HDT_LEN_MAP_WEIGHTS + HDT_LEN_MAP_FLAGS; ++k) {
+        S[HDT_OFF_MAP_WEIGHTS + k] = R(0.0);
     }
     S[HDT_S_MAP_SIGN] = R(0.0);
 }
@@ -432,8 +440,8 @@ static void hdt__map_store(hdt_controller *c, hdt_real speed)
 {
     const int nbins = HDT_NMAP;
     const int nw = 2 * HDT_NORD;
-    const int off = HDT_MAP_OFF;
-    const int flags = HDT_MAP_OFF + HDT_NMAP * 2 * HDT_NORD;
+    const int off = HDT_OFF_MAP_WEIGHTS;
+    const int flags = HDT_OFF_MAP_FLAGS;
     hdt_real sign = speed >= R(0.0) ? R(1.0) : R(-1.0);
     hdt_real x, frac, h;
     int b0, b1, i, b, k;
@@ -457,12 +465,12 @@ static void hdt__map_store(hdt_controller *c, hdt_real speed)
         h = i == 0 ? R(1.0) - frac : frac;
         if (S[flags + b] == R(0.0)) {
             for (k = 0; k < nw; ++k) {
-                S[off + b * nw + k] = S[HDT_WEIGHTS + k];
+                S[off + b * nw + k] = S[HDT_OFF_WEIGHTS + k];
             }
             S[flags + b] = R(1.0);
         } else if (h > R(0.0)) {
             for (k = 0; k < nw; ++k) {
-                S[off + b * nw + k] += h * (S[HDT_WEIGHTS + k] - S[off + b * nw + k]);
+                S[off + b * nw + k] += h * (S[HDT_OFF_WEIGHTS + k] - S[off + b * nw + k]);
             }
         }
         if (b1 == b0) {
@@ -475,8 +483,8 @@ static int hdt__map_lookup(hdt_controller *c, hdt_real speed)
 {
     const int nbins = HDT_NMAP;
     const int nw = 2 * HDT_NORD;
-    const int off = HDT_MAP_OFF;
-    const int flags = HDT_MAP_OFF + HDT_NMAP * 2 * HDT_NORD;
+    const int off = HDT_OFF_MAP_WEIGHTS;
+    const int flags = HDT_OFF_MAP_FLAGS;
     hdt_real sign = speed >= R(0.0) ? R(1.0) : R(-1.0);
     hdt_real x, t;
     int lo, bl, bu, b, k;
@@ -506,7 +514,7 @@ static int hdt__map_lookup(hdt_controller *c, hdt_real speed)
     for (k = 0; k < nw; ++k) {
         hdt_real va = S[off + bl * nw + k];
         hdt_real vc = S[off + bu * nw + k];
-        S[HDT_WEIGHTS + k] = va + t * (vc - va);
+        S[HDT_OFF_WEIGHTS + k] = va + t * (vc - va);
     }
     return 1;
 }
@@ -524,7 +532,7 @@ static void hdt__map_step(hdt_controller *c, hdt_real speed)
     jump = HDT__FABS(HDT__FABS(predicted) - HDT__FABS(speed)) > hdt__map_bin_width();
     if (jump && hdt__map_lookup(c, predicted)) {
         for (j = 0; j < HDT_NORD; ++j) {
-            hdt__bound_pair(S, HDT_WEIGHTS + 2 * j);
+            hdt__bound_pair(S, HDT_OFF_WEIGHTS + 2 * j);
         }
 #if HDT_SCHED
         S[HDT_S_ANCHOR_X] = R(0.0);
@@ -539,10 +547,19 @@ static void hdt__map_step(hdt_controller *c, hdt_real speed)
 }
 #endif
 
-#if HDT_NGRID > 0
+#if HDT__TABLE
 static int hdt__mod(int a, int n)
 {
     return ((a % n) + n) % n;
+}
+
+static void hdt__table_reset_acc(hdt_controller *c)
+{
+    int j;
+    for (j = 0; j < HDT_NGRID; ++j) {
+        S[HDT_OFF_TABLE_SIGNAL + j] = R(0.0);
+        S[HDT_OFF_TABLE_ANGLE + j] = R(0.0);
+    }
 }
 
 static void hdt__table_accumulate(hdt_controller *c, hdt_real sig, hdt_real q, hdt_real dq)
@@ -550,52 +567,48 @@ static void hdt__table_accumulate(hdt_controller *c, hdt_real sig, hdt_real q, h
     const int n = HDT_NGRID;
     hdt_real x = (q / HDT__TWO_PI - HDT__FLOOR(q / HDT__TWO_PI)) * R(HDT_NGRID);
     int j = (x >= R(0.0) && x < R(HDT_NGRID)) ? (int)x : n - 1;
-    S[HDT_TABLE_OFF + n + j] += sig * dq;
-    S[HDT_TABLE_OFF + 2 * n + j] += dq;
+    S[HDT_OFF_TABLE_SIGNAL + j] += sig * dq;
+    S[HDT_OFF_TABLE_ANGLE + j] += dq;
 }
 
 /* u_ff <- alpha u_ff + gain * signal (shifted by lead cells), eqs. (5)-(6). */
 static void hdt__table_update(hdt_controller *c, hdt_real gain, int lead)
 {
     const int n = HDT_NGRID;
-    const int off = HDT_TABLE_OFF;
+    const int off = HDT_OFF_TABLE;
+    const int sig = HDT_OFF_TABLE_SIGNAL;
+    const int ang = HDT_OFF_TABLE_ANGLE;
+    const int tmp = HDT_OFF_TABLE_SCRATCH;
     hdt_real leak = PF[HDT_P_LEAK];
     int j, k;
     for (j = 0; j < n; ++j) {
         hdt_real acc = R(0.0);
         for (k = 0; k < n; ++k) {
-            acc += PF[HDT_PF_ALPHA + k] * S[off + hdt__mod(j - k, n)];
+            acc += PF[HDT_OFF_ALPHA + k] * S[off + hdt__mod(j - k, n)];
         }
-        S[off + 3 * n + j] = acc;
+        S[tmp + j] = acc;
     }
     for (j = 0; j < n; ++j) {
         int kk = hdt__mod(j + lead, n);
-        hdt_real length = S[off + 2 * n + kk];
-        hdt_real inc = length > R(0.0) ? S[off + n + kk] / length : R(0.0);
-        hdt_real v = (R(1.0) - leak) * S[off + 3 * n + j] + gain * inc;
+        hdt_real length = S[ang + kk];
+        hdt_real inc = length > R(0.0) ? S[sig + kk] / length : R(0.0);
+        hdt_real v = (R(1.0) - leak) * S[tmp + j] + gain * inc;
         hdt_real lo = -PF[HDT_P_WMAX];
         hdt_real hi = PF[HDT_P_WMAX];
         v = v > lo ? v : lo;
         S[off + j] = v < hi ? v : hi;
     }
-    for (j = n; j < 3 * n; ++j) {
-        S[off + j] = R(0.0);
-    }
-}
-
-static void hdt__table_reset_acc(hdt_controller *c)
-{
-    int j;
-    for (j = HDT_NGRID; j < 3 * HDT_NGRID; ++j) {
-        S[HDT_TABLE_OFF + j] = R(0.0);
-    }
+    hdt__table_reset_acc(c);
 }
 #endif
 
+/* kernels.py: controller_update. The stages compiled in are the program's flags
+ * (HDT_DOB, HDT_SIGNAL, HDT_STORE, HDT_CONTINUOUS, HDT_NMAP, HDT_SCHED), as the kernel
+ * branches on them. */
 static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 {
 #if HDT__LEARNS
-    hdt_real d_hat, dq, dt, signed_dq;
+    hdt_real sig, dq, dt, signed_dq;
     int event = 0;
 #if HDT_WRAPPED_ANGLE
     uint32_t cell, prev_cell, diff, boundary;
@@ -604,27 +617,30 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #endif
     int complete;
 #endif
+#if HDT_DOB == HDT_DOB_OBSERVER
+    hdt_real d_hat;
+#endif
     hdt_real u_fb = W[HDT_W_UFB];
     hdt__bank_update(c, HDT_F_K, W[HDT_W_E]);
     hdt__bank_update(c, HDT_F_MODEL, u_fb);
     W[HDT_W_EVENT] = R(0.0);
-#if HDT_KIND == HDT_KIND_IMC
-    (void)r;
-    (void)y;
-    (void)q;
-    return 0;
-#elif HDT_KIND == HDT_KIND_DOB_FEEDBACK
-    (void)r;
-    (void)q;
+#if HDT_DOB == HDT_DOB_IN_LOOP
     hdt__bank_update(c, HDT_F_QU, W[HDT_W_U]);
     hdt__bank_update(c, HDT_F_QY, y);
-    return 0;
-#else
+#elif HDT_DOB == HDT_DOB_OBSERVER
     d_hat = hdt__bank_output(c, HDT_F_QU, u_fb) - hdt__bank_output(c, HDT_F_QY, y);
     hdt__bank_update(c, HDT_F_QU, u_fb);
     hdt__bank_update(c, HDT_F_QY, y);
     W[HDT_W_DHAT] = d_hat;
-    (void)r; /* read by some kinds only */
+#endif
+#if !HDT__LEARNS
+    (void)r;
+    (void)y;
+    (void)q;
+    return 0;
+#else
+    (void)r; /* read by some stages only */
+    (void)y;
     if (!(HDT__FABS(q) < HDT__FINITE_LIMIT)) { /* a non-finite angle is never learned from */
         return 0;
     }
@@ -654,27 +670,33 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #endif
     dq = HDT__FABS(signed_dq);
     dt = PF[HDT_P_DT];
+#if HDT_SIGNAL == HDT_SIGNAL_DHAT
+    sig = d_hat;
+#elif HDT_SIGNAL == HDT_SIGNAL_ERROR
+    sig = r - y;
+#else
+    sig = R(0.0);
+#endif
 #if HDT_SCHED
     hdt__schedule_track(c, r, dq, signed_dq);
 #endif
-#if HDT_KIND == HDT_KIND_DOB_AFC
+#if HDT__FOURIER && !HDT__PER_REVOLUTION
     {
+        /* Lu and Lin [5]: weights adapted continuously from the signal */
         hdt_real g = PF[HDT_P_GAIN] * dt;
         int j;
         for (j = 0; j < HDT_NORD; ++j) {
             hdt_real cq, sq;
             hdt__trig(c, j, q, &cq, &sq);
-            S[HDT_WEIGHTS + 2 * j] += g * d_hat * cq;
-            S[HDT_WEIGHTS + 2 * j + 1] += g * d_hat * sq;
-            hdt__bound_pair(S, HDT_WEIGHTS + 2 * j);
+            S[HDT_OFF_WEIGHTS + 2 * j] += g * sig * cq;
+            S[HDT_OFF_WEIGHTS + 2 * j + 1] += g * sig * sq;
+            hdt__bound_pair(S, HDT_OFF_WEIGHTS + 2 * j);
         }
     }
-#elif HDT_KIND == HDT_KIND_DOB_RLC || HDT_KIND == HDT_KIND_DOB_RLC_PC
-    hdt__fourier_accumulate(c, d_hat, q, dq);
-#elif HDT_KIND == HDT_KIND_DOB_RLC_MEMORY
-    hdt__table_accumulate(c, d_hat, q, dq);
-#elif HDT_KIND == HDT_KIND_RLC_ERROR
-    hdt__table_accumulate(c, r - y, q, dq);
+#elif HDT__FOURIER
+    hdt__fourier_accumulate(c, sig, q, dq);
+#else
+    hdt__table_accumulate(c, sig, q, dq);
 #endif
     S[HDT_S_ACC_LEN] += dq;
     S[HDT_S_NSAMP] += R(1.0);
@@ -700,17 +722,16 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
         hdt_real speed = HDT__COPYSIGN(S[HDT_S_ACC_LEN] / (S[HDT_S_NSAMP] * dt), signed_dq);
         S[HDT_S_PREV_SPEED] = S[HDT_S_LAST_SPEED];
         S[HDT_S_LAST_SPEED] = speed;
-#if HDT_KIND == HDT_KIND_DOB_RLC || HDT_KIND == HDT_KIND_DOB_RLC_PC
+#if HDT__FOURIER && HDT__PER_REVOLUTION
         hdt__fourier_update(c, speed);
 #if HDT_SCHED
         hdt__schedule_update(c, speed);
 #endif
-#if HDT_KIND == HDT_KIND_DOB_RLC_PC && HDT_NMAP > 0
+#if HDT_NMAP > 0
         hdt__map_step(c, speed);
 #endif
-#elif HDT_KIND == HDT_KIND_DOB_RLC_MEMORY
-        hdt__table_update(c, R(1.0), 0);
-#elif HDT_KIND == HDT_KIND_RLC_ERROR
+#elif HDT__TABLE
+        /* the lead looks ahead along the direction of rotation */
         hdt__table_update(c, PF[HDT_P_GAIN], speed > R(0.0) ? HDT_LEAD : -HDT_LEAD);
 #else
         (void)speed;
@@ -718,9 +739,9 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
         S[HDT_S_NUPD] += R(1.0);
         event = 1;
     }
-#if HDT_KIND == HDT_KIND_DOB_RLC || HDT_KIND == HDT_KIND_DOB_RLC_PC
+#if HDT__FOURIER && HDT__PER_REVOLUTION
     hdt__fourier_reset_acc(c);
-#elif HDT_KIND == HDT_KIND_DOB_RLC_MEMORY || HDT_KIND == HDT_KIND_RLC_ERROR
+#elif HDT__TABLE
     hdt__table_reset_acc(c);
 #endif
 #if HDT_WRAPPED_ANGLE
