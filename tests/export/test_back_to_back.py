@@ -43,6 +43,7 @@ def assert_back_to_back(kind, r, y, q, c_controller):
 def test_back_to_back_short(kind, scenario, c_controller):
     r, y, q = golden_trace(kind, scenario, faults=scenario == "variable-speed")
     rel, py, c = assert_back_to_back(kind, r, y, q, c_controller)
+    print(f"BACK-TO-BACK {kind} {scenario} n={r.size} max|du|/max|u|={rel:.3e}")
     if kind not in ("imc", "dob-feedback"):
         assert py.revolutions_learned >= 5  # the trace exercises the learning updates
         # and both learned the same (the blob is the same array)
