@@ -34,7 +34,8 @@ def run_closed_loop(ctrl, actuator, ref, n: int, dt: float, *, wrapped: bool):
     ``wrapped``: pass q_m reduced to [0, 2 pi) (computed in double precision, as an
     encoder's single-turn reading), the turns counted inside the controller.
     """
-    pp, x, _ = actuator.sim_arrays(dt)
+    prog = actuator.program(dt)
+    pp, x = prog.pf, prog.x0.copy()
     p = actuator.params
     rng = np.random.default_rng(p.seed)
     rp = ref.array()

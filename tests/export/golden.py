@@ -1,7 +1,7 @@
 """Golden traces for the back-to-back tests: closed-loop runs on the physical actuator.
 
 A trace is the (r, y, q_m) a controller saw in a simulated closed loop
-(:func:`hdtorque.sim.scenarios.run_scenario`), replayed open loop through
+(:func:`hdtorque.app.scenario.run_scenario`), replayed open loop through
 Python's ``Controller.step`` and through the compiled C export.
 """
 
@@ -12,8 +12,8 @@ import json
 
 import numpy as np
 
+from hdtorque.app.scenario import run_scenario
 from hdtorque.config import load_config
-from hdtorque.sim.scenarios import run_scenario
 
 #: Revolutions of each scenario: short (make test) and long (>= 2e5 samples, make check-long).
 SHORT = {"quasi-constant": ["scenario.revolutions=12"],

@@ -29,14 +29,13 @@ ANGLE = typer.Option(None, "--angle",
 
 
 def _design(controller, config, set_):
-    from ..controllers.design import design_controller
+    from ..app.scenario import build_design
 
     extra = {}
     if controller is not None:
         extra["controller.name"] = json.dumps(controller)
     cfg = config_from(config, set_, **extra)
-    design = design_controller(cfg.controller, cfg.nominal.plant())
-    return design.program(), dataclasses.asdict(cfg.controller)
+    return build_design(cfg).program(), dataclasses.asdict(cfg.controller)
 
 
 @export_app.command("c")
