@@ -77,7 +77,7 @@ def test_instances_are_independent_and_reset_restarts(c_controller):
     b.reset()
     np.testing.assert_array_equal(ua, a.run(r[:3000], y[:3000], q[:3000]))
     np.testing.assert_array_equal(ua, b.run(r[:3000], y[:3000], q[:3000]))
-    assert a.status() == 0  # no safe-runtime rule sets a bit yet
+    assert a.status() == 0  # a clean trace: no safe-runtime bit
 
 
 @pytest.mark.parametrize("kind", ["dob-rlc", "rlc-error", "dob-rlc-pc"])

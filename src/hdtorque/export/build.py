@@ -120,7 +120,7 @@ class CController:
     def counters(self) -> dict:
         """``hdt_counters`` as a dict."""
         names = ("samples", "invalid_samples", "faults", "limited_samples",
-                 "supervisor_events", "learning_updates")
+                 "supervisor_events", "learning_updates", "rehomings")
         buf = (ctypes.c_uint32 * len(names))()
         self.lib.hdt_counters(self.ptr, ctypes.cast(buf, ctypes.c_void_p))
         return dict(zip(names, (int(v) for v in buf), strict=True))

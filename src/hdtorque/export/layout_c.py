@@ -22,13 +22,21 @@ from __future__ import annotations
 import dataclasses
 import re
 
-from ..controllers import learned, schema, stages
+from ..controllers import layout, learned, schema, stages
 
-__all__ = ["Declaration", "layout_declarations", "block_expressions", "STAGE_VALUES"]
+__all__ = ["Declaration", "layout_declarations", "block_expressions", "safe_runtime",
+           "STAGE_VALUES", "SAFE_RUNTIME_NAMES"]
 
 #: The stage flags' values (:mod:`hdtorque.controllers.stages`) the runtime compares with.
 STAGE_VALUES = ("DOB_NONE", "DOB_OBSERVER", "DOB_IN_LOOP", "SIGNAL_NONE", "SIGNAL_DHAT",
                 "SIGNAL_ERROR", "STORE_NONE", "STORE_FOURIER", "STORE_TABLE")
+
+#: Entries of the schema the C port of the safe runtime reads (issue 12).
+SAFE_RUNTIME_NAMES = ("P_MAX_U", "P_MAX_Y", "P_MAX_DQ", "P_FAULT_N", "P_STUCK_N", "P_STUCK_DU",
+                      "P_RAMP_STEP", "P_REHOME_N", "P_SUP_REVS", "P_SUP_GROWTH", "P_SUP_FLOOR",
+                      "S_HAVE_VALID", "S_FAULT", "S_RAMP", "S_SETTLE", "S_N_TRIPS", "S_N_EVENTS",
+                      "W_UIN",
+                      "W_URAW", "I_NSUP", "I_NX")
 
 _NAME = re.compile(r"[A-Z_][A-Z0-9_]*")
 
@@ -53,8 +61,16 @@ def _c_expr(length: str) -> str:
     return "(" + _NAME.sub(lambda m: "HDT_" + m.group(0), length.replace(" ", "")) + ")"
 
 
+def safe_runtime() -> bool:
+    """True when the schema declares the safe runtime's entries (guard, limit, supervisor)."""
+    names = {name for _, name, _, _ in schema.declarations()}
+    return set(SAFE_RUNTIME_NAMES) <= names and "sup_gain" in {b[1] for b in schema.blocks()}
+
+
 def _fixed() -> list:
     out = [Declaration(name, int(index), doc) for _, name, index, doc in schema.declarations()]
+    out.append(Declaration("SAFE_RUNTIME", int(safe_runtime()),
+                           "1: the guard, command limit and supervisor of issue 12 are compiled"))
     out += [Declaration(name, int(getattr(stages, name)), "stage flag value")
             for name in STAGE_VALUES]
     return out
@@ -102,6 +118,8 @@ def _program(program) -> list:
     out = [Declaration(name, int(ints[i]), doc)
            for i, (name, doc) in enumerate(schema.INTS.entries)]
     A, B, C, D, order = program.bank
+    if safe_runtime() and int(ints[layout.I_NX]) != int(B.shape[1]):
+        raise AssertionError("the bank's padded order must be ints[I_NX]")
     out.append(Declaration("NF", int(D.size), "filters of the bank"))
     out.append(Declaration("NMAX", int(B.shape[1]), "largest filter order (padding)"))
     out.append(Declaration("FILTER_ORDERS", "{" + ", ".join(str(int(n)) for n in order) + "}",

@@ -26,6 +26,7 @@
 #define HDT__FABS fabsf
 #define HDT__COPYSIGN copysignf
 #define HDT__FINITE_LIMIT R(3.0e38)
+#define HDT__INF HUGE_VALF
 #else
 #define HDT__COS cos
 #define HDT__SIN sin
@@ -34,6 +35,7 @@
 #define HDT__FABS fabs
 #define HDT__COPYSIGN copysign
 #define HDT__FINITE_LIMIT R(1e300)
+#define HDT__INF HUGE_VAL
 #endif
 
 /* the stage flags of the program (hdtorque.controllers.stages), as the kernel branches on */
@@ -80,6 +82,23 @@ static inline void hdt__bank_update(hdt_controller *c, int f, hdt_real u)
 /* ---- bound_kernel.py ----------------------------------------------------------------- */
 
 #if HDT_NORD > 0
+#if HDT_SAFE_RUNTIME
+/* a non-finite pair is set to zero: NaN never passes a bound */
+static void hdt__bound_pair(hdt_real *s, int i)
+{
+    hdt_real mag = HDT__SQRT(s[i] * s[i] + s[i + 1] * s[i + 1]);
+    if (!(mag <= PF[HDT_P_WMAX])) {
+        if (mag < HDT__INF) {
+            hdt_real f = PF[HDT_P_WMAX] / mag;
+            s[i] *= f;
+            s[i + 1] *= f;
+        } else {
+            s[i] = R(0.0);
+            s[i + 1] = R(0.0);
+        }
+    }
+}
+#else
 static void hdt__bound_pair(hdt_real *s, int i)
 {
     hdt_real mag = HDT__SQRT(s[i] * s[i] + s[i + 1] * s[i + 1]);
@@ -88,6 +107,21 @@ static void hdt__bound_pair(hdt_real *s, int i)
         s[i] *= f;
         s[i + 1] *= f;
     }
+}
+#endif
+#endif
+
+#if HDT_SAFE_RUNTIME
+/* v limited to [-bound, bound]; NaN gives 0 */
+static hdt_real hdt__clamp(hdt_real v, hdt_real bound)
+{
+    if (v <= bound) {
+        return v >= -bound ? v : -bound;
+    }
+    if (v > bound) {
+        return bound;
+    }
+    return R(0.0);
 }
 #endif
 
@@ -108,6 +142,287 @@ static hdt_real hdt__wrap(hdt_real q)
     q -= HDT__TWO_PI * HDT__FLOOR(q / HDT__TWO_PI);
     return (q >= HDT__TWO_PI || q < R(0.0)) ? R(0.0) : q;
 }
+#endif
+
+#if HDT_SAFE_RUNTIME
+/* ---- guard_kernel.py: the sample guard, the command limit, the fault and its ramp ------- */
+
+#define HDT__Q_LIMIT R(1e12)  /* |q_m| at and beyond which an angle is refused, rad */
+#define HDT__VALID R(1.0)     /* W_VALID of a valid sample */
+#define HDT__REHOMED R(2.0)   /* W_VALID of a valid sample that re-anchors the angle */
+
+/* The angle change the guard checks. A wrapped angle is a single-turn reading: its change is
+ * taken the short way round (a re-homing by whole turns is invisible to it). */
+static hdt_real hdt__qdiff(hdt_real a, hdt_real b)
+{
+#if HDT_WRAPPED_ANGLE
+    hdt_real d = a - b;
+    return d - HDT__TWO_PI * HDT__FLOOR(d / HDT__TWO_PI + R(0.5));
+#else
+    return a - b;
+#endif
+}
+
+/* Classify the sample and choose the values the controller uses (no state change). */
+static void hdt__guard_inputs(hdt_controller *c, hdt_real *r, hdt_real *y, hdt_real *q)
+{
+    int have = S[HDT_S_HAVE_VALID] != R(0.0);
+    int valid = HDT__FABS(*y) <= PF[HDT_P_MAX_Y] && HDT__FABS(*r) < HDT__INF
+                && HDT__FABS(*q) < HDT__Q_LIMIT;
+    hdt_real flag = HDT__VALID;
+    if (valid && have) {
+        if (!(HDT__FABS(hdt__qdiff(*q, S[HDT_S_VALID_Q]))
+              <= PF[HDT_P_MAX_DQ] * (S[HDT_S_GAP] + R(1.0)))) {
+            /* impossible from the last valid angle; a lasting offset is a re-homing */
+            valid = S[HDT_S_REHOME_N] + R(1.0) >= PF[HDT_P_REHOME_N]
+                    && HDT__FABS(hdt__qdiff(*q, S[HDT_S_Q_RAW])) <= PF[HDT_P_MAX_DQ];
+            flag = HDT__REHOMED;
+        }
+        if (*y == S[HDT_S_Y_RAW] && S[HDT_S_STUCK_N] + R(1.0) >= PF[HDT_P_STUCK_N]
+            && S[HDT_S_STUCK_UHI] - S[HDT_S_STUCK_ULO] > PF[HDT_P_STUCK_DU]) {
+            valid = 0;
+        }
+    }
+    if (valid) {
+        W[HDT_W_VALID] = flag;
+        *r = hdt__clamp(*r, PF[HDT_P_MAX_Y]);
+    } else {
+        W[HDT_W_VALID] = R(0.0);
+        *r = S[HDT_S_VALID_R];
+        *y = S[HDT_S_VALID_Y];
+        *q = S[HDT_S_VALID_Q];
+    }
+    W[HDT_W_R] = *r;
+    W[HDT_W_Y] = *y;
+    W[HDT_W_Q] = *q;
+}
+
+/* Limit and ramp the command; W_UIN is its feedback part (no state change). */
+static hdt_real hdt__guard_command(hdt_controller *c, hdt_real u_raw, hdt_real u_fb)
+{
+    hdt_real u = hdt__clamp(u_raw, PF[HDT_P_MAX_U]);
+    hdt_real ramp = S[HDT_S_RAMP];
+    W[HDT_W_URAW] = u_raw;
+    if (u == u_raw && ramp == R(1.0)) {
+        W[HDT_W_UIN] = u_fb;
+    } else {
+        u *= ramp;
+        W[HDT_W_UIN] = u - ramp * hdt__clamp(u_raw - u_fb, PF[HDT_P_MAX_U]);
+    }
+    W[HDT_W_U] = u;
+    return u;
+}
+
+/* Counters, flags, stuck and re-homing tracking, the fault and its ramp. Returns 1 when the
+ * sample may be learned from; *resumed: it ends a fault; *gap: the invalid samples just
+ * before it. y and q are the raw inputs. No revolution is learned from that contains an
+ * invalid sample or one of the 4 x fault_ms after it (the filters' transient). */
+static int hdt__guard_update(hdt_controller *c, hdt_real y, hdt_real q, int *resumed,
+                             hdt_real *gap)
+{
+    hdt_real flag = W[HDT_W_VALID];
+    hdt_real u = W[HDT_W_U];
+    if (!(HDT__FABS(W[HDT_W_URAW]) <= PF[HDT_P_MAX_U])) {
+        S[HDT_S_N_LIMITED] += R(1.0);
+        S[HDT_S_LIMITED] = R(1.0);
+    } else {
+        S[HDT_S_LIMITED] = R(0.0);
+    }
+    /* a y that does not move (bit for bit) while the command does */
+    if (y == S[HDT_S_Y_RAW]) {
+        S[HDT_S_STUCK_N] += R(1.0);
+        S[HDT_S_STUCK_ULO] = S[HDT_S_STUCK_ULO] < u ? S[HDT_S_STUCK_ULO] : u;
+        S[HDT_S_STUCK_UHI] = S[HDT_S_STUCK_UHI] > u ? S[HDT_S_STUCK_UHI] : u;
+    } else {
+        S[HDT_S_STUCK_N] = R(0.0);
+        S[HDT_S_STUCK_ULO] = u;
+        S[HDT_S_STUCK_UHI] = u;
+    }
+    if (HDT__FABS(y) < HDT__INF) { /* the state stays finite (a saved state must load) */
+        S[HDT_S_Y_RAW] = y;
+    }
+    /* raw angles that move consistently among themselves, away from the last valid one */
+    if (HDT__FABS(q) < HDT__Q_LIMIT && HDT__FABS(hdt__qdiff(q, S[HDT_S_Q_RAW])) <= PF[HDT_P_MAX_DQ]
+        && !(HDT__FABS(hdt__qdiff(q, S[HDT_S_VALID_Q]))
+             <= PF[HDT_P_MAX_DQ] * (S[HDT_S_GAP] + R(1.0)))) {
+        S[HDT_S_REHOME_N] += R(1.0);
+    } else {
+        S[HDT_S_REHOME_N] = R(0.0);
+    }
+    if (HDT__FABS(q) < HDT__Q_LIMIT) {
+        S[HDT_S_Q_RAW] = q;
+    }
+    *resumed = 0;
+    *gap = R(0.0);
+    if (flag == R(0.0)) {
+        S[HDT_S_N_INVALID] += R(1.0);
+        S[HDT_S_INVALID] = R(1.0);
+        S[HDT_S_GAP] += R(1.0);
+        S[HDT_S_ENTRY_VALID] = R(0.0); /* the current revolution is not learned from */
+        S[HDT_S_SETTLE] = R(4.0) * PF[HDT_P_FAULT_N];
+        if (S[HDT_S_FAULT] == R(0.0) && S[HDT_S_GAP] >= PF[HDT_P_FAULT_N]) {
+            S[HDT_S_FAULT] = R(1.0);
+            S[HDT_S_N_FAULTS] += R(1.0);
+        }
+        if (S[HDT_S_FAULT] != R(0.0)) {
+            hdt_real v = S[HDT_S_RAMP] - PF[HDT_P_RAMP_STEP];
+            S[HDT_S_RAMP] = v > R(0.0) ? v : R(0.0);
+        }
+        return 0;
+    }
+    if (flag == HDT__REHOMED) {
+        S[HDT_S_INIT] = R(0.0); /* the revolution counting re-anchors on this angle */
+        S[HDT_S_ENTRY_VALID] = R(0.0);
+        S[HDT_S_N_REHOMED] += R(1.0);
+        S[HDT_S_REHOME_N] = R(0.0);
+    }
+    if (S[HDT_S_FAULT] != R(0.0)) {
+        S[HDT_S_FAULT] = R(0.0);
+        *resumed = 1;
+    }
+    if (S[HDT_S_RAMP] < R(1.0)) {
+        hdt_real v = S[HDT_S_RAMP] + PF[HDT_P_RAMP_STEP];
+        S[HDT_S_RAMP] = v < R(1.0) ? v : R(1.0);
+    }
+    if (S[HDT_S_SETTLE] > R(0.0)) { /* the filters' transient after invalid data */
+        S[HDT_S_SETTLE] -= R(1.0);
+        S[HDT_S_ENTRY_VALID] = R(0.0);
+    }
+    *gap = S[HDT_S_GAP];
+    S[HDT_S_GAP] = R(0.0);
+    S[HDT_S_INVALID] = R(0.0);
+    S[HDT_S_HAVE_VALID] = R(1.0);
+    S[HDT_S_VALID_R] = W[HDT_W_R];
+    S[HDT_S_VALID_Y] = W[HDT_W_Y];
+    S[HDT_S_VALID_Q] = W[HDT_W_Q];
+    return 1;
+}
+
+/* kernels.py: _reinit_filters. After a fault: the IMC loop at rest (the command was ramped
+ * to zero), the DOB's filters at their steady state for the measured torque y. */
+static void hdt__reinit_filters(hdt_controller *c, hdt_real y)
+{
+    int f, i;
+    for (f = 0; f < HDT_NF; ++f) {
+        for (i = 0; i < HDT_NMAX; ++i) {
+            c->x[f][i] = R(0.0);
+        }
+    }
+#if HDT_DOB != HDT_DOB_NONE
+    for (i = 0; i < HDT_NX; ++i) {
+        c->x[HDT_F_QY][i] = PF[HDT_OFF_BANK_DC + HDT_F_QY * HDT_NX + i] * y;
+    }
+#else
+    (void)y;
+#endif
+}
+
+#if HDT__LEARNS
+/* ---- supervisor_kernel.py: the learning supervisor --------------------------------------- */
+
+#define HDT__ACTION_HALVE R(1.0)
+#define HDT__ACTION_RESET R(2.0)
+
+/* factor on the learning gain of a unit (1, then 1/2 after a trip, 0 when frozen) */
+static hdt_real hdt__sup_gain(const hdt_controller *c, int unit)
+{
+    return S[HDT_OFF_SUP_GAIN + unit];
+}
+
+#if HDT__FOURIER
+/* zero order j's weights, its schedule and its map entries */
+static void hdt__zero_order(hdt_controller *c, int j)
+{
+#if HDT_NMAP > 0
+    int b;
+#endif
+    S[HDT_OFF_WEIGHTS + 2 * j] = R(0.0);
+    S[HDT_OFF_WEIGHTS + 2 * j + 1] = R(0.0);
+#if HDT_SCHED
+    {
+        const int blocks[5] = {HDT_OFF_SCHED_SPEED_SLOPES, HDT_OFF_SCHED_TORQUE_SLOPES,
+                               HDT_OFF_SCHED_TARGETS, HDT_OFF_SCHED_SPEED_CROSS,
+                               HDT_OFF_SCHED_TORQUE_CROSS};
+        int k;
+        for (k = 0; k < 5; ++k) {
+            S[blocks[k] + 2 * j] = R(0.0);
+            S[blocks[k] + 2 * j + 1] = R(0.0);
+        }
+    }
+#endif
+#if HDT_NMAP > 0
+    for (b = 0; b < HDT_NMAP; ++b) {
+        S[HDT_OFF_MAP_WEIGHTS + b * 2 * HDT_NORD + 2 * j] = R(0.0);
+        S[HDT_OFF_MAP_WEIGHTS + b * 2 * HDT_NORD + 2 * j + 1] = R(0.0);
+    }
+#endif
+}
+
+/* kernels.py: _at_bound */
+static int hdt__at_bound(const hdt_controller *c, int i)
+{
+    hdt_real b = PF[HDT_P_WMAX] * (R(1.0) - R(1e-9));
+    return S[i] * S[i] + S[i + 1] * S[i + 1] >= b * b;
+}
+#endif
+
+/* One unit after a learning update; returns 0, HDT__ACTION_HALVE or HDT__ACTION_RESET. */
+static hdt_real hdt__supervise(hdt_controller *c, int unit, hdt_real error, int at_bound,
+                               int table)
+{
+    int g = HDT_OFF_SUP_GAIN + unit;
+    int p = HDT_OFF_SUP_PREV + unit;
+    int k = HDT_OFF_SUP_COUNT + unit;
+    hdt_real prev, action;
+    int grew, n;
+    if (PF[HDT_P_SUP_REVS] <= R(0.0) || unit >= HDT_NSUP) {
+        return R(0.0);
+    }
+    if (S[g] == R(0.0)) {
+        return R(0.0);
+    }
+    prev = S[p];
+    grew = prev > R(0.0) && error > PF[HDT_P_SUP_FLOOR]
+           && error > prev * (R(1.0) + PF[HDT_P_SUP_GROWTH]);
+    S[p] = error;
+    if (grew || at_bound) {
+        S[k] += R(1.0);
+    } else {
+        S[k] = R(0.0);
+    }
+    if (S[k] < PF[HDT_P_SUP_REVS]) {
+        return R(0.0);
+    }
+    S[k] = R(0.0);
+    if (S[g] == R(1.0)) {
+        S[g] = R(0.5);
+        action = HDT__ACTION_HALVE;
+    } else {
+        S[g] = R(0.0);
+        action = HDT__ACTION_RESET;
+        if (table) {
+            int t;
+            for (t = 0; t < HDT_LEN_TABLE; ++t) {
+                S[HDT_OFF_TABLE + t] = R(0.0);
+            }
+        } else {
+#if HDT__FOURIER
+            hdt__zero_order(c, unit);
+#endif
+        }
+    }
+    S[HDT_S_N_TRIPS] += R(1.0);
+    n = (int)S[HDT_S_N_EVENTS];
+    if (n < 2 * HDT_NSUP) {
+        int e = HDT_OFF_SUP_EVENTS + 3 * n;
+        S[e] = S[HDT_S_NUPD] + R(1.0);
+        S[e + 1] = table ? R(-1.0) : (hdt_real)unit;
+        S[e + 2] = action;
+        S[HDT_S_N_EVENTS] = (hdt_real)n + R(1.0);
+    }
+    return action;
+}
+#endif
 #endif
 
 /* ---- output phase (kernels.py: controller_output) -------------------------------------- */
@@ -222,9 +537,13 @@ static hdt_real hdt__table_readout(const hdt_controller *c, hdt_real q)
 
 static hdt_real hdt__output(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 {
-    hdt_real u_fb = hdt__imc_output(c, r, y);
-    hdt_real u_ff = R(0.0);
-    hdt_real u = u_fb;
+    hdt_real u_fb, u_ff, u;
+#if HDT_SAFE_RUNTIME
+    hdt__guard_inputs(c, &r, &y, &q); /* the last valid values on an invalid sample */
+#endif
+    u_fb = hdt__imc_output(c, r, y);
+    u_ff = R(0.0);
+    u = u_fb;
 #if HDT_DOB == HDT_DOB_IN_LOOP
     {
         hdt_real qyx = hdt__bank_output(c, HDT_F_QY, y);
@@ -234,7 +553,12 @@ static hdt_real hdt__output(hdt_controller *c, hdt_real r, hdt_real y, hdt_real 
     }
     (void)q;
 #elif HDT__FOURIER
+#if HDT_SAFE_RUNTIME
+    /* the schedule's slope terms included, u_ff stays within max_feedforward_nm */
+    u_ff = hdt__clamp(hdt__fourier_synthesis(c, q, r), PF[HDT_P_WMAX]);
+#else
     u_ff = hdt__fourier_synthesis(c, q, r);
+#endif
     u = u_fb + u_ff;
 #elif HDT__TABLE
     u_ff = hdt__table_readout(c, q);
@@ -243,11 +567,41 @@ static hdt_real hdt__output(hdt_controller *c, hdt_real r, hdt_real y, hdt_real 
     (void)q;
 #endif
     W[HDT_W_UFF] = u_ff;
+#if HDT_SAFE_RUNTIME
+    return hdt__guard_command(c, u, u_fb);
+#else
     W[HDT_W_U] = u;
     return u;
+#endif
 }
 
 /* ---- update phase (kernels.py: controller_update) -------------------------------------- */
+
+#if HDT__FOURIER && (HDT__PER_REVOLUTION || HDT_SAFE_RUNTIME)
+static void hdt__fourier_reset_acc(hdt_controller *c)
+{
+    int j;
+    for (j = 0; j < 2 * HDT_NORD; ++j) {
+        S[HDT_OFF_WEIGHT_ACC + j] = R(0.0);
+    }
+}
+#endif
+
+#if HDT__FOURIER && !HDT__PER_REVOLUTION && HDT_SAFE_RUNTIME
+/* kernels.py: _supervise_continuous. dob-afc after a complete revolution: its orders'
+ * |theta| over the revolution. */
+static void hdt__supervise_continuous(hdt_controller *c)
+{
+    hdt_real scale = R(2.0) / S[HDT_S_ACC_LEN];
+    int j;
+    for (j = 0; j < HDT_NORD; ++j) {
+        hdt_real a = S[HDT_OFF_WEIGHT_ACC + 2 * j] * scale;
+        hdt_real b = S[HDT_OFF_WEIGHT_ACC + 2 * j + 1] * scale;
+        hdt__supervise(c, j, HDT__SQRT(a * a + b * b), hdt__at_bound(c, HDT_OFF_WEIGHTS + 2 * j),
+                       0);
+    }
+}
+#endif
 
 #if HDT__FOURIER && HDT__PER_REVOLUTION
 static void hdt__gain_at_speed(int j, hdt_real speed, hdt_real *kre, hdt_real *kim)
@@ -307,19 +661,23 @@ static void hdt__fourier_update(hdt_controller *c, hdt_real speed)
         if (speed < R(0.0)) {
             kim = -kim;
         }
+#if HDT_SAFE_RUNTIME
+        {
+            hdt_real g = hdt__sup_gain(c, j);
+            da = g * (kre * a + kim * b);
+            db = g * (kre * b - kim * a);
+        }
+#else
         da = kre * a + kim * b;
         db = kre * b - kim * a;
+#endif
         S[HDT_OFF_WEIGHTS + 2 * j] = (R(1.0) - leak) * S[HDT_OFF_WEIGHTS + 2 * j] + da;
         S[HDT_OFF_WEIGHTS + 2 * j + 1] = (R(1.0) - leak) * S[HDT_OFF_WEIGHTS + 2 * j + 1] + db;
         hdt__bound_pair(S, HDT_OFF_WEIGHTS + 2 * j);
-    }
-}
-
-static void hdt__fourier_reset_acc(hdt_controller *c)
-{
-    int j;
-    for (j = 0; j < 2 * HDT_NORD; ++j) {
-        S[HDT_OFF_WEIGHT_ACC + j] = R(0.0);
+#if HDT_SAFE_RUNTIME
+        hdt__supervise(c, j, HDT__SQRT(a * a + b * b), hdt__at_bound(c, HDT_OFF_WEIGHTS + 2 * j),
+                       0);
+#endif
     }
 }
 #endif
@@ -581,6 +939,14 @@ static void hdt__table_update(hdt_controller *c, hdt_real gain, int lead)
     const int tmp = HDT_OFF_TABLE_SCRATCH;
     hdt_real leak = PF[HDT_P_LEAK];
     int j, k;
+#if HDT_SAFE_RUNTIME
+    hdt_real wmax = PF[HDT_P_WMAX];
+    hdt_real err1 = R(0.0);
+    hdt_real err2 = R(0.0);
+    hdt_real var;
+    int at_bound = 0;
+    gain *= hdt__sup_gain(c, 0);
+#endif
     for (j = 0; j < n; ++j) {
         hdt_real acc = R(0.0);
         for (k = 0; k < n; ++k) {
@@ -592,13 +958,27 @@ static void hdt__table_update(hdt_controller *c, hdt_real gain, int lead)
         int kk = hdt__mod(j + lead, n);
         hdt_real length = S[ang + kk];
         hdt_real inc = length > R(0.0) ? S[sig + kk] / length : R(0.0);
+#if HDT_SAFE_RUNTIME
+        hdt_real v;
+        err1 += inc;
+        err2 += inc * inc;
+        v = hdt__clamp((R(1.0) - leak) * S[tmp + j] + gain * inc, wmax);
+        at_bound = at_bound || HDT__FABS(v) >= wmax * (R(1.0) - R(1e-9));
+        S[off + j] = v;
+#else
         hdt_real v = (R(1.0) - leak) * S[tmp + j] + gain * inc;
         hdt_real lo = -PF[HDT_P_WMAX];
         hdt_real hi = PF[HDT_P_WMAX];
         v = v > lo ? v : lo;
         S[off + j] = v < hi ? v : hi;
+#endif
     }
     hdt__table_reset_acc(c);
+#if HDT_SAFE_RUNTIME
+    /* the supervisor watches the ripple: the rms about the revolution's mean */
+    var = err2 / R(HDT_NGRID) - (err1 / R(HDT_NGRID)) * (err1 / R(HDT_NGRID));
+    hdt__supervise(c, 0, HDT__SQRT(var > R(0.0) ? var : R(0.0)), at_bound, 1);
+#endif
 }
 #endif
 
@@ -620,7 +1000,23 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #if HDT_DOB == HDT_DOB_OBSERVER
     hdt_real d_hat;
 #endif
-    hdt_real u_fb = W[HDT_W_UFB];
+    hdt_real u_fb, gap = R(0.0);
+#if HDT_SAFE_RUNTIME
+    int resumed, valid;
+    W[HDT_W_EVENT] = R(0.0);
+    valid = hdt__guard_update(c, y, q, &resumed, &gap);
+    /* the filters advance on the values the command used (the last valid ones on an invalid
+     * sample); an invalid sample is never learned from */
+    r = W[HDT_W_R];
+    y = W[HDT_W_Y];
+    q = W[HDT_W_Q];
+    if (resumed) {
+        hdt__reinit_filters(c, y);
+    }
+    u_fb = W[HDT_W_UIN]; /* the feedback part of the applied (limited) command */
+#else
+    u_fb = W[HDT_W_UFB];
+#endif
     hdt__bank_update(c, HDT_F_K, W[HDT_W_E]);
     hdt__bank_update(c, HDT_F_MODEL, u_fb);
     W[HDT_W_EVENT] = R(0.0);
@@ -637,13 +1033,23 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     (void)r;
     (void)y;
     (void)q;
+    (void)gap;
+#if HDT_SAFE_RUNTIME
+    (void)valid;
+#endif
     return 0;
 #else
     (void)r; /* read by some stages only */
     (void)y;
+#if HDT_SAFE_RUNTIME
+    if (!valid) {
+        return 0;
+    }
+#else
     if (!(HDT__FABS(q) < HDT__FINITE_LIMIT)) { /* a non-finite angle is never learned from */
         return 0;
     }
+#endif
 #if HDT_WRAPPED_ANGLE
     q = hdt__wrap(q);
 #endif
@@ -678,7 +1084,7 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     sig = R(0.0);
 #endif
 #if HDT_SCHED
-    hdt__schedule_track(c, r, dq, signed_dq);
+    hdt__schedule_track(c, r, dq, signed_dq / (gap + R(1.0))); /* per sample since the last valid */
 #endif
 #if HDT__FOURIER && !HDT__PER_REVOLUTION
     {
@@ -688,9 +1094,20 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
         for (j = 0; j < HDT_NORD; ++j) {
             hdt_real cq, sq;
             hdt__trig(c, j, q, &cq, &sq);
+#if HDT_SAFE_RUNTIME
+            {
+                hdt_real gj = g * hdt__sup_gain(c, j);
+                S[HDT_OFF_WEIGHTS + 2 * j] += gj * sig * cq;
+                S[HDT_OFF_WEIGHTS + 2 * j + 1] += gj * sig * sq;
+                hdt__bound_pair(S, HDT_OFF_WEIGHTS + 2 * j);
+                S[HDT_OFF_WEIGHT_ACC + 2 * j] += sig * cq * dq; /* for the supervisor */
+                S[HDT_OFF_WEIGHT_ACC + 2 * j + 1] += sig * sq * dq;
+            }
+#else
             S[HDT_OFF_WEIGHTS + 2 * j] += g * sig * cq;
             S[HDT_OFF_WEIGHTS + 2 * j + 1] += g * sig * sq;
             hdt__bound_pair(S, HDT_OFF_WEIGHTS + 2 * j);
+#endif
         }
     }
 #elif HDT__FOURIER
@@ -699,7 +1116,7 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     hdt__table_accumulate(c, sig, q, dq);
 #endif
     S[HDT_S_ACC_LEN] += dq;
-    S[HDT_S_NSAMP] += R(1.0);
+    S[HDT_S_NSAMP] += gap + R(1.0);
     S[HDT_S_QPREV] = q;
 #if HDT_WRAPPED_ANGLE
     prev_cell = c->cell;
@@ -708,7 +1125,8 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     }
     diff = cell - prev_cell;
     boundary = diff < 0x80000000u ? cell : cell + 1u;
-    complete = c->entry_valid && c->entry != boundary && (diff == 1u || diff == 0xFFFFFFFFu);
+    complete = S[HDT_S_ENTRY_VALID] == R(1.0) && c->entry != boundary
+               && (diff == 1u || diff == 0xFFFFFFFFu);
 #else
     cell = HDT__FLOOR(q / HDT__TWO_PI);
     if (cell == S[HDT_S_CELL]) {
@@ -720,6 +1138,9 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #endif
     if (complete) {
         hdt_real speed = HDT__COPYSIGN(S[HDT_S_ACC_LEN] / (S[HDT_S_NSAMP] * dt), signed_dq);
+#if HDT_SAFE_RUNTIME
+        hdt_real trips = S[HDT_S_N_TRIPS];
+#endif
         S[HDT_S_PREV_SPEED] = S[HDT_S_LAST_SPEED];
         S[HDT_S_LAST_SPEED] = speed;
 #if HDT__FOURIER && HDT__PER_REVOLUTION
@@ -733,20 +1154,26 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #elif HDT__TABLE
         /* the lead looks ahead along the direction of rotation */
         hdt__table_update(c, PF[HDT_P_GAIN], speed > R(0.0) ? HDT_LEAD : -HDT_LEAD);
+#elif HDT_SAFE_RUNTIME
+        (void)speed;
+        hdt__supervise_continuous(c);
 #else
         (void)speed;
 #endif
         S[HDT_S_NUPD] += R(1.0);
         event = 1;
+#if HDT_SAFE_RUNTIME
+        c->sup_last = S[HDT_S_N_TRIPS] != trips; /* status bit 8 until the next update */
+#endif
     }
-#if HDT__FOURIER && HDT__PER_REVOLUTION
+#if HDT__FOURIER && (HDT__PER_REVOLUTION || HDT_SAFE_RUNTIME)
     hdt__fourier_reset_acc(c);
 #elif HDT__TABLE
     hdt__table_reset_acc(c);
 #endif
 #if HDT_WRAPPED_ANGLE
     c->entry = boundary;
-    c->entry_valid = 1;
+    S[HDT_S_ENTRY_VALID] = R(1.0);
     c->cell = cell;
 #else
     S[HDT_S_ENTRY] = boundary;
@@ -779,15 +1206,11 @@ static void hdt__clear(hdt_controller *c)
         c->work[i] = R(0.0);
     }
     c->status = 0u;
-    c->counters.samples = 0u;
-    c->counters.invalid_samples = 0u;
-    c->counters.faults = 0u;
-    c->counters.limited_samples = 0u;
-    c->counters.supervisor_events = 0u;
-    c->counters.learning_updates = 0u;
+    c->sup_last = 0;
+    c->samples = 0u;
+    c->learning_updates = 0u;
     c->cell = 0u;
     c->entry = 0u;
-    c->entry_valid = 0;
     for (i = 0; i < sizeof(c->trig) / sizeof(c->trig[0]); ++i) {
         c->trig[i] = R(0.0);
     }
@@ -817,11 +1240,16 @@ hdt_real hdt_output(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q_m)
 
 void hdt_update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q_m)
 {
-    c->status = 0u;
-    c->counters.samples += 1u;
+    c->samples += 1u;
     if (hdt__update(c, r, y, q_m)) {
-        c->counters.learning_updates += 1u;
+        c->learning_updates += 1u;
     }
+#if HDT_SAFE_RUNTIME
+    c->status = (S[HDT_S_INVALID] != R(0.0) ? HDT_STATUS_INVALID : 0u)
+                | (S[HDT_S_FAULT] != R(0.0) ? HDT_STATUS_FAULT : 0u)
+                | (S[HDT_S_LIMITED] != R(0.0) ? HDT_STATUS_LIMITED : 0u)
+                | (c->sup_last ? HDT_STATUS_SUPERVISOR : 0u);
+#endif
 }
 
 hdt_real hdt_step(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q_m)
@@ -838,7 +1266,21 @@ unsigned hdt_status(const hdt_controller *c)
 
 void hdt_counters(const hdt_controller *c, hdt_counters_t *out)
 {
-    *out = c->counters;
+    out->samples = c->samples;
+    out->learning_updates = c->learning_updates;
+#if HDT_SAFE_RUNTIME
+    out->invalid_samples = (uint32_t)S[HDT_S_N_INVALID];
+    out->faults = (uint32_t)S[HDT_S_N_FAULTS];
+    out->limited_samples = (uint32_t)S[HDT_S_N_LIMITED];
+    out->supervisor_events = (uint32_t)S[HDT_S_N_TRIPS];
+    out->rehomings = (uint32_t)S[HDT_S_N_REHOMED];
+#else
+    out->invalid_samples = 0u;
+    out->faults = 0u;
+    out->limited_samples = 0u;
+    out->supervisor_events = 0u;
+    out->rehomings = 0u;
+#endif
 }
 
 hdt_real hdt_work(const hdt_controller *c, int index)
@@ -884,9 +1326,24 @@ int hdt_set_learned(hdt_controller *c, const hdt_real *in, size_t n)
     }
     /* filters and revolution tracking restart; the learned values are taken; counters go on */
     {
-        hdt_counters_t kept = c->counters;
+        uint32_t samples = c->samples;
+        uint32_t updates = c->learning_updates;
+#if HDT_SAFE_RUNTIME
+        static const int kept[5] = {HDT_S_N_INVALID, HDT_S_N_FAULTS, HDT_S_N_LIMITED,
+                                    HDT_S_N_TRIPS, HDT_S_N_REHOMED};
+        hdt_real values[5];
+        for (i = 0; i < 5; ++i) {
+            values[i] = c->s[kept[i]];
+        }
+#endif
         hdt__clear(c);
-        c->counters = kept;
+        c->samples = samples;
+        c->learning_updates = updates;
+#if HDT_SAFE_RUNTIME
+        for (i = 0; i < 5; ++i) {
+            c->s[kept[i]] = values[i];
+        }
+#endif
     }
     for (i = 0; i < (size_t)HDT_N_LEARNED_FIXED; ++i) {
         c->s[hdt__learned_fixed[i]] = in[k++];
