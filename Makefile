@@ -33,13 +33,15 @@ check-long-sweep: $(STAMP)
 		--sample plant.inertia_scale=uniform:0.9:1.1 \
 		--set scenario.revolutions=12 --workers 2 --out out/check-long
 
-# every test marked ``long`` (fault injection over every kind, >= 1e6 closed-loop steps, ...)
+# every test marked ``long`` (fault injection over every kind, >= 1e6 closed-loop steps,
+# the C export's >= 2e5-sample back-to-back replays, ...)
 check-long-tests: $(STAMP)
 	$(BIN)/python -m pytest -m 'long or check_long' -p no:cacheprovider
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/sweep.py
+	$(BIN)/python benchmarks/c_step.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples
