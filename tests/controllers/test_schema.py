@@ -31,9 +31,9 @@ def test_declarations_and_blocks_are_data_for_a_c_header():
 
 def test_a_block_length_names_only_ints_fields():
     with pytest.raises(ValueError, match="unknown ints field"):
-        schema.block_length(schema.Block("state", "x", "2*NOPE", ""), np.zeros(12, int))
+        schema.block_length(schema.Block("state", "x", "2*NOPE", ""), np.zeros(layout.N_INTS, int))
     with pytest.raises(ValueError, match="sum of products"):
-        schema.block_length(schema.Block("state", "x", "NORD-1", ""), np.zeros(12, int))
+        schema.block_length(schema.Block("state", "x", "NORD-1", ""), np.zeros(layout.N_INTS, int))
 
 
 @pytest.mark.parametrize("name", registry.names())

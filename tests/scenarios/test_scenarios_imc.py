@@ -41,10 +41,15 @@ def test_variable_speed_moves_the_ripple():
 
 
 def test_divergence_is_reported_without_nans():
-    run = run_scenario(load_config(overrides=['controller.name="imc"', "controller.wc=20000"]))
+    # an IMC that fails condition (8) on a heavy, soft actuator, with the command limit lifted
+    # so that |y_true| grows past max_measurement_nm (the divergence rule of the safe runtime)
+    run = run_scenario(load_config(overrides=[
+        'scenario.name="constant-speed"', 'controller.name="imc"', "scenario.revolutions=20",
+        "plant.motor_inertia=3", "plant.sensor_stiffness=2000", "plant.dac_range=1e6",
+        "plant.dac_bits=0", "controller.max_command_nm=1e6"]))
     d = run.to_dict()
     assert d["diverged"] is True
-    assert d["diverged_at_revolution"] == 1  # counted from 1, as the text output
+    assert d["diverged_at_revolution"] == len(run.revolutions) + 1  # counted from 1, as the text
     assert np.all(np.isfinite(run.result.y[:-1]))
     import json
 

@@ -30,8 +30,11 @@ def test_constant_speed_sweep_pc_reduces_order_2_by_20db(speed):
 
 @pytest.mark.parametrize("speed,converges", [(20, True), (25, True), (40, False), (50, False)])
 def test_paper_learning_stops_converging_at_high_speed(speed, converges):
+    # the learning law itself, without the supervisor that stops it (tests/scenarios/
+    # test_supervisor.py shows the supervised run)
     revs = int(max(16, 1.2 * speed))
-    extra = [f"scenario.initial_speed_rps={speed}", f"scenario.revolutions={revs}"]
+    extra = [f"scenario.initial_speed_rps={speed}", f"scenario.revolutions={revs}",
+             "controller.supervisor_revolutions=0"]
     red = _reduction("constant-speed", "dob-rlc", *extra, first=revs // 2)[2]
     assert (red <= -20.0) if converges else (red > 0.0)
 
