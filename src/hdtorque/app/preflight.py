@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import math
 
+from ..controllers import registry
 from ..sim.limits import buffer_samples, check_samples
 
 __all__ = ["check_scenario_size", "nyquist_warnings", "scenario_speeds_rps"]
 
-_MEMORY_KINDS = ("dob-rlc-memory", "rlc-error")
 
 
 def scenario_speeds_rps(cfg) -> tuple[float, float]:
@@ -96,7 +96,7 @@ def nyquist_warnings(cfg) -> list[str]:
                 out.append(f"order {float(m):g} at {v:g} rps is {f:.4g} Hz, above the Nyquist "
                            f"frequency {nyquist:.4g} Hz of dt = {dt:g} s: it aliases and "
                            f"cannot be learned")
-    elif c.name in _MEMORY_KINDS:
+    elif c.name in registry.table_learners():
         cells = int(c.memory_cells)
         if cells * v * dt > 1.0:
             out.append(f"{cells} memory cells at {v:g} rps are shorter than a sample (dt = "
