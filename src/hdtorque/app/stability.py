@@ -8,11 +8,13 @@ import numpy as np
 
 from ..analysis.loop_models import FOURIER_KINDS
 from ..analysis.revolution_map import revolution_map
+from ..analysis.run_convergence import ScenarioConvergence, scenario_convergence
 from ..analysis.stability import StabilityReport, rigid_body_note, stability_report
 from ..config import Config
-from .scenario import build_actuator, build_design, scenario_plant
+from ..controllers import registry
+from .scenario import build_actuator, build_design, build_reference, scenario_plant
 
-__all__ = ["ScenarioStability", "scenario_stability", "lifted_rho"]
+__all__ = ["ScenarioStability", "scenario_stability", "lifted_rho", "run_prediction"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -27,11 +29,15 @@ class ScenarioStability:
         (8) fails on the free pendulum, and ``rho_lifted`` per row when asked.
     lifted : ndarray or None
         Worst spectral radius of the exact per-revolution map, per (speed, order).
+    convergence : ScenarioConvergence or None
+        Per initial speed, whether the learner converges within the scenario's run
+        (:func:`run_prediction`); None for kinds it does not cover.
     """
 
     report: StabilityReport
     data: dict
     lifted: np.ndarray | None = None
+    convergence: ScenarioConvergence | None = None
 
 
 def lifted_rho(design, report: StabilityReport) -> np.ndarray:
@@ -40,6 +46,28 @@ def lifted_rho(design, report: StabilityReport) -> np.ndarray:
             for p in report.plants]
     worst = np.max(rows, axis=0)
     return np.repeat(worst[:, None], len(report.condition_15[0].orders), axis=1)
+
+
+def run_prediction(config: Config, design, *, speeds_rps) -> ScenarioConvergence | None:
+    """Whether the configured learner converges within the scenario's run, per initial speed.
+
+    The nominal actuator model (``[plant]``) on the scenario's load (the free
+    pendulum, or the dynamometer's constant speed), the scenario's reference
+    and its revolutions (``max_revolutions`` for ``variable-speed``), the
+    amplitude over the last 4 of them (:func:`~hdtorque.analysis.run_convergence.
+    scenario_convergence`); None for kinds other than IMC and the Fourier forms.
+    """
+    name = design.name
+    if name not in registry.imc_loop_kinds() or (name in registry.learning_kinds()
+                                                  and name not in FOURIER_KINDS):
+        return None
+    sc = config.scenario
+    revs = sc.max_revolutions if sc.name == "variable-speed" else sc.revolutions
+    load = "clamped" if sc.name == "constant-speed" else "pendulum"
+    actuator = build_actuator(config)
+    return scenario_convergence(design, actuator.params, build_reference(config),
+                                speeds_rps=speeds_rps, revolutions=int(revs), load=load,
+                                window=min(4, int(revs)), q0=actuator.q0)
 
 
 def scenario_stability(config: Config, *, speeds_rps, vary: dict | None = None,
@@ -72,4 +100,7 @@ def scenario_stability(config: Config, *, speeds_rps, vary: dict | None = None,
         rho = lifted_rho(design, report)
         for row, x in zip(data["condition_15"], rho.ravel(), strict=True):
             row["rho_lifted"] = float(x)
-    return ScenarioStability(report, data, rho)
+    conv = run_prediction(config, design, speeds_rps=report.speeds_rps)
+    if conv is not None:
+        data["run_convergence"] = conv.to_dict()
+    return ScenarioStability(report, data, rho, conv)

@@ -110,7 +110,7 @@ def stability_command(
     if plot:
         from ..plots.stability import plot_stability
 
-        plot_stability(report, target, lifted=lifted_rho)
+        plot_stability(report, target, lifted=lifted_rho, convergence=result.convergence)
         if not json_out:
             typer.echo(f"wrote {target}")
     if json_out:
@@ -159,8 +159,34 @@ def _print_text(report, data, lifted_rho) -> None:
                    f"{data['condition_15_max_difference']:.4f}")
         for m, r in report.worst_ranges().items():
             typer.echo(f"converging speed range, order {m:g}: {_ranges_text(r)}")
+    if "run_convergence" in data:
+        _print_convergence(data["run_convergence"])
     typer.echo("verdict: " + ("all applicable conditions hold" if report.holds
                               else "a condition FAILS (see above)"))
+
+
+def _print_convergence(conv) -> None:
+    rows = conv["rows"]
+    if not rows:
+        return
+    r0 = rows[0]
+    typer.echo(f"within the run ({r0['revolutions']} revolutions, the last {r0['window']}; "
+               f"nominal actuator on the {conv['load']} load, the scenario's speed drift; "
+               f"learner without supervisor): converges when the order-"
+               f"{r0['order'] if r0['order'] is not None else 2} amplitude is <= "
+               f"{r0['target_ratio']:g} x IMC's")
+    typer.echo(" speed(rps)  rho_first  rho_last  dv/rev(rps)  |dw*/dv|(Nm/rps)  drift floor"
+               "  ratio  revs needed  verdict")
+    for r in rows:
+        rho = (f"{r['rho_first']:9.3f}  {r['rho_last']:8.3f}" if r["rho_first"] is not None
+               else f"{'-':>9s}  {'-':>8s}")
+        floor = f"{r['drift_floor_last']:11.3f}" if r["drift_floor_last"] is not None else \
+            f"{'-':>11s}"
+        need = r["revolutions_needed"] if r["revolutions_needed"] is not None else "-"
+        ratio = f"{r['ratio_to_imc']:5.2f}" if r["order"] is not None else f"{'-':>5s}"
+        typer.echo(f" {r['speed_rps']:10.3f}  {rho}  {r['speed_change_per_revolution_rps']:11.4f}"
+                   f"  {r['ripple_sensitivity_nm_per_rps']:16.4f}  {floor}  {ratio}  "
+                   f"{need!s:>11}  {r['verdict']}")
 
 
 def _ranges_text(ranges) -> str:

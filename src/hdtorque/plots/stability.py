@@ -11,8 +11,10 @@ from ._mpl import pyplot, save_figure
 __all__ = ["plot_stability"]
 
 
-def plot_stability(report, path: str | Path, *, lifted=None, title: str = "") -> Path:
-    """|alpha - Q_do H| over frequency (condition (9)) and rho_m over speed (condition (15)).
+def plot_stability(report, path: str | Path, *, lifted=None, convergence=None,
+                   title: str = "") -> Path:
+    """|alpha - Q_do H| over frequency (condition (9)), rho_m over speed (condition (15)),
+    and the predicted ratio to IMC within the scenario's run.
 
     Parameters
     ----------
@@ -22,6 +24,9 @@ def plot_stability(report, path: str | Path, *, lifted=None, title: str = "") ->
         PNG file to write.
     lifted : ndarray, optional
         Per-revolution factor of the exact revolution map, shape (speeds, orders).
+    convergence : ScenarioConvergence, optional
+        Predicted runs (:func:`hdtorque.analysis.run_convergence.scenario_convergence`):
+        a panel of the learned order's ratio to IMC over the last revolutions.
     title : str
         Figure title.
 
@@ -30,7 +35,8 @@ def plot_stability(report, path: str | Path, *, lifted=None, title: str = "") ->
     Path
     """
     plt = pyplot()
-    panels = [bool(report.condition_9), bool(report.condition_15)]
+    learned = convergence is not None and any(r.order is not None for r in convergence.runs)
+    panels = [bool(report.condition_9), bool(report.condition_15), learned]
     n = max(1, sum(panels))
     fig, axes = plt.subplots(n, 1, figsize=(8.5, 3.6 * n), squeeze=False)
     axes = list(axes[:, 0])
@@ -68,6 +74,21 @@ def plot_stability(report, path: str | Path, *, lifted=None, title: str = "") ->
         ax.set_xlabel("|motor speed| (rev/s)")
         ax.set_ylabel("rho_m per revolution")
         ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    if learned:
+        ax = axes.pop(0)
+        runs = convergence.runs
+        v = convergence.speeds_rps
+        ratio = np.array([min(r.ratio, 1e3) for r in runs])
+        ax.semilogy(v, ratio, "o-", ms=3, lw=1.0, label="learned order / IMC, predicted")
+        ax.semilogy(v, [max(1e-3, r.drift_floor_last or 0.0) for r in runs],
+                    "--", lw=0.8, label="drift floor")
+        ax.axhline(runs[0].target_ratio, color="k", lw=0.8, label="converged")
+        ax.set_title(f"within the run: last {runs[0].window} of {runs[0].revolutions} "
+                     f"revolutions ({convergence.load} load, speed drift)", fontsize=9)
+        ax.set_xlabel("initial |motor speed| (rev/s)")
+        ax.set_ylabel("amplitude / IMC's")
+        ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     if title:
         fig.suptitle(title)
