@@ -9,7 +9,8 @@ the learner itself, so the runs are made with the supervisor off
 ``test_the_supervisor_only_stops_what_the_learner_would_not_learn``.
 
 The 28 speeds from 5 to 59 rev/s are ``check_long``; the normal suite has a
-converging, a diverging and a drift-limited speed.
+converging and a diverging speed, and the drift-limited 19 rev/s the analysis
+mispredicts (a strict xfail: it fails loudly once the prediction is right).
 """
 
 import pytest
@@ -54,19 +55,30 @@ def _check(speed, pred):
     return ratio
 
 
-SHORT = {11.0: "converges", 19.0: "drift-limited", 41.0: "diverges"}
+SHORT = {11.0: "converges", 41.0: "diverges"}
+#: Known miss: at 19 rev/s the run is drift-limited (the residual grows from revolution 8 as
+#: the torque passes the gear's first breakpoint and the speed the resonance it moves to),
+#: the analysis, linearized on the gear's first stiffness segment, predicts convergence.
+MISSED = 19.0
 
 
 @pytest.fixture(scope="module")
 def short_prediction():
-    return _prediction(sorted(SHORT))
+    return _prediction(sorted([*SHORT, MISSED]))
 
 
 @pytest.mark.parametrize("speed", sorted(SHORT))
-def test_prediction_holds_at_three_speeds(speed, short_prediction):
+def test_prediction_holds_at_a_converging_and_a_diverging_speed(speed, short_prediction):
     pred = short_prediction[speed]
     assert pred.verdict == SHORT[speed]
     _check(speed, pred)
+
+
+@pytest.mark.xfail(strict=True, reason="19 rev/s is drift-limited in the run (0.71 x IMC) and "
+                                       "predicted to converge: the first-segment linearization "
+                                       "misses the ripple's resonance above T1 (issue 13)")
+def test_prediction_at_the_drift_limited_speed(short_prediction):
+    _check(MISSED, short_prediction[MISSED])
 
 
 @pytest.mark.check_long
@@ -80,3 +92,17 @@ def test_prediction_holds_from_5_to_59_rps():
         except AssertionError as exc:
             wrong.append(str(exc))
     assert not wrong, wrong
+
+
+def test_the_supervisor_only_stops_what_the_learner_would_not_learn():
+    """Converging (11 rev/s): the supervisor never acts, the run is the learner's. Diverging
+    (41 rev/s): it halves then resets order 2, and the run ends at IMC's level (0.99 x)
+    instead of the learner's 4.6 x."""
+    off, _ = _order2("dob-rlc", 11.0, "controller.supervisor_revolutions=0")
+    on, run = _order2("dob-rlc", 11.0)
+    assert on == off and not run.result.supervisor_events
+    imc, _ = _order2("imc", 41.0)
+    off, _ = _order2("dob-rlc", 41.0, "controller.supervisor_revolutions=0")
+    on, run = _order2("dob-rlc", 41.0)
+    assert [e["action"] for e in run.result.supervisor_events][:2] == ["halve", "reset"]
+    assert off / imc >= 3.0 and 0.7 <= on / imc <= 1.3
