@@ -48,8 +48,10 @@ def test_text_table_and_lifted_column(capsys):
     assert code == 0
     assert "condition (8) holds" in out and "condition (15)" in out
     assert "rho_lifted" in out and "converging speed range, order 2: 10-30 rps" in out
-    assert len([ln for ln in out.splitlines() if ln.strip().startswith(("10.000", "20.000",
-                                                                        "30.000"))]) == 3
+    c15, _, within = out.partition("within the run")
+    for part in (c15, within):  # condition (15)'s rows, then the run's prediction's
+        assert len([ln for ln in part.splitlines() if ln.strip().startswith(
+            ("10.000", "20.000", "30.000"))]) == 3
 
 
 def test_pendulum_note(capsys):
@@ -101,3 +103,19 @@ def test_simulate_warns_when_condition_15_fails(capsys):
             in err)
     code, out, err = run(capsys, "simulate", "constant-speed", "--set", "scenario.revolutions=2")
     assert code == 0 and "warning" not in err
+
+
+def test_quasi_constant_predicts_per_speed_whether_the_learner_converges_in_the_run(capsys):
+    args = ("stability", "-c", "dob-rlc", "--speed-rps", "11:41:30", "--set",
+            "scenario.name=quasi-constant", "--set", "scenario.revolutions=24")
+    code, out, err = run(capsys, *args, "--json")
+    assert code == 0, err
+    conv = json.loads(out)["run_convergence"]
+    assert conv["load"] == "pendulum"
+    assert [(r["speed_rps"], r["verdict"]) for r in conv["rows"]] == [
+        (11.0, "converges"), (41.0, "diverges")]
+    assert all(r["revolutions"] == 24 and r["window"] == 4 for r in conv["rows"])
+    code, out, err = run(capsys, *args)
+    assert code == 0, err
+    assert "within the run (24 revolutions, the last 4" in out
+    assert "converges" in out and "diverges" in out

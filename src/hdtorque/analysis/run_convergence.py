@@ -40,6 +40,7 @@ import math
 
 import numpy as np
 
+from ..controllers import registry
 from ..controllers.loops import zpk_response
 from ..controllers.pc_loop_gain import LoadOperatingPoints, loop_plants
 from ..errors import DesignError, ParameterError
@@ -338,9 +339,9 @@ def run_convergence(design, params, reference, *, speed_rps: float, revolutions:
     if not target_ratio > 0:
         raise ParameterError(f"target_ratio must be > 0, got {target_ratio!r}")
     name = design.settings.name
-    if design.orders and name not in FOURIER_KINDS:
-        raise DesignError(f"run_convergence follows the Fourier-form learning "
-                          f"({', '.join(FOURIER_KINDS)}) or IMC, not {name!r}")
+    if name in registry.learning_kinds() and name not in FOURIER_KINDS:
+        raise DesignError(f"design must be IMC or a Fourier-form learner "
+                          f"({', '.join(FOURIER_KINDS)}), got {name!r}")
     v0 = float(check_speeds([speed_rps])[0])
     horizon = 2 * revolutions if horizon is None else int(horizon)
     learned = tuple(float(m) for m in design.orders) if name in FOURIER_KINDS else ()
