@@ -105,6 +105,21 @@ def test_prediction_holds_from_5_to_59_rps(speed, long_prediction):
     _check(speed, long_prediction[speed])
 
 
+def test_with_a_linear_gear_the_missed_speed_is_predicted_right():
+    """The miss at 19 rev/s is the gear's stiffening above T1 = 14 Nm, which the analysis
+    linearizes away: with k2 = k3 = k1 the run converges (0.009 x IMC) as predicted (0.005 x),
+    and the predicted IMC ripple is the simulated one within 10 % (5.17 and 5.50 Nm)."""
+    linear = ("plant.gear_k2=31000", "plant.gear_k3=31000")
+    cfg = _config("dob-rlc", MISSED, *linear)
+    pred = run_prediction(cfg, build_design(cfg), speeds_rps=[MISSED]).runs[0]
+    assert pred.converges
+    imc, _ = _order2("imc", MISSED, *linear)
+    rlc, _ = _order2("dob-rlc", MISSED, "controller.supervisor_revolutions=0", *linear)
+    assert rlc / imc <= CONVERGED
+    assert pred.imc_amplitude_nm[REVOLUTIONS - WINDOW:REVOLUTIONS].mean() == pytest.approx(
+        imc, rel=0.1)
+
+
 def test_the_supervisor_only_stops_what_the_learner_would_not_learn():
     """Converging (11 rev/s): the supervisor never acts, the run is the learner's. Diverging
     (41 rev/s): it halves then resets order 2, and the run ends at IMC's level (0.99 x)
