@@ -31,6 +31,15 @@ revolution from which the ratio over a window is at most ``target_ratio``
 (the recursion continued past the run's end); the learner itself is
 predicted, without the runtime's supervisor (which halves or resets a
 learned order that grows, ``controller.supervisor_revolutions``).
+
+Limitation (measured, tests/scenarios/test_run_convergence.py): one
+linearization on the gear's first stiffness segment serves the run. With a
+linear gear it predicts the paper's dob-rlc on quasi-constant right (19 rev/s:
+0.005 x IMC predicted, 0.009 x simulated; IMC's ripple 5.2 vs 5.5 Nm). With the
+gear's stiffening above T1 = 14 Nm, reached after ~7 revolutions, the run at
+19 rev/s is drift-limited (0.71 x IMC) while predicted to converge; the local
+stiffness's linearization does not help (it predicts divergence at 23-29 rev/s,
+where the runs converge).
 """
 
 from __future__ import annotations
