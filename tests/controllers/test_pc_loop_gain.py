@@ -8,7 +8,9 @@ import pytest
 from hdtorque.controllers.design import design_controller
 from hdtorque.controllers.loops import learning_gain_discrete
 from hdtorque.controllers.pc_loop_gain import (
+    DISAGREE,
     LoadOperatingPoints,
+    free_load_slowed,
     gain_table_from_samples,
     loop_gain_table,
     loop_plants,
@@ -88,10 +90,48 @@ def test_design_on_the_load_uses_the_loop_gain_table(design):
     on_pn = design_controller(s)
     assert not np.allclose(on_load.gain, on_pn.gain, rtol=0.1)
     plants = loop_plants(ActuatorParams(), ops)
-    table = loop_gain_table(on_load, plants, on_load.gain_speeds, (2.0,), s.pc_free_load_gamma)
+    table = loop_gain_table(on_load, plants, on_load.gain_speeds, (2.0,), s.pc_gamma,
+                            free_load_gamma=s.pc_free_load_gamma)
     np.testing.assert_allclose(on_load.gain, table.gain)
-    # the run's torques (0-34 Nm) cross the gear's 14 Nm breakpoint: no torque slope
+    # the run's torques (0-34 Nm) cross the gear's 14 Nm breakpoint where order 2's loop
+    # gains on the two segments disagree (40 Hz, next to the free resonance): no torque slope
+    assert table.disagree((18.0, 22.0)) > DISAGREE
     assert on_load.settings.pc_schedule_torque_nm == 0.0 and s.pc_schedule_torque_nm > 0
+
+
+def test_torque_slope_kept_across_the_breakpoint_where_the_segments_agree():
+    """11.4 rps, the demo's run: its torques cross 14 Nm but orders 1, 2, 4 sit away from
+    the free load's resonance, so the torque slope stays (it carries the demo's run)."""
+    s = ControllerSettings(name="dob-rlc-pc", pc_speed_min_rps=10.0, pc_speed_max_rps=15.0,
+                           pc_speed_points=6)
+    ops = operating_points("pendulum", Reference.quasi_constant(), speed_rps=11.4,
+                           revolutions=12, gear_ratio=100.0, points=6)
+    assert not torque_feature_usable(ActuatorParams(), ops)  # crosses, segments not looked at
+    on_load = design_controller(s, load=ops)
+    assert on_load.settings.pc_schedule_torque_nm == s.pc_schedule_torque_nm
+
+
+def test_free_load_slows_only_the_orders_that_couple_through_the_speed():
+    orders = (1.0, 2.0, 4.0)
+    spread = np.array([[0.0, 0.1, 0.2], [0.0, 0.5, 0.1]])
+    sens = np.array([[0.3, 1.0, 6.0], [0.3, 1.0, 1.0]])
+    slowed = free_load_slowed(orders, spread, sens)
+    # order 1 always; order 4 where its gain moves fast with the speed; all where the
+    # linearizations disagree
+    np.testing.assert_array_equal(slowed, [[True, False, True], [True, True, True]])
+
+
+def test_free_load_gain_contracts_on_every_linearization(design, pendulum_plants):
+    speeds = 2 * math.pi * np.array([11.4, 20.0, 40.0])
+    table = loop_gain_table(design, pendulum_plants, speeds, (2.0,), 1.0, free_load_gamma=0.5)
+    assert np.all(table.contraction < 1.0)
+    g = np.array([learning_gain_discrete(design, p, 2 * speeds) for p in pendulum_plants])
+    np.testing.assert_allclose(np.max(np.abs(1 - table.gain[:, 0] * g), axis=0),
+                               table.contraction[:, 0])
+    # 11.4 rps: order 2 away from the resonance, full (spread-floored) gain; 20 rps: slowed
+    clamped_like = loop_gain_table(design, pendulum_plants, speeds, (2.0,), 1.0)
+    assert abs(table.gain[0, 0]) >= 0.99 * abs(clamped_like.gain[0, 0])
+    assert abs(table.gain[1, 0]) < 0.75 * abs(clamped_like.gain[1, 0])
 
 
 def test_torque_feature_kept_within_one_stiffness_segment_and_on_a_clamped_load():

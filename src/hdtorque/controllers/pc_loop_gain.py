@@ -18,6 +18,17 @@ contraction over that set of linearizations. An order whose best gain
 still does not contract (or contracts too slowly to learn within a run) at
 a speed is not learned there (K_m = 0), with a :class:`LearningWarning`
 when that happens inside the speed range the scenario meets.
+
+On the free load the per-order model is not the whole loop: the pendulum's
+speed and torque drift within every revolution, driven in part by the
+learning itself, and a revolution's Fourier coefficients of a trend fall as
+1/m, so the lowest order sees most of that drift; near the free load's
+resonance an order's loop gain also moves fast with the speed. Measured
+(quasi-constant, 30 revolutions): order 2 alone learns at the full minimax
+gain from 14 to 50 rps (-23 to -40 dB below IMC), while order 1 at that gain
+takes the three orders to within 2-6 dB of IMC at 25, 41 and 50 rps. So on a
+free load an order is slowed by ``pc_free_load_gamma`` only where it couples
+through the speed (:func:`free_load_slowed`), not everywhere.
 """
 
 from __future__ import annotations
@@ -31,12 +42,27 @@ import numpy as np
 from ..errors import LearningWarning, ParameterError
 
 __all__ = ["LoadOperatingPoints", "operating_points", "loop_plants", "loop_gain_table",
-           "LoopGainTable", "SLOW_CONTRACTION", "gain_table_from_samples",
+           "LoopGainTable", "SLOW_CONTRACTION", "SPREAD_FLOOR", "DISAGREE", "SPEED_SENSITIVE",
+           "DRIFT_ORDER", "RUN_DRIFT", "gain_table_from_samples", "free_load_slowed",
            "torque_feature_usable", "warn_left_out", "design_on_load"]
 
 #: Worst-case contraction per revolution above which an order is not learned
 #: at a speed (more than ~45 revolutions to lose 20 dB).
 SLOW_CONTRACTION = 0.95
+#: On a free load, the lowest fraction ``1 - rho*`` of the minimax gain the plant set's
+#: spread slows to (``c K*`` contracts every plant of the set for any c in (0, 1]).
+SPREAD_FLOOR = 0.7
+#: rho* above which the load's linearizations disagree at a speed (the gear's stiffness
+#: segments put the free load's resonance at 34.1 and 37.1 Hz): every order is slowed there.
+DISAGREE = 0.3
+#: |d ln G_d / d ln omega| above which an order's loop gain moves too fast with the speed
+#: for a per-revolution update on a free load whose speed drifts (near its resonance).
+SPEED_SENSITIVE = 5.0
+#: Orders up to this one see most of the free load's drift within a revolution (1/m).
+DRIFT_ORDER = 1.0
+#: The speeds a run meets, as fractions of its initial speed: the pendulum drifts
+#: up 15-20 % over 30 revolutions, eq. (18) accelerates it by 25 %.
+RUN_DRIFT = (0.95, 1.25)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -156,12 +182,24 @@ class LoopGainTable:
         Complex K_m per (speed, order); 0 where the order is not learned.
     contraction : ndarray
         max over the plant set of |1 - K_m G_d| per (speed, order); 1 where not learned.
+    spread : ndarray or None
+        rho* = min_K max_p |1 - K G_d,p| per (speed, order): how much the set disagrees.
     """
 
     speeds: np.ndarray
     orders: tuple
     gain: np.ndarray
     contraction: np.ndarray
+    spread: np.ndarray | None = None
+
+    def disagree(self, speed_range_rps) -> float:
+        """Largest rho* over the orders at the speeds of ``speed_range_rps`` (rev/s)."""
+        lo, hi = speed_range_rps
+        rps = self.speeds / (2 * math.pi)
+        sel = (rps >= lo) & (rps <= hi)
+        if self.spread is None or not sel.any():
+            return 0.0
+        return float(self.spread[sel].max())
 
     def left_out(self, speed_range_rps) -> dict:
         """Order -> speeds (rev/s) inside ``speed_range_rps`` where it is not learned."""
@@ -173,7 +211,8 @@ class LoopGainTable:
 
 
 def loop_gain_table(design, plants, speeds, orders, gamma: float, *,
-                    slow: float = SLOW_CONTRACTION) -> LoopGainTable:
+                    slow: float = SLOW_CONTRACTION,
+                    free_load_gamma: float | None = None) -> LoopGainTable:
     """Per (speed, order), the learning gain from the minimax over ``plants``.
 
     G_d,p is the discrete learning gain of eq. (35) of the runtime's
@@ -185,6 +224,12 @@ def loop_gain_table(design, plants, speeds, orders, gamma: float, *,
     slower the update, since the spread also measures what the per-order
     model leaves out.
 
+    With ``free_load_gamma`` (a free load) the gain is
+    ``K = gamma f max(1 - rho*, SPREAD_FLOOR) K*``, f = ``free_load_gamma``
+    where :func:`free_load_slowed` says the order couples through the speed,
+    else 1. Since ``|1 - c K* G| <= 1 - c (1 - rho*)``, every such gain still
+    contracts on every plant of the set.
+
     Returns
     -------
     LoopGainTable
@@ -194,37 +239,89 @@ def loop_gain_table(design, plants, speeds, orders, gamma: float, *,
 
     speeds = np.asarray(speeds, float)
     omega = np.concatenate([m * speeds for m in orders])  # one discretization per plant
-    g_all = np.array([learning_gain_discrete(design, p, omega) for p in plants])
-    g = g_all.reshape(len(plants), len(orders), len(speeds)).transpose(0, 2, 1)
-    return gain_table_from_samples(speeds, orders, g, gamma, slow=slow)
+    shape = (len(plants), len(orders), len(speeds))
+    sens = None
+    if free_load_gamma is None:
+        g_all = np.array([learning_gain_discrete(design, p, omega) for p in plants])
+    else:  # and 1 % above, for the loop gain's sensitivity to the speed
+        both = np.array([learning_gain_discrete(design, p, np.concatenate([omega, 1.01 * omega]))
+                         for p in plants])
+        g_all, g_up = both[:, :omega.size], both[:, omega.size:]
+        sens = (np.abs(np.log(g_up / g_all)) / math.log(1.01)).reshape(shape).transpose(0, 2, 1)
+    g = g_all.reshape(shape).transpose(0, 2, 1)
+    return gain_table_from_samples(speeds, orders, g, gamma, slow=slow,
+                                   free_load_gamma=free_load_gamma, sensitivity=sens)
 
 
 def gain_table_from_samples(speeds, orders, g, gamma: float, *,
-                            slow: float = SLOW_CONTRACTION) -> LoopGainTable:
-    """:func:`loop_gain_table` from the learning gains ``g[plant, speed, order]`` themselves."""
+                            slow: float = SLOW_CONTRACTION, free_load_gamma: float | None = None,
+                            sensitivity=None) -> LoopGainTable:
+    """:func:`loop_gain_table` from the learning gains ``g[plant, speed, order]`` themselves.
+
+    ``sensitivity[plant, speed, order]`` is |d ln G_d / d ln omega| (free load only).
+    """
     g = np.asarray(g, complex)
     gain = np.zeros(g.shape[1:], complex)
     worst = np.ones(g.shape[1:])
+    spread = np.ones(g.shape[1:])
+    best = np.zeros(g.shape[1:], complex)
     for j in range(g.shape[2]):
         for i in range(g.shape[1]):
-            k, rho = _minimax(g[:, i, j])
-            if rho <= slow:
-                gain[i, j] = gamma * (1.0 - rho) * k
-                worst[i, j] = float(np.max(np.abs(1 - gain[i, j] * g[:, i, j])))
-    return LoopGainTable(np.asarray(speeds, float), tuple(orders), gain, worst)
+            best[i, j], spread[i, j] = _minimax(g[:, i, j])
+    if free_load_gamma is None:
+        frac = 1.0 - spread
+    else:
+        sens = np.zeros(g.shape[1:]) if sensitivity is None else np.max(sensitivity, axis=0)
+        slowed = free_load_slowed(orders, spread, sens)
+        frac = np.where(slowed, free_load_gamma, 1.0) * np.maximum(1.0 - spread, SPREAD_FLOOR)
+    ok = spread <= slow
+    gain[ok] = gamma * frac[ok] * best[ok]
+    worst[ok] = np.max(np.abs(1 - gain[None] * g), axis=0)[ok]
+    return LoopGainTable(np.asarray(speeds, float), tuple(orders), gain, worst, spread)
 
 
-def torque_feature_usable(actuator, ops: LoadOperatingPoints) -> bool:
-    """False when the run's torques cross a stiffness breakpoint of the gear on a free load.
+def free_load_slowed(orders, spread, sensitivity) -> np.ndarray:
+    """Where (speed, order) an order couples through the speed of a free load.
+
+    True for the orders up to :data:`DRIFT_ORDER` (the drift within a
+    revolution is mostly theirs), where the order's loop gain moves fast with
+    the speed (sensitivity above :data:`SPEED_SENSITIVE`), and for every order
+    at a speed where some order's linearizations disagree (rho* above
+    :data:`DISAGREE`).
+
+    Parameters
+    ----------
+    orders : sequence of float
+    spread, sensitivity : ndarray
+        rho* and |d ln G_d / d ln omega| per (speed, order).
+    """
+    m = np.asarray(orders, float)[None, :]
+    spread = np.asarray(spread, float)
+    return ((m <= DRIFT_ORDER) | (np.asarray(sensitivity) > SPEED_SENSITIVE)
+            | (spread.max(axis=1, keepdims=True) > DISAGREE))
+
+
+def torque_feature_usable(actuator, ops: LoadOperatingPoints, disagree: float = 1.0) -> bool:
+    """False when the run's torques cross a stiffness breakpoint of the gear on a free load
+    where the loop gains of the two segments disagree.
 
     There the ripple's torque dependence is a step (the resonance jumps with
     the stiffness segment), not the schedule's slope, and on the pendulum the
     torque drifts with the angle revolution after revolution together with the
     speed, so a slope fitted between revolutions mostly fits the learning's
-    own transient (measured at 8 rps: 23.5 Nm of order 2 with the torque
-    slope, 0.16 Nm without).
+    own transient (measured at 8 rps with the clamped gain: 23.5 Nm of order 2
+    with the torque slope, 0.16 Nm without; at 16-18 rps with the load's gain:
+    -1 to +0.4 dB against IMC with it, -19 to -30 dB without). Away from the
+    resonance the segments' loop gains agree and the slope carries the run
+    (11.4 rps, revolutions 5-12: -30.0 dB with it, -26.9 dB without).
+
+    Parameters
+    ----------
+    disagree : float
+        rho* of the load's linearizations at the speeds the run meets
+        (:meth:`LoopGainTable.disagree`); the slope is kept below :data:`DISAGREE`.
     """
-    if ops.load != "pendulum":
+    if ops.load != "pendulum" or disagree <= DISAGREE:
         return True
     a = np.abs(np.asarray(ops.torques_nm))
     return not any(a.min() < t < a.max() for t in (actuator.gear_t1, actuator.gear_t2))
@@ -254,10 +351,11 @@ def _minimax(g):
 def design_on_load(design, actuator, load: LoadOperatingPoints):
     """dob-rlc-pc's gain table on the scenario's load.
 
-    On a free load the gain is ``pc_free_load_gamma`` of the clamped one's
-    fraction, and the schedule's torque slope is dropped where the run's
-    torques cross a stiffness breakpoint (:func:`torque_feature_usable`); the
-    returned design's settings say so.
+    On a free load the orders that couple through the speed
+    (:func:`free_load_slowed`) learn at ``pc_free_load_gamma`` of the gain,
+    and the schedule's torque slope is dropped where the run's torques cross
+    a stiffness breakpoint at speeds where the segments' loop gains disagree
+    (:func:`torque_feature_usable`); the returned design's settings say so.
     """
     from ..plant.physical import ActuatorParams
 
@@ -266,10 +364,12 @@ def design_on_load(design, actuator, load: LoadOperatingPoints):
     speeds = 2 * math.pi * np.linspace(s.pc_speed_min_rps, s.pc_speed_max_rps, s.pc_speed_points)
     plants = loop_plants(act, load, stiffness=s.pc_robust_stiffness,
                          inertia=s.pc_robust_inertia, box_points=s.pc_robust_points)
-    gamma = s.pc_gamma * (s.pc_free_load_gamma if load.load == "pendulum" else 1.0)
-    table = loop_gain_table(design, plants, speeds, s.pc_orders, gamma)
+    free = s.pc_free_load_gamma if load.load == "pendulum" else None
+    table = loop_gain_table(design, plants, speeds, s.pc_orders, s.pc_gamma,
+                            free_load_gamma=free)
     warn_left_out(table, load.speed_range_rps)
-    if not torque_feature_usable(act, load):
+    run = (RUN_DRIFT[0] * load.speed_rps, RUN_DRIFT[1] * load.speed_rps)
+    if not torque_feature_usable(act, load, table.disagree(run)):
         s = dataclasses.replace(s, pc_schedule_torque_nm=0.0)
     return dataclasses.replace(design, settings=s, gain_speeds=speeds, gain=table.gain)
 

@@ -35,8 +35,10 @@ class PcParams(LearnerParams):
                             "gamma above 2 diverges on purpose (the supervisor's test case)",
                             Interval(0.0, 4.0, lo_open=True), kind=_K)
     pc_free_load_gamma: float = param(0.5, "-", "further fraction of the gain on a free load "
-                                      "(the pendulum), where the per-order loop model omits the "
-                                      "load's coupling of the orders through the speed",
+                                      "(the pendulum) for the orders that couple through its "
+                                      "speed, which the per-order loop model omits: order 1, an "
+                                      "order whose loop gain moves fast with the speed, every "
+                                      "order where the load's linearizations disagree",
                                       Interval(0.0, 1.0, lo_open=True), kind=_K)
     pc_resonance_uncertainty: float = param(0.0, "-", "relative uncertainty of P_n's resonance "
                                             "frequency the gains are made robust to (0: nominal "
