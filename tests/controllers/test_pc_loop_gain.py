@@ -100,12 +100,12 @@ def test_design_on_the_load_uses_the_loop_gain_table(design):
 
 
 def test_torque_slope_kept_across_the_breakpoint_where_the_segments_agree():
-    """11.4 rps, the demo's run: its torques cross 14 Nm but orders 1, 2, 4 sit away from
-    the free load's resonance, so the torque slope stays (it carries the demo's run)."""
-    s = ControllerSettings(name="dob-rlc-pc", pc_speed_min_rps=10.0, pc_speed_max_rps=15.0,
-                           pc_speed_points=6)
-    ops = operating_points("pendulum", Reference.quasi_constant(), speed_rps=11.4,
-                           revolutions=12, gear_ratio=100.0, points=6)
+    """25 rps: the run's torques cross 14 Nm but orders 1, 2, 4 (25-31, 50-62, 100-125 Hz
+    over the run's drift) sit away from the free load's resonance, so the slope stays."""
+    s = ControllerSettings(name="dob-rlc-pc", pc_speed_min_rps=20.0, pc_speed_max_rps=35.0,
+                           pc_speed_points=16)
+    ops = operating_points("pendulum", Reference.quasi_constant(), speed_rps=25.0,
+                           revolutions=30, gear_ratio=100.0, points=6)
     assert not torque_feature_usable(ActuatorParams(), ops)  # crosses, segments not looked at
     on_load = design_controller(s, load=ops)
     assert on_load.settings.pc_schedule_torque_nm == s.pc_schedule_torque_nm

@@ -25,7 +25,8 @@ def _order2(name, scenario, speed, *extra, first=None):
 
 
 @pytest.mark.parametrize("speed,db", [(s, -20.0) for s in range(5, 31)]
-                         + [(s, -10.0) for s in range(31, 61, 2)])
+                         + [(s, -10.0) for s in range(31, 61, 2)]
+                         + [(s, -20.0) for s in (6.5, 16.5, 23.5)])
 def test_quasi_constant_pc_below_imc_at_every_speed(speed, db):
     extra = ("scenario.revolutions=30",)
     imc = _order2("imc", "quasi-constant", speed, *extra)

@@ -46,10 +46,16 @@ def test_orders_1_and_4_reduced_with_order_2_kept():
     assert pc[2] <= only2[2] + 0.5
 
 
-def test_variable_speed_reduces_order_2_by_15db_from_revolution_3():
-    # issue 13: on the free pendulum the gain is slowed (pc_free_load_gamma) so that it
-    # converges at every speed; at 11.4 rps that costs 5 dB here (-24.1 -> -18.7 dB)
-    assert _reduction("variable-speed", "dob-rlc-pc", first=2)[2] <= -15.0
+def test_variable_speed_reduces_order_2_by_20db_from_revolution_3():
+    # the demo's run (-24.1 dB before issue 13; -18.7 dB when every order was slowed on the
+    # free load, -24.7 dB now that only the orders coupling through the speed are)
+    assert _reduction("variable-speed", "dob-rlc-pc", first=2)[2] <= -20.0
+
+
+def test_quasi_constant_demo_run_within_1db_of_the_clamped_design():
+    # the demo's 12 revolutions, revolutions 5-12: -30.3 dB before issue 13 (-26.4 dB with
+    # every order slowed and no torque slope on the free load)
+    assert _reduction("quasi-constant", "dob-rlc-pc", first=4)[2] <= -29.3
 
 
 def test_second_cycle_of_a_repeated_eq_18_reduced_by_20db_from_its_first_revolution():

@@ -312,8 +312,9 @@ def torque_feature_usable(actuator, ops: LoadOperatingPoints, disagree: float = 
     own transient (measured at 8 rps with the clamped gain: 23.5 Nm of order 2
     with the torque slope, 0.16 Nm without; at 16-18 rps with the load's gain:
     -1 to +0.4 dB against IMC with it, -19 to -30 dB without). Away from the
-    resonance the segments' loop gains agree and the slope carries the run
-    (11.4 rps, revolutions 5-12: -30.0 dB with it, -26.9 dB without).
+    resonance the segments' loop gains agree and the slope helps (quasi-constant,
+    30 revolutions, the last 10: 5 rps -45.1 dB with it, -41.0 dB without;
+    25 rps -44.1 and -42.3 dB).
 
     Parameters
     ----------
