@@ -195,6 +195,8 @@ class ScenarioRun:
              "sim_time_s": res.sim_time_s, "wall_s": res.wall_s,
              "real_time_factor": res.real_time_factor, "faults": dict(res.faults),
              "supervisor_events": [dict(e) for e in res.supervisor_events]}
+        if res.online_gain:
+            d["online_gain"] = [dict(e) for e in res.online_gain]
         if self.design.name in registry.learning_kinds():
             d["learned_weights"] = learned_weights(self)
         return d

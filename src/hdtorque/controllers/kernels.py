@@ -33,6 +33,7 @@ import numba as nb
 
 from ..lti.kernels import bank_output, bank_update
 from .bound_kernel import bound_pair, clamp
+from .gain_est_kernel import est_consistent, est_dither, est_done, est_gain, est_observe
 from .guard_kernel import guard_command, guard_inputs, guard_update
 from .layout import (
     F_K,
@@ -47,6 +48,7 @@ from .layout import (
     I_NORD,
     I_NSPEED,
     I_NX,
+    I_ONLINE,
     I_SCHED,
     I_SIGNAL,
     I_STORE,
@@ -250,14 +252,24 @@ def _fourier_accumulate(pf, pi, s, sig, q, dq):
 
 @nb.njit(cache=True, inline="always")
 def _fourier_update(pf, pi, s, speed):
-    """w <- (1 - leak) w + K theta per order, eqs. (14), (17); K = 1 in the paper."""
+    """w <- (1 - leak) w + K theta per order, eqs. (14), (17); K = 1 in the paper.
+
+    With the online loop-gain estimate (:mod:`.gain_est_kernel`) each order's
+    pair of revolutions feeds its estimate first, and K is the estimate's
+    phase-compensated inverse once it is confident.
+    """
     nord, w, acc = _fourier_offsets(pi)
     scale = 2.0 / s[S_ACC_LEN]
     leak = pf[P_LEAK]
+    online = pi[I_ONLINE] != 0
+    paired = online and est_consistent(pf, pi, s, speed)
     for j in range(nord):
         a = s[acc + 2 * j] * scale
         b = s[acc + 2 * j + 1] * scale
         kre, kim = _gain_at_speed(pf, pi, j, speed)
+        if online:
+            est_observe(pf, pi, s, j, speed, a, b, kre, kim, paired)
+            kre, kim = est_gain(pf, pi, s, j, speed, kre, kim)
         if speed < 0.0:
             kim = -kim  # e^{j m q} turns the other way when q_m decreases
         g = sup_gain(pi, s, j)
@@ -265,8 +277,12 @@ def _fourier_update(pf, pi, s, speed):
         db = g * (kre * b - kim * a)
         s[w + 2 * j] = (1.0 - leak) * s[w + 2 * j] + da
         s[w + 2 * j + 1] = (1.0 - leak) * s[w + 2 * j + 1] + db
+        if online and g > 0.0:
+            est_dither(pf, pi, s, j, da, db)
         bound_pair(pf, s, w + 2 * j)
         supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j), False)
+    if online:
+        est_done(s, speed)
 
 
 @nb.njit(cache=True, inline="always")

@@ -29,6 +29,8 @@ __all__ = [
     "I_CONTINUOUS",
     "I_NSUP",
     "I_NX",
+    "I_ONLINE",
+    "I_NEST",
     "N_INTS",
     "P_DT",
     "P_GAIN",
@@ -52,6 +54,15 @@ __all__ = [
     "P_SUP_REVS",
     "P_SUP_GROWTH",
     "P_SUP_FLOOR",
+    "P_EST_FORGET",
+    "P_EST_P0",
+    "P_EST_CONF",
+    "P_EST_MIN_DW",
+    "P_EST_LO",
+    "P_EST_HI",
+    "P_EST_PHASE",
+    "P_EST_DITHER",
+    "P_EST_DSPEED",
     "N_FIXED_FLOATS",
     "S_ENTRY",
     "S_ENTRY_VALID",
@@ -98,6 +109,8 @@ __all__ = [
     "S_N_TRIPS",
     "S_N_REHOMED",
     "S_N_EVENTS",
+    "S_EST_HAVE",
+    "S_EST_SPEED",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -123,6 +136,8 @@ __all__ = [
     "len_gain_im",
     "off_alpha",
     "len_alpha",
+    "off_est_prior",
+    "len_est_prior",
     "off_bank_dc",
     "len_bank_dc",
     "floats_size",
@@ -152,6 +167,14 @@ __all__ = [
     "len_sched_speed_cross",
     "off_sched_torque_cross",
     "len_sched_torque_cross",
+    "off_est_gain",
+    "len_est_gain",
+    "off_est_cov",
+    "len_est_cov",
+    "off_est_conf",
+    "len_est_conf",
+    "off_est_prev",
+    "len_est_prev",
     "off_sup_prev",
     "len_sup_prev",
     "off_sup_count",
@@ -202,6 +225,10 @@ I_CONTINUOUS = 10
 I_NSUP = 11
 #: state length of each filter of the bank (its padded order)
 I_NX = 12
+#: 1: the learning-loop gain per order is estimated online (gain_est_kernel)
+I_ONLINE = 13
+#: speed bins of the online loop-gain estimate (NMAP, at least 1; 0: off)
+I_NEST = 14
 #: length of the fixed part of ints
 N_INTS = 16
 
@@ -250,8 +277,26 @@ P_SUP_REVS = 19
 P_SUP_GROWTH = 20
 #: supervisor: error below which no growth counts, Nm
 P_SUP_FLOOR = 21
+#: online gain: forgetting factor of the RLS per informative revolution
+P_EST_FORGET = 22
+#: online gain: prior covariance of the loop-gain estimate, 1/Nm^2
+P_EST_P0 = 23
+#: online gain: covariance (fraction of EST_P0) below which it is confident
+P_EST_CONF = 24
+#: online gain: smallest weight change per revolution that is excitation, Nm
+P_EST_MIN_DW = 25
+#: online gain: lowest |estimate| / |prior|
+P_EST_LO = 26
+#: online gain: highest |estimate| / |prior|
+P_EST_HI = 27
+#: online gain: largest change of the estimate's phase per revolution, rad
+P_EST_PHASE = 28
+#: online gain: probing kick added to a converged order's weights, Nm (0: off)
+P_EST_DITHER = 29
+#: online gain: largest relative speed change between two revolutions it pairs
+P_EST_DSPEED = 30
 #: length of the fixed part of floats
-N_FIXED_FLOATS = 28
+N_FIXED_FLOATS = 32
 
 # state
 #: revolution boundary (units of 2 pi) through which the current one was entered
@@ -344,6 +389,10 @@ S_N_TRIPS = 42
 S_N_REHOMED = 43
 #: supervisor: events recorded in sup_events
 S_N_EVENTS = 44
+#: online gain: 1 when est_prev holds the last revolution's theta and weights
+S_EST_HAVE = 45
+#: online gain: mean speed of that revolution, rad/s
+S_EST_SPEED = 46
 #: length of the fixed part of state
 N_FIXED_STATES = 48
 
@@ -439,9 +488,21 @@ def len_alpha(pi):
 
 
 @nb.njit(cache=True, inline="always")
+def off_est_prior(pi):
+    """Start of est_prior in floats: online gain: prior (nominal) learning-loop gain K G_n per (bin, order), re/im."""
+    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 2 * pi[I_NORD] * pi[I_NSPEED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_est_prior(pi):
+    """Length of est_prior in floats (NEST*2*NORD)."""
+    return 2 * pi[I_NEST] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
 def off_bank_dc(pi):
     """Start of bank_dc in floats: DC steady state per unit input of each bank filter, (I - A)^-1 B (the resume after a fault)."""
-    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 2 * pi[I_NORD] * pi[I_NSPEED]
+    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_NSPEED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -453,7 +514,7 @@ def len_bank_dc(pi):
 @nb.njit(cache=True, inline="always")
 def floats_size(pi):
     """Length of the floats array of a program with these ints."""
-    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 4 * pi[I_NX] + 2 * pi[I_NORD] * pi[I_NSPEED]
+    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 4 * pi[I_NX] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_NSPEED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -613,9 +674,57 @@ def len_sched_torque_cross(pi):
 
 
 @nb.njit(cache=True, inline="always")
+def off_est_gain(pi):
+    """Start of est_gain in state: online gain: estimated learning-loop gain K G per (bin, order), re/im."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_est_gain(pi):
+    """Length of est_gain in state (NEST*2*NORD)."""
+    return 2 * pi[I_NEST] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def off_est_cov(pi):
+    """Start of est_cov in state: online gain: RLS covariance per (bin, order), 1/Nm^2."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_est_cov(pi):
+    """Length of est_cov in state (NEST*NORD)."""
+    return pi[I_NEST] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def off_est_conf(pi):
+    """Start of est_conf in state: online gain: 1 once confident (latched), per (bin, order)."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_est_conf(pi):
+    """Length of est_conf in state (NEST*NORD)."""
+    return pi[I_NEST] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def off_est_prev(pi):
+    """Start of est_prev in state: online gain: last revolution's theta and applied weights per order, re/im."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_est_prev(pi):
+    """Length of est_prev in state (ONLINE*4*NORD)."""
+    return 4 * pi[I_NORD] * pi[I_ONLINE]
+
+
+@nb.njit(cache=True, inline="always")
 def off_sup_prev(pi):
     """Start of sup_prev in state: supervisor: compensation error of the last revolution."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -627,7 +736,7 @@ def len_sup_prev(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_count(pi):
     """Start of sup_count in state: supervisor: consecutive bad revolutions."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + pi[I_NSUP] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -639,7 +748,7 @@ def len_sup_count(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_gain(pi):
     """Start of sup_gain in state: supervisor: factor on the learning gain (1, 1/2, 0)."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NSUP] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -651,7 +760,7 @@ def len_sup_gain(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_events(pi):
     """Start of sup_events in state: supervisor: (revolution, unit, action) of each event (at most two per unit)."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NSUP] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -663,4 +772,4 @@ def len_sup_events(pi):
 @nb.njit(cache=True, inline="always")
 def state_size(pi):
     """Length of the state array of a program with these ints."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]

@@ -15,7 +15,7 @@ from .._validate import below_nyquist, in_range, nonnegative, positive
 from ..errors import ParameterError
 
 __all__ = ["param", "validate", "Positive", "NonNegative", "Interval", "Integer", "OneOf",
-           "BelowNyquist", "Orders", "Above", "IfGiven", "constraint_text"]
+           "BelowNyquist", "Orders", "Above", "IfGiven", "Flag", "constraint_text"]
 
 
 def param(default, unit: str, doc: str, *constraints, source: str = "", kind: str = ""):
@@ -121,6 +121,19 @@ class Integer:
     def __str__(self):
         hi = self.hi if isinstance(self.hi, int) else f"{self.hi} - {self.hi_minus}"
         return f"integer in [{self.lo}, {hi}]"
+
+
+@dataclasses.dataclass(frozen=True)
+class Flag:
+    """True or False (not a number that looks like one)."""
+
+    def __call__(self, name, value, unit, record):
+        if not isinstance(value, bool):
+            raise ParameterError(f"{name} must be true or false, got {value!r}")
+        return value
+
+    def __str__(self):
+        return "true or false"
 
 
 @dataclasses.dataclass(frozen=True)

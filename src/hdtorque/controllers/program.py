@@ -19,18 +19,29 @@ from .kernels import controller_step
 from .layout import (
     I_KIND,
     I_LEAD,
+    I_NEST,
     I_NGRID,
     I_NMAP,
     I_NORD,
     I_NSPEED,
     I_NSUP,
     I_NX,
+    I_ONLINE,
     I_SCHED,
     I_STORE,
     N_FIXED_FLOATS,
     N_INTS,
     N_WORK,
     P_DT,
+    P_EST_CONF,
+    P_EST_DITHER,
+    P_EST_DSPEED,
+    P_EST_FORGET,
+    P_EST_HI,
+    P_EST_LO,
+    P_EST_MIN_DW,
+    P_EST_P0,
+    P_EST_PHASE,
     P_FAULT_N,
     P_GAIN,
     P_LEAK,
@@ -62,8 +73,8 @@ from .layout import (
 )
 from .stages import STORE_TABLE
 
-__all__ = ["ControllerProgram", "Controller", "Schedule", "Safety", "build_program",
-           "runtime_status", "fault_counters",
+__all__ = ["ControllerProgram", "Controller", "Schedule", "Safety", "OnlineGain",
+           "build_program", "runtime_status", "fault_counters", "online_gain_status",
            "SUPERVISOR_GROWTH", "SUPERVISOR_FLOOR", "SUPERVISOR_FLOOR_TABLE", "RAMP_S"]
 
 #: Supervisor: relative growth of a revolution's compensation error over the last one's that
@@ -118,7 +129,8 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
                   gain: float = 0.0, alpha_kernel=None, leak: float = 0.0,
                   map_bins: int = 0, map_range=(0.0, 0.0), bound: float = 1e9,
                   schedule: Schedule | None = None,
-                  safety: Safety | None = None) -> ControllerProgram:
+                  safety: Safety | None = None,
+                  online: OnlineGain | None = None) -> ControllerProgram:
     """Pack a controller's realizations and parameters into a :class:`ControllerProgram`.
 
     Parameters
@@ -156,6 +168,9 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         Speed and torque schedule of the Fourier weights (``dob-rlc-pc``).
     safety : Safety, optional
         Guard, command limit and supervisor (default :class:`Safety` ()).
+    online : OnlineGain, optional
+        Online estimate of the learning-loop gain per (speed bin, order)
+        (``dob-rlc-pc``, :mod:`.gain_est_kernel`); its bins span ``map_range``.
     """
     if name not in kind_table.KINDS:
         raise ParameterError(f"name must be one of {', '.join(kind_table.KINDS)}, got {name!r}")
@@ -182,6 +197,15 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     ints[I_NSUP] = nord if stages.store == "fourier" else int(stages.store == "table")
     bank = make_bank(list(realizations))
     ints[I_NX] = bank[1].shape[1]
+    prior = np.zeros((0, nord), complex)
+    if online is not None:
+        prior = np.asarray(online.prior, complex).reshape(-1, nord)
+        if stages.store != "fourier" or stages.continuous or not prior.size:
+            raise ParameterError(f"{name} cannot estimate its loop gain online (it needs "
+                                 "Fourier weights updated per revolution and a prior per "
+                                 "(bin, order))")
+        ints[I_ONLINE] = 1
+        ints[I_NEST] = prior.shape[0]
     fixed = np.zeros(N_FIXED_FLOATS)
     fixed[P_DT] = dt
     fixed[P_GAIN] = gain
@@ -198,6 +222,8 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         fixed[P_SCHED_TORQUE] = schedule.torque_scale
         tau = schedule.speed_filter_s
         fixed[P_SPEED_ALPHA] = min(dt / tau, 1.0) if tau > 0 else 1.0
+    if online is not None:
+        online.pack(fixed)
     if alpha_kernel is None:
         alpha_kernel = np.zeros(n_grid)
         if n_grid:
@@ -206,7 +232,8 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     if alpha_kernel.shape != (n_grid,):
         raise ValueError(f"alpha_kernel must have length n_grid = {n_grid}")
     blocks = {"orders": np.asarray(orders, float), "gain_speeds": speeds, "gain_re": kre.ravel(),
-              "gain_im": kim.ravel(), "alpha": alpha_kernel, "bank_dc": _bank_dc(bank)}
+              "gain_im": kim.ravel(), "alpha": alpha_kernel, "bank_dc": _bank_dc(bank),
+              "est_prior": np.column_stack([prior.real.ravel(), prior.imag.ravel()]).ravel()}
     floats = np.zeros(floats_size(ints))
     floats[:N_FIXED_FLOATS] = fixed
     for b in schema.BLOCKS:
@@ -217,6 +244,11 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     state0[S_RAMP] = 1.0
     gains = layout.off_sup_gain(ints)
     state0[gains:gains + layout.len_sup_gain(ints)] = 1.0
+    if online is not None:
+        start = layout.off_est_gain(ints)
+        state0[start:start + layout.len_est_gain(ints)] = blocks["est_prior"]
+        start = layout.off_est_cov(ints)
+        state0[start:start + layout.len_est_cov(ints)] = online.prior_covariance
     return ControllerProgram(name, bank, ints, floats, state0, dt, orders)
 
 
@@ -246,7 +278,9 @@ def runtime_status(program: ControllerProgram, state) -> dict:
     return {"invalid": bool(state[layout.S_INVALID]), "fault": bool(state[layout.S_FAULT]),
             "limited": bool(state[layout.S_LIMITED]), **fault_counters(state),
             "rehomings": int(state[layout.S_N_REHOMED]),
-            "supervisor_events": supervisor_events(program, state)}
+            "supervisor_events": supervisor_events(program, state),
+            **({"online_gain": online_gain_status(program, state)}
+               if program.ints[I_ONLINE] else {})}
 
 
 def _bank_dc(bank) -> np.ndarray:
@@ -341,6 +375,128 @@ class Schedule:
         nonnegative("speed_scale", self.speed_scale, "rad/s")
         nonnegative("torque_scale", self.torque_scale, "Nm")
         nonnegative("speed_filter_s", self.speed_filter_s, "s")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class OnlineGain:
+    """Online estimate of the learning-loop gain L = K G_d per (speed bin, order).
+
+    See :mod:`.gain_est_kernel` for the rules.
+
+    Attributes
+    ----------
+    prior : ndarray
+        Complex prior L0 = K G_d,n per (bin, order), shape (bins, orders);
+        the bins split the map's speed range into equal parts.
+    forgetting : float
+        Forgetting factor of the RLS per informative revolution, in (0, 1].
+    prior_covariance : float
+        Prior covariance of the estimate, 1/Nm^2 (its inverse weighs as one
+        revolution with a weight change of that many Nm squared).
+    confidence : float
+        Covariance, as a fraction of the prior's, below which a bin is confident.
+    min_step_nm : float
+        Smallest weight change per revolution that counts as excitation, Nm.
+    ratio_lo, ratio_hi : float
+        Bounds of |estimate| / |prior|.
+    phase_step_rad : float
+        Largest change of the estimate's phase per revolution, rad.
+    dither_nm : float
+        Probing kick on a converged order's weights, Nm (0: none).
+    speed_tolerance : float
+        Largest relative speed change between two revolutions it pairs.
+    """
+
+    prior: np.ndarray
+    forgetting: float = 0.8
+    prior_covariance: float = 4.0
+    confidence: float = 0.1
+    min_step_nm: float = 0.01
+    ratio_lo: float = 0.05
+    ratio_hi: float = 20.0
+    phase_step_rad: float = np.pi / 3
+    dither_nm: float = 0.0
+    speed_tolerance: float = 0.02
+
+    def __post_init__(self):
+        in_range("forgetting", self.forgetting, 0.0, 1.0, lo_open=True)
+        positive("prior_covariance", self.prior_covariance, "1/Nm^2")
+        in_range("confidence", self.confidence, 0.0, 1.0, lo_open=True, hi_open=True)
+        positive("min_step_nm", self.min_step_nm, "Nm")
+        in_range("ratio_lo", self.ratio_lo, 0.0, 1.0, lo_open=True)
+        in_range("ratio_hi", self.ratio_hi, 1.0, 1e6)
+        in_range("phase_step_rad", self.phase_step_rad, 0.0, np.pi, lo_open=True)
+        nonnegative("dither_nm", self.dither_nm, "Nm")
+        in_range("speed_tolerance", self.speed_tolerance, 0.0, 1.0)
+        if not np.all(np.isfinite(np.asarray(self.prior, complex))):
+            raise ParameterError("prior must be finite, got non-finite values")
+
+    def pack(self, fixed: np.ndarray) -> None:
+        """Write the estimator's entries of the fixed floats."""
+        fixed[P_EST_FORGET] = self.forgetting
+        fixed[P_EST_P0] = self.prior_covariance
+        fixed[P_EST_CONF] = self.confidence
+        fixed[P_EST_MIN_DW] = self.min_step_nm
+        fixed[P_EST_LO] = self.ratio_lo
+        fixed[P_EST_HI] = self.ratio_hi
+        fixed[P_EST_PHASE] = self.phase_step_rad
+        fixed[P_EST_DITHER] = self.dither_nm
+        fixed[P_EST_DSPEED] = self.speed_tolerance
+
+
+def _table_gain(program: ControllerProgram, speed: float) -> np.ndarray:
+    """The design's complex gain per order at |speed| (the kernel's interpolation)."""
+    ints, pf = program.ints, program.floats
+    nord, ns = int(ints[I_NORD]), int(ints[I_NSPEED])
+    sp = pf[layout.off_gain_speeds(ints):][:ns]
+    re = pf[layout.off_gain_re(ints):][:ns * nord].reshape(ns, nord)
+    im = pf[layout.off_gain_im(ints):][:ns * nord].reshape(ns, nord)
+    v = abs(speed)
+    return np.array([np.interp(v, sp, re[:, j]) + 1j * np.interp(v, sp, im[:, j])
+                     for j in range(nord)])
+
+
+def online_gain_status(program: ControllerProgram, state) -> list:
+    """The online loop-gain estimate at the last revolution's speed, per order.
+
+    Returns
+    -------
+    list of dict
+        Empty without the estimate. Per order: ``order``, ``speed_rps`` (the
+        last revolution's |speed|), ``bin``, ``confident``, ``covariance``,
+        and, as ``{"re", "im"}``: ``loop_gain`` (the estimate of L = K G_d),
+        ``prior_loop_gain`` (L0 = K G_d,n), ``gain`` (the estimated G_d = L / K
+        at that speed, the convention ``d_hat = -G_d u_ff`` of
+        :func:`.loops.learning_gain_discrete`) and ``nominal_gain`` (L0 / K).
+    """
+    ints, pf = program.ints, program.floats
+    if not ints[I_ONLINE]:
+        return []
+    nord, nest = int(ints[I_NORD]), int(ints[I_NEST])
+    speed = float(state[layout.S_LAST_SPEED])
+    lo, hi = pf[P_MAP_LO], pf[P_MAP_HI]
+    x = (abs(speed) - lo) / ((hi - lo) / nest) - 0.5 if nest > 1 else 0.0
+    b = 0 if not x > 0 else min(int(x + 0.5), nest - 1)
+    k_tab = _table_gain(program, speed)
+    g = state[layout.off_est_gain(ints):][:2 * nest * nord].reshape(nest, nord, 2)
+    p0 = pf[layout.off_est_prior(ints):][:2 * nest * nord].reshape(nest, nord, 2)
+    cov = state[layout.off_est_cov(ints):][:nest * nord].reshape(nest, nord)
+    conf = state[layout.off_est_conf(ints):][:nest * nord].reshape(nest, nord)
+
+    def cx(z):
+        return {"re": float(np.real(z)), "im": float(np.imag(z))}
+
+    out = []
+    for j, m in enumerate(program.orders):
+        est = complex(g[b, j, 0], g[b, j, 1])
+        pri = complex(p0[b, j, 0], p0[b, j, 1])
+        k = k_tab[j]
+        out.append({"order": m, "speed_rps": abs(speed) / (2 * np.pi), "bin": b,
+                    "confident": bool(conf[b, j]), "covariance": float(cov[b, j]),
+                    "loop_gain": cx(est), "prior_loop_gain": cx(pri),
+                    "gain": cx(est / k if k != 0 else np.nan),
+                    "nominal_gain": cx(pri / k if k != 0 else np.nan)})
+    return out
 
 
 def _check_program(name, stages, orders, gain_speeds, n_grid, map_bins, map_range, dt):
@@ -441,7 +597,9 @@ class Controller:
             ``invalid_samples``, ``fault_entries``, ``limited_commands``,
             ``supervisor_trips``, ``rehomings``, and ``supervisor_events``, a
             list of ``{"revolution", "order", "action"}`` (order None for a
-            table learner; action "halve" or "reset").
+            table learner; action "halve" or "reset"). With ``dob-rlc-pc``'s
+            online loop-gain estimate also ``online_gain``
+            (:func:`online_gain_status`).
         """
         return runtime_status(self.program, self._s)
 

@@ -82,9 +82,11 @@ INTS = FixedArray("ints", "I_", "N_INTS", 16, (
     ("CONTINUOUS", "1: Fourier weights adapted every sample instead of once per revolution"),
     ("NSUP", "learned units the supervisor watches: NORD (Fourier), 1 (table), 0 (none)"),
     ("NX", "state length of each filter of the bank (its padded order)"),
+    ("ONLINE", "1: the learning-loop gain per order is estimated online (gain_est_kernel)"),
+    ("NEST", "speed bins of the online loop-gain estimate (NMAP, at least 1; 0: off)"),
 ))
 
-FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 28, (
+FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 32, (
     ("DT", "sample period, s"),
     ("GAIN", "learning gain (table update: dimensionless; continuous Fourier: 1/s)"),
     ("WMAX", "bound of each learned component (cos/sin pair magnitude, table cell), Nm"),
@@ -109,6 +111,15 @@ FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 28, (
     ("SUP_REVS", "supervisor: consecutive bad revolutions that trip an order (0: off)"),
     ("SUP_GROWTH", "supervisor: relative growth per revolution of an error that counts"),
     ("SUP_FLOOR", "supervisor: error below which no growth counts, Nm"),
+    ("EST_FORGET", "online gain: forgetting factor of the RLS per informative revolution"),
+    ("EST_P0", "online gain: prior covariance of the loop-gain estimate, 1/Nm^2"),
+    ("EST_CONF", "online gain: covariance (fraction of EST_P0) below which it is confident"),
+    ("EST_MIN_DW", "online gain: smallest weight change per revolution that is excitation, Nm"),
+    ("EST_LO", "online gain: lowest |estimate| / |prior|"),
+    ("EST_HI", "online gain: highest |estimate| / |prior|"),
+    ("EST_PHASE", "online gain: largest change of the estimate's phase per revolution, rad"),
+    ("EST_DITHER", "online gain: probing kick added to a converged order's weights, Nm (0: off)"),
+    ("EST_DSPEED", "online gain: largest relative speed change between two revolutions it pairs"),
 ))
 
 STATE = FixedArray("state", "S_", "N_FIXED_STATES", 48, (
@@ -157,6 +168,8 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 48, (
     ("N_TRIPS", "status: supervisor trips so far"),
     ("N_REHOMED", "status: re-anchorings of the motor angle so far"),
     ("N_EVENTS", "supervisor: events recorded in sup_events"),
+    ("EST_HAVE", "online gain: 1 when est_prev holds the last revolution's theta and weights"),
+    ("EST_SPEED", "online gain: mean speed of that revolution, rad/s"),
 ))
 
 WORK = FixedArray("work", "W_", "N_WORK", 16, (
@@ -191,6 +204,8 @@ BLOCKS = (
     Block("floats", "gain_re", "NSPEED*NORD", "real part of the gain per (speed, order)"),
     Block("floats", "gain_im", "NSPEED*NORD", "imaginary part of the gain per (speed, order)"),
     Block("floats", "alpha", "NGRID", "circular convolution kernel of the table's alpha"),
+    Block("floats", "est_prior", "NEST*2*NORD", "online gain: prior (nominal) learning-loop "
+                                                "gain K G_n per (bin, order), re/im"),
     Block("floats", "bank_dc", "4*NX", "DC steady state per unit input of each bank filter, "
                                        "(I - A)^-1 B (the resume after a fault)"),
     Block("state", "weights", "2*NORD", "learned cos/sin weights per order, Nm"),
@@ -206,6 +221,13 @@ BLOCKS = (
     Block("state", "sched_targets", "SCHED*2*NORD", "schedule: last revolution's target"),
     Block("state", "sched_speed_cross", "SCHED*2*NORD", "schedule: cross terms of b_v's LSQ"),
     Block("state", "sched_torque_cross", "SCHED*2*NORD", "schedule: cross terms of b_x's LSQ"),
+    Block("state", "est_gain", "NEST*2*NORD", "online gain: estimated learning-loop gain K G "
+                                              "per (bin, order), re/im"),
+    Block("state", "est_cov", "NEST*NORD", "online gain: RLS covariance per (bin, order), 1/Nm^2"),
+    Block("state", "est_conf", "NEST*NORD", "online gain: 1 once confident (latched), per "
+                                            "(bin, order)"),
+    Block("state", "est_prev", "ONLINE*4*NORD", "online gain: last revolution's theta and "
+                                                "applied weights per order, re/im"),
     Block("state", "sup_prev", "NSUP", "supervisor: compensation error of the last revolution"),
     Block("state", "sup_count", "NSUP", "supervisor: consecutive bad revolutions"),
     Block("state", "sup_gain", "NSUP", "supervisor: factor on the learning gain (1, 1/2, 0)"),

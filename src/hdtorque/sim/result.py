@@ -55,6 +55,10 @@ class SimulationResult:
         ``fault_entries``, ``limited_commands``, ``supervisor_trips``).
     supervisor_events : list of dict
         ``{"revolution", "order", "action"}`` of every supervisor trip.
+    online_gain : list of dict
+        ``dob-rlc-pc`` with ``pc_online_gain``: the final online estimate of
+        the learning-loop gain per order
+        (:func:`hdtorque.controllers.program.online_gain_status`); else empty.
     """
 
     weights: np.ndarray
@@ -66,6 +70,7 @@ class SimulationResult:
     revolutions: list = dataclasses.field(default_factory=list)
     faults: dict = dataclasses.field(default_factory=dict)
     supervisor_events: list = dataclasses.field(default_factory=list)
+    online_gain: list = dataclasses.field(default_factory=list)
     t: np.ndarray | None = None
     q_m: np.ndarray | None = None
     speed: np.ndarray | None = None
@@ -108,6 +113,8 @@ class SimulationResult:
              "diverged": self.diverged, "sim_time_s": self.sim_time_s, "wall_s": self.wall_s,
              "real_time_factor": self.real_time_factor, "faults": dict(self.faults),
              "supervisor_events": [dict(e) for e in self.supervisor_events]}
+        if self.online_gain:
+            d["online_gain"] = [dict(e) for e in self.online_gain]
         if signals:
             if not self.has_trace:
                 raise DataError("signals=True needs a run with a trace, got trace=False")

@@ -11,7 +11,12 @@ import numpy as np
 
 from .._validate import positive
 from ..controllers.layout import N_WORK, P_MAX_Y
-from ..controllers.program import ControllerProgram, fault_counters, supervisor_events
+from ..controllers.program import (
+    ControllerProgram,
+    fault_counters,
+    online_gain_status,
+    supervisor_events,
+)
 from ..errors import ParameterError
 from .core import run_loop
 from .layout import (
@@ -195,4 +200,5 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         **signals, weights=weights[:n_upd, : program.n_weights].copy(), dt=dt,
         controller=program.name, diverged_at=None if div < 0 else int(div), wall_s=wall,
         samples=int(n), revolutions=rows_to_metrics(rows[:n_rows]),
-        faults=fault_counters(ctrl[8]), supervisor_events=supervisor_events(program, ctrl[8]))
+        faults=fault_counters(ctrl[8]), supervisor_events=supervisor_events(program, ctrl[8]),
+        online_gain=online_gain_status(program, ctrl[8]))

@@ -14,14 +14,14 @@ import math
 import numpy as np
 
 from ..loops import learning_gain_discrete
-from ..params import Above, Integer, Interval, NonNegative, Orders, Positive, param
-from ..program import Schedule
+from ..params import Above, Flag, Integer, Interval, NonNegative, Orders, Positive, param
+from ..program import OnlineGain, Schedule
 from ..stages import Stages
 from .base import ControllerKind, LearnerParams
 from .dob_rlc import learner_program
 
 __all__ = ["KIND", "PcParams", "program", "gain_table", "actuator_family",
-           "phase_compensating_gain"]
+           "phase_compensating_gain", "online_gain", "ONLINE_BINS"]
 
 _K = "dob-rlc-pc"
 
@@ -69,6 +69,29 @@ class PcParams(LearnerParams):
                                          "feature (0: no torque slope)", NonNegative(), kind=_K)
     pc_speed_filter_ms: float = param(5.0, "ms", "time constant of the low-passed speed the "
                                       "schedule reads", NonNegative(), kind=_K)
+    pc_online_gain: bool = param(False, "-", "estimate the learning-loop gain per (speed bin, "
+                                 "order) online from the learner's own weight changes and use "
+                                 "its phase-compensated inverse once confident (issue 14)",
+                                 Flag(), kind=_K)
+    pc_online_forgetting: float = param(0.8, "-", "forgetting factor of the online estimate's "
+                                        "RLS per informative revolution",
+                                        Interval(0.0, 1.0, lo_open=True), kind=_K)
+    pc_online_prior_nm: float = param(0.1, "Nm", "weight of the nominal prior: one revolution "
+                                      "with a weight change of this size", Positive(), kind=_K)
+    pc_online_confidence: float = param(0.1, "-", "the estimate is used once its covariance is "
+                                        "below this fraction of the prior's",
+                                        Interval(0.0, 1.0, lo_open=True, hi_open=True), kind=_K)
+    pc_online_min_step_nm: float = param(0.01, "Nm", "smallest weight change per revolution "
+                                         "the estimate learns from (dead zone)", Positive(),
+                                         kind=_K)
+    pc_online_max_ratio: float = param(20.0, "-", "bound of the estimate's magnitude: within "
+                                       "[1/x, x] times the nominal", Interval(1.0, 1e3),
+                                       kind=_K)
+    pc_online_phase_step_deg: float = param(60.0, "deg", "largest change of the estimate's "
+                                            "phase per revolution",
+                                            Interval(0.0, 180.0, lo_open=True), kind=_K)
+    pc_online_dither_nm: float = param(0.0, "Nm", "probing kick on a converged order's weights "
+                                       "(0: none)", NonNegative(), kind=_K)
 
 
 def gain_table(design, actuator=None):
@@ -98,7 +121,38 @@ def program(design):
                            map_bins=s.pc_map_bins,
                            map_range=(2 * math.pi * s.pc_speed_min_rps,
                                       2 * math.pi * s.pc_speed_max_rps),
-                           schedule=schedule)
+                           schedule=schedule, online=online_gain(design))
+
+
+#: Estimator bins when the speed map is off.
+ONLINE_BINS = 40
+
+
+def online_gain(design):
+    """The online loop-gain estimate of ``design`` (None when ``pc_online_gain`` is off).
+
+    Bins: the map's (``pc_map_bins`` over the speed range, 40 when the map is
+    off). Prior per (bin, order): L0 = K G_d,n at the bin's centre, K the
+    design's gain there (nominal or robust) and G_d,n the discrete learning
+    gain of eq. (35) on P_n.
+    """
+    s = design.settings
+    if not s.pc_online_gain:
+        return None
+    bins = s.pc_map_bins or ONLINE_BINS
+    lo, hi = 2 * math.pi * s.pc_speed_min_rps, 2 * math.pi * s.pc_speed_max_rps
+    centres = lo + (np.arange(bins) + 0.5) * (hi - lo) / bins
+    prior = np.empty((bins, len(design.orders)), complex)
+    for j, m in enumerate(design.orders):
+        k = (np.interp(centres, design.gain_speeds, design.gain[:, j].real)
+             + 1j * np.interp(centres, design.gain_speeds, design.gain[:, j].imag))
+        prior[:, j] = k * learning_gain_discrete(design, design.imc.nominal, m * centres)
+    return OnlineGain(prior=prior, forgetting=s.pc_online_forgetting,
+                      prior_covariance=s.pc_online_prior_nm ** -2,
+                      confidence=s.pc_online_confidence, min_step_nm=s.pc_online_min_step_nm,
+                      ratio_lo=1.0 / s.pc_online_max_ratio, ratio_hi=s.pc_online_max_ratio,
+                      phase_step_rad=math.radians(s.pc_online_phase_step_deg),
+                      dither_nm=s.pc_online_dither_nm)
 
 
 KIND = ControllerKind(
