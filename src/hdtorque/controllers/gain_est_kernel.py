@@ -23,8 +23,9 @@ prior covariance ``P_EST_P0``. Rules, in this order:
   change is excitation, ``|W_i - W_{i-1}| >= P_EST_MIN_DW`` (a dead zone:
   no drift where the learner has converged);
 * the covariance never grows above the prior;
-* the estimate's phase moves by at most ``P_EST_PHASE`` per revolution and
-  its magnitude stays within ``[P_EST_LO, P_EST_HI] |L0|``;
+* the estimate's phase moves by at most ``P_EST_PHASE`` per revolution (a
+  clipped step leaves the covariance as it was) and its magnitude stays
+  within ``[P_EST_LO, P_EST_HI] |L0|``;
 * once the covariance falls below ``P_EST_CONF P_EST_P0`` the bin is
   confident (latched until reset) and the update's gain becomes the
   phase-compensated inverse of the estimate, ``K |L0| / L_hat`` (= gamma /
@@ -117,7 +118,8 @@ def est_observe(pf, pi, s, j, speed, a, b, kre, kim, paired):
         k = est_bin(pf, pi, speed) * nord + j
         pr = off_est_prior(pi) + 2 * k
         l0 = math.hypot(pf[pr], pf[pr + 1])
-        if l0 > 0.0 and math.hypot(xr, xi) >= pf[P_EST_MIN_DW]:
+        finite = abs(xr + xi + yr + yi) < math.inf  # never learn from a NaN or inf
+        if finite and l0 > 0.0 and math.hypot(xr, xi) >= pf[P_EST_MIN_DW]:
             _update(pf, pi, s, k, xr, xi, yr, yi, l0)
     s[pv] = tr
     s[pv + 1] = ti
@@ -141,10 +143,12 @@ def _update(pf, pi, s, k, xr, xi, yr, yi, l0):
     ni = li + c * (xr * ei - xi * er)
     p0 = pf[P_EST_P0]
     s[co] = min(c, p0)
-    # the phase moves by at most P_EST_PHASE per revolution
+    # the phase moves by at most P_EST_PHASE per revolution; a clipped step keeps the
+    # covariance (its data are not absorbed yet)
     step = math.atan2(lr * ni - li * nr, lr * nr + li * ni)
     lim = pf[P_EST_PHASE]
     if abs(step) > lim:
+        s[co] = p
         mag = math.hypot(nr, ni)
         ph = math.atan2(li, lr) + math.copysign(lim, step)
         nr = mag * math.cos(ph)

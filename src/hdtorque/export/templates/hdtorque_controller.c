@@ -699,8 +699,9 @@ static void hdt__est_update(hdt_controller *c, int k, hdt_real xr, hdt_real xi, 
     S[co] = cc < p0 ? cc : p0;
     step = HDT__ATAN2(lr * ni - li * nr, lr * nr + li * ni);
     lim = PF[HDT_P_EST_PHASE];
-    if (HDT__FABS(step) > lim) {
+    if (HDT__FABS(step) > lim) { /* a clipped step keeps the covariance */
         hdt_real ph = HDT__ATAN2(li, lr) + HDT__COPYSIGN(lim, step);
+        S[co] = p;
         mag = HDT__HYPOT(nr, ni);
         nr = mag * HDT__COS(ph);
         ni = mag * HDT__SIN(ph);
@@ -737,7 +738,8 @@ static void hdt__est_observe(hdt_controller *c, int j, hdt_real speed, hdt_real 
         int k = hdt__est_bin(speed) * HDT_NORD + j;
         const int pr = HDT_OFF_EST_PRIOR + 2 * k;
         hdt_real l0 = HDT__HYPOT(PF[pr], PF[pr + 1]);
-        if (l0 > R(0.0) && HDT__HYPOT(xr, xi) >= PF[HDT_P_EST_MIN_DW]) {
+        int usable = HDT__FABS(xr + xi + yr + yi) < HDT__INF; /* never learn from NaN, inf */
+        if (usable && l0 > R(0.0) && HDT__HYPOT(xr, xi) >= PF[HDT_P_EST_MIN_DW]) {
             hdt__est_update(c, k, xr, xi, yr, yi, l0);
         }
     }
