@@ -54,7 +54,7 @@ def _learn(prog, g_true, lam, revolutions, *, noise=0.0, seed=0, j=ORDER, speed=
         weight = complex(s[w], -s[w + 1])
         theta = -g_true * weight + lam + noise * complex(*rng.standard_normal(2))
         a, b = theta.real, -theta.imag
-        est_observe(pf, pi, s, j, speed, a, b, kre, kim, est_consistent(pf, pi, s, speed))
+        est_observe(pf, pi, s, j, speed, a, b, kre, kim, est_consistent(pf, pi, s, speed), 0.0)
         kr, ki = est_gain(pf, pi, s, j, speed, kre, kim)
         dw = complex(kr, ki) * theta
         s[w] += dw.real
@@ -100,7 +100,7 @@ def test_the_phase_moves_at_most_its_step_per_revolution(program):
         s[w], s[w + 1] = weight.real, -weight.imag
         theta = -g_true * weight + 1.0
         est_observe(pf, pi, s, ORDER, SPEED, theta.real, -theta.imag, kre, kim,
-                    est_consistent(pf, pi, s, SPEED))
+                    est_consistent(pf, pi, s, SPEED), 0.0)
         est_done(s, SPEED)
         cur = _entries(program, s)[0]
         steps.append(abs(math.degrees(cmath.phase(cur / prev))))

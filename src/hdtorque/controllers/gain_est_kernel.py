@@ -18,10 +18,12 @@ squares with forgetting (Pigg and Bodson 2010 estimate the plant's response
 at the disturbance frequency the same way), started from ``L0`` with the
 prior covariance ``P_EST_P0``. Rules, in this order:
 
-* only pairs of consecutive revolutions in one direction, one bin and at
-  nearly one speed (``P_EST_DSPEED``) are used, and only when the weight
-  change is excitation, ``|W_i - W_{i-1}| >= P_EST_MIN_DW`` (a dead zone:
-  no drift where the learner has converged);
+* only pairs of consecutive revolutions in one direction and at nearly one
+  speed (``P_EST_DSPEED``) are used (the estimate of the bin of the second),
+  and only when the weight change is excitation, ``|W_i - W_{i-1}| >=
+  P_EST_MIN_DW`` (a dead zone: no drift where the learner has converged),
+  and the order's own (at least :data:`OWN_STEP` of the largest change of
+  any order: the orders couple through the gear's nonlinearity);
 * the covariance never grows above the prior;
 * the estimate's phase moves by at most ``P_EST_PHASE`` per revolution (a
   clipped step leaves the covariance as it was) and its magnitude stays
@@ -65,7 +67,12 @@ from .layout import (
     off_weights,
 )
 
-__all__ = ["est_bin", "est_consistent", "est_observe", "est_gain", "est_dither", "est_done"]
+__all__ = ["est_bin", "est_consistent", "est_max_step", "est_observe", "est_gain", "est_dither",
+           "est_done", "OWN_STEP"]
+
+#: A pair teaches an order only when its weight change is at least this fraction of the
+#: largest change of any order over the same revolution.
+OWN_STEP = 0.5
 
 
 @nb.njit(cache=True, inline="always")
@@ -86,19 +93,39 @@ def est_consistent(pf, pi, s, speed):
     prev = s[S_EST_SPEED]
     if s[S_EST_HAVE] == 0.0 or prev * speed <= 0.0:
         return False
-    if est_bin(pf, pi, prev) != est_bin(pf, pi, speed):
-        return False
     return abs(abs(speed) - abs(prev)) <= pf[P_EST_DSPEED] * abs(speed)
 
 
 @nb.njit(cache=True, inline="always")
-def est_observe(pf, pi, s, j, speed, a, b, kre, kim, paired):
+def _step(pi, s, j, sgn):
+    """|W_i - W_{i-1}| of order j (the stored weights are in the direction's convention)."""
+    w = off_weights(pi) + 2 * j
+    pv = off_est_prev(pi) + 4 * j
+    return math.hypot(s[w] - s[pv + 2], -s[w + 1] * sgn - s[pv + 3])
+
+
+@nb.njit(cache=True, inline="always")
+def est_max_step(pi, s, speed):
+    """Largest weight change of any order since the last revolution, Nm."""
+    sgn = 1.0 if speed >= 0.0 else -1.0
+    out = 0.0
+    for j in range(pi[I_NORD]):
+        out = max(out, _step(pi, s, j, sgn))
+    return out
+
+
+@nb.njit(cache=True, inline="always")
+def est_observe(pf, pi, s, j, speed, a, b, kre, kim, paired, max_step):
     """Before order j's update: feed the pair (last revolution, this one) to its estimate.
 
     ``a, b`` are this revolution's theta of eq. (12), ``kre, kim`` the
     design's gain at ``speed`` (before the direction's conjugation);
-    ``paired`` is :func:`est_consistent`. Stores this revolution's theta and
-    weights for the next pair.
+    ``paired`` is :func:`est_consistent`, ``max_step`` :func:`est_max_step`
+    (before any order's update): a pair teaches order j only when its own
+    weights moved at least :data:`OWN_STEP` times the most any order moved
+    (the orders couple through the gear's nonlinearity, so another order's
+    change would be read as this one's gain). Stores this revolution's theta
+    and weights for the next pair.
     """
     nord = pi[I_NORD]
     w = off_weights(pi) + 2 * j
@@ -119,7 +146,8 @@ def est_observe(pf, pi, s, j, speed, a, b, kre, kim, paired):
         pr = off_est_prior(pi) + 2 * k
         l0 = math.hypot(pf[pr], pf[pr + 1])
         finite = abs(xr + xi + yr + yi) < math.inf  # never learn from a NaN or inf
-        if finite and l0 > 0.0 and math.hypot(xr, xi) >= pf[P_EST_MIN_DW]:
+        dw = math.hypot(xr, xi)
+        if finite and l0 > 0.0 and dw >= pf[P_EST_MIN_DW] and dw >= OWN_STEP * max_step:
             _update(pf, pi, s, k, xr, xi, yr, yi, l0)
     s[pv] = tr
     s[pv + 1] = ti

@@ -33,7 +33,14 @@ import numba as nb
 
 from ..lti.kernels import bank_output, bank_update
 from .bound_kernel import bound_pair, clamp
-from .gain_est_kernel import est_consistent, est_dither, est_done, est_gain, est_observe
+from .gain_est_kernel import (
+    est_consistent,
+    est_dither,
+    est_done,
+    est_gain,
+    est_max_step,
+    est_observe,
+)
 from .guard_kernel import guard_command, guard_inputs, guard_update
 from .layout import (
     F_K,
@@ -263,12 +270,13 @@ def _fourier_update(pf, pi, s, speed):
     leak = pf[P_LEAK]
     online = pi[I_ONLINE] != 0
     paired = online and est_consistent(pf, pi, s, speed)
+    max_step = est_max_step(pi, s, speed) if online else 0.0
     for j in range(nord):
         a = s[acc + 2 * j] * scale
         b = s[acc + 2 * j + 1] * scale
         kre, kim = _gain_at_speed(pf, pi, j, speed)
         if online:
-            est_observe(pf, pi, s, j, speed, a, b, kre, kim, paired)
+            est_observe(pf, pi, s, j, speed, a, b, kre, kim, paired, max_step)
             kre, kim = est_gain(pf, pi, s, j, speed, kre, kim)
         if speed < 0.0:
             kim = -kim  # e^{j m q} turns the other way when q_m decreases

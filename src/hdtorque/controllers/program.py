@@ -416,7 +416,7 @@ class OnlineGain:
     ratio_hi: float = 20.0
     phase_step_rad: float = np.pi / 3
     dither_nm: float = 0.0
-    speed_tolerance: float = 0.02
+    speed_tolerance: float = 0.05
 
     def __post_init__(self):
         in_range("forgetting", self.forgetting, 0.0, 1.0, lo_open=True)

@@ -90,6 +90,9 @@ class PcParams(LearnerParams):
     pc_online_phase_step_deg: float = param(60.0, "deg", "largest change of the estimate's "
                                             "phase per revolution",
                                             Interval(0.0, 180.0, lo_open=True), kind=_K)
+    pc_online_speed_tolerance: float = param(0.05, "-", "largest relative change of the mean "
+                                             "speed between two revolutions the estimate "
+                                             "pairs", Interval(0.0, 1.0), kind=_K)
     pc_online_dither_nm: float = param(0.0, "Nm", "probing kick on a converged order's weights "
                                        "(0: none)", NonNegative(), kind=_K)
 
@@ -152,7 +155,8 @@ def online_gain(design):
                       confidence=s.pc_online_confidence, min_step_nm=s.pc_online_min_step_nm,
                       ratio_lo=1.0 / s.pc_online_max_ratio, ratio_hi=s.pc_online_max_ratio,
                       phase_step_rad=math.radians(s.pc_online_phase_step_deg),
-                      dither_nm=s.pc_online_dither_nm)
+                      dither_nm=s.pc_online_dither_nm,
+                      speed_tolerance=s.pc_online_speed_tolerance)
 
 
 KIND = ControllerKind(

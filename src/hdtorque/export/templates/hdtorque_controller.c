@@ -675,10 +675,24 @@ static int hdt__est_consistent(const hdt_controller *c, hdt_real speed)
     if (S[HDT_S_EST_HAVE] == R(0.0) || prev * speed <= R(0.0)) {
         return 0;
     }
-    if (hdt__est_bin(prev) != hdt__est_bin(speed)) {
-        return 0;
-    }
     return HDT__FABS(HDT__FABS(speed) - HDT__FABS(prev)) <= PF[HDT_P_EST_DSPEED] * HDT__FABS(speed);
+}
+
+/* a pair teaches an order only when its weight change is this fraction of the largest */
+#define HDT__OWN_STEP R(0.5)
+
+static hdt_real hdt__est_max_step(const hdt_controller *c, hdt_real speed)
+{
+    hdt_real sgn = speed >= R(0.0) ? R(1.0) : R(-1.0);
+    hdt_real out = R(0.0);
+    int j;
+    for (j = 0; j < HDT_NORD; ++j) {
+        const int w = HDT_OFF_WEIGHTS + 2 * j;
+        const int pv = HDT_OFF_EST_PREV + 4 * j;
+        hdt_real d = HDT__HYPOT(S[w] - S[pv + 2], -S[w + 1] * sgn - S[pv + 3]);
+        out = d > out ? d : out;
+    }
+    return out;
 }
 
 /* RLS step of estimate k on y = L x; phase-step and magnitude bounds; confidence test */
@@ -725,7 +739,7 @@ static void hdt__est_update(hdt_controller *c, int k, hdt_real xr, hdt_real xi, 
 
 /* before order j's update: feed the pair (last revolution, this one) to its estimate */
 static void hdt__est_observe(hdt_controller *c, int j, hdt_real speed, hdt_real a, hdt_real b,
-                             hdt_real kre, hdt_real kim, int paired)
+                             hdt_real kre, hdt_real kim, int paired, hdt_real max_step)
 {
     const int w = HDT_OFF_WEIGHTS + 2 * j;
     const int pv = HDT_OFF_EST_PREV + 4 * j;
@@ -739,7 +753,8 @@ static void hdt__est_observe(hdt_controller *c, int j, hdt_real speed, hdt_real 
         const int pr = HDT_OFF_EST_PRIOR + 2 * k;
         hdt_real l0 = HDT__HYPOT(PF[pr], PF[pr + 1]);
         int usable = HDT__FABS(xr + xi + yr + yi) < HDT__INF; /* never learn from NaN, inf */
-        if (usable && l0 > R(0.0) && HDT__HYPOT(xr, xi) >= PF[HDT_P_EST_MIN_DW]) {
+        hdt_real dw = HDT__HYPOT(xr, xi);
+        if (usable && l0 > R(0.0) && dw >= PF[HDT_P_EST_MIN_DW] && dw >= HDT__OWN_STEP * max_step) {
             hdt__est_update(c, k, xr, xi, yr, yi, l0);
         }
     }
@@ -798,6 +813,7 @@ static void hdt__fourier_update(hdt_controller *c, hdt_real speed)
     int j;
 #if HDT_ONLINE
     int paired = hdt__est_consistent(c, speed);
+    hdt_real max_step = hdt__est_max_step(c, speed);
 #endif
     for (j = 0; j < HDT_NORD; ++j) {
         hdt_real a = S[HDT_OFF_WEIGHT_ACC + 2 * j] * scale;
@@ -805,7 +821,7 @@ static void hdt__fourier_update(hdt_controller *c, hdt_real speed)
         hdt_real kre, kim, da, db;
         hdt__gain_at_speed(j, speed, &kre, &kim);
 #if HDT_ONLINE
-        hdt__est_observe(c, j, speed, a, b, kre, kim, paired);
+        hdt__est_observe(c, j, speed, a, b, kre, kim, paired, max_step);
         hdt__est_gain(c, j, speed, &kre, &kim);
 #endif
         if (speed < R(0.0)) {
