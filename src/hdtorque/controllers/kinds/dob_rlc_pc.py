@@ -4,6 +4,10 @@ Beyond the paper: the update ``w <- w + K_m theta`` of eq. (14) with a
 learning gain K_m per (speed, order) that inverts the discrete learning gain
 G_d of eq. (35) (optionally robust to a box of plants), a speed map of the
 learned weights and a speed/torque schedule (:mod:`..schedule_kernel`).
+With ``pc_online_gain`` the learning-loop gain per (speed bin, order) is
+estimated online and its inverse used once confident
+(:mod:`..gain_est_kernel`); precedence: the confident online estimate, then
+the robust gain (``pc_robust_*``), then the nominal inverse.
 """
 
 from __future__ import annotations
@@ -71,8 +75,10 @@ class PcParams(LearnerParams):
                                       "schedule reads", NonNegative(), kind=_K)
     pc_online_gain: bool = param(False, "-", "estimate the learning-loop gain per (speed bin, "
                                  "order) online from the learner's own weight changes and use "
-                                 "its phase-compensated inverse once confident (issue 14)",
-                                 Flag(), kind=_K)
+                                 "its phase-compensated inverse once confident (issue 14; "
+                                 "off by default: it costs 2.1 dB on the variable-speed "
+                                 "pendulum run, where revolutions at nearly one speed also "
+                                 "differ in load angle and torque)", Flag(), kind=_K)
     pc_online_forgetting: float = param(0.8, "-", "forgetting factor of the online estimate's "
                                         "RLS per informative revolution",
                                         Interval(0.0, 1.0, lo_open=True), kind=_K)
