@@ -2,6 +2,8 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+# test processes (pytest-xdist): one per core by default; TEST_WORKERS=0 runs in one process
+TEST_WORKERS ?= auto
 
 .PHONY: demo test check-long bench lint clean check-long-sweep check-long-tests
 
@@ -18,7 +20,7 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadfile
 
 # check-long: every long check, each its own target (compose by adding a prerequisite)
 check-long: check-long-sweep check-long-tests
@@ -36,7 +38,7 @@ check-long-sweep: $(STAMP)
 # every test marked ``long`` (fault injection over every kind, >= 1e6 closed-loop steps,
 # the C export's >= 2e5-sample back-to-back replays, ...)
 check-long-tests: $(STAMP)
-	$(BIN)/python -m pytest -m 'long or check_long' -p no:cacheprovider
+	$(BIN)/python -m pytest -m 'long or check_long' -p no:cacheprovider -n $(TEST_WORKERS) --dist loadfile
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
