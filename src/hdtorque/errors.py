@@ -11,6 +11,7 @@ __all__ = [
     "ConfigError",
     "DataError",
     "SimulationDiverged",
+    "SimulationTimeout",
     "NumericalWarning",
     "StabilityWarning",
     "LearningWarning",
@@ -39,6 +40,10 @@ class DataError(HdtorqueError, ValueError):
 
 class SimulationDiverged(HdtorqueError, RuntimeError):
     """A simulation's states left every physical bound."""
+
+
+class SimulationTimeout(HdtorqueError, TimeoutError):
+    """A simulation ran longer than the wall-clock time it was given."""
 
 
 class NumericalWarning(UserWarning):

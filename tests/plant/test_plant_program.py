@@ -97,3 +97,22 @@ def test_linear_plant_open_loop_has_its_feedthrough():
     y = open_loop_response(lp, u, 1e-3)
     assert y[0] == pytest.approx(1.0, rel=1e-9)   # D = 1 at the first sample
     assert y[-1] == pytest.approx(0.4, rel=1e-3)  # DC gain 2/5
+
+
+def test_rotated_sin_cos_are_libm_to_rounding_and_re_anchor_every_0_05_rad():
+    from hdtorque.plant.physical_kernel import sincos_anchored
+
+    rng = np.random.default_rng(5)
+    xs = 1e3 + np.cumsum(rng.uniform(-0.004, 0.008, 5000))  # a motor angle's samples
+    a = np.full(3, np.nan)
+    anchors = set()
+    err = 0.0
+    for x in xs:
+        s, c = sincos_anchored(x, a, 0)
+        err = max(err, abs(s - np.sin(x)), abs(c - np.cos(x)))
+        anchors.add(a[0])
+        assert abs(x - a[0]) < 0.05
+    assert err < 5e-16  # a few ulp of numbers <= 1 (one rotation from libm's values)
+    assert 0.02 * len(xs) < len(anchors) < 0.05 * len(xs)  # libm: about once per 0.05 rad
+    zeroed = np.zeros(3)  # a zeroed anchor is none: (sin, cos) = (0, 0) is no angle's
+    assert sincos_anchored(0.01, zeroed, 0) == (np.sin(0.01), np.cos(0.01))

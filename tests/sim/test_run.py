@@ -8,7 +8,7 @@ import pytest
 
 from hdtorque.analysis.orders import revolution_metrics
 from hdtorque.controllers import ControllerSettings, design_controller
-from hdtorque.errors import DataError
+from hdtorque.errors import DataError, ParameterError, SimulationTimeout
 from hdtorque.plant import PhysicalActuator
 from hdtorque.plant.physical import ActuatorParams
 from hdtorque.sim import Reference, simulate
@@ -80,3 +80,23 @@ def test_bench_driven_by_step_equals_the_simulator_bit_for_bit(dob_rlc):
         us.append(u)
     assert np.array_equal(ys, res.y)
     assert np.std(ys) > 0.005  # noise and ripple were there to be matched
+
+
+def test_a_run_in_chunks_with_a_time_limit_equals_one_run(dob_rlc, traced, monkeypatch):
+    monkeypatch.setattr(importlib.import_module("hdtorque.sim.run"), "_TIMED_CHUNK", 333)
+    chunked = simulate(PhysicalActuator(), dob_rlc, Reference.quasi_constant(), revolutions=5,
+                       time_limit_s=1e6)
+    assert traced.samples > 10 * 333
+    assert np.array_equal(chunked.y, traced.y)  # the sensor noise goes on across the chunks
+    assert np.array_equal(chunked.weights, traced.weights)
+    assert chunked.revolutions == traced.revolutions
+    assert chunked.samples == traced.samples
+
+
+def test_a_run_longer_than_its_time_limit_stops():
+    design = design_controller(ControllerSettings(name="imc"))
+    with pytest.raises(SimulationTimeout, match=r"time_limit_s = 0\.2 s reached at sample"):
+        simulate(PhysicalActuator(), design, Reference.quasi_constant(), revolutions=1e5,
+                 trace=False, time_limit_s=0.2)
+    with pytest.raises(ParameterError, match="time_limit_s must be > 0 s, got 0"):
+        simulate(PhysicalActuator(), design, revolutions=1, time_limit_s=0)

@@ -24,6 +24,7 @@ def run(capsys, *args):
     (["--vary", "plant.inertia_scale=0.9:1.1:1000", "--n", "1000"], "at most 100000 cases"),
     (["--scheduler", "tcp://127.0.0.1:9"], "cannot reach the scheduler at 'tcp://127.0.0.1:9'"),
     (["--workers", "0"], "--workers must be an integer >= 1, got 0"),
+    (["--case-timeout", "0"], "--case-timeout must be a number of seconds > 0, got 0.0"),
     (["-c", "pid"], "controller"),
     (["--set", "plant.motor_inertia=-1"], "plant.motor_inertia must be > 0"),
 ])

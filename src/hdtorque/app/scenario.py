@@ -225,7 +225,7 @@ def learned_weights(run: ScenarioRun) -> dict:
 
 
 def run_scenario(config: Config | Scenario, *, design: ControllerDesign | None = None,
-                 trace: bool = True) -> ScenarioRun:
+                 trace: bool = True, time_limit_s: float | None = None) -> ScenarioRun:
     """Simulate the configured scenario with the configured controller.
 
     Parameters
@@ -238,11 +238,15 @@ def run_scenario(config: Config | Scenario, *, design: ControllerDesign | None =
     trace : bool
         Record every sample (default). ``False`` keeps only the per-revolution
         metrics and the learned weights, so memory does not grow with the run.
+    time_limit_s : float, optional
+        Wall-clock limit of the simulation's loop, s (see :func:`hdtorque.simulate`).
 
     Raises
     ------
     ConfigError
         When the scenario cannot complete a motor revolution.
+    SimulationTimeout
+        When the loop ran longer than ``time_limit_s``.
     """
     scenario = config if isinstance(config, Scenario) else build_scenario(config, design=design)
     sc = scenario.config.scenario
@@ -251,9 +255,11 @@ def run_scenario(config: Config | Scenario, *, design: ControllerDesign | None =
         last_switch = paper.VARIABLE_SPEED_SWITCH_RAD * (2 * sc.cycles - 1)
         res = simulate(act, scenario.design, ref,
                        variable_speed_stop=(abs(act.initial_speed), last_switch),
-                       max_revolutions=sc.max_revolutions, trace=trace)
+                       max_revolutions=sc.max_revolutions, trace=trace,
+                       time_limit_s=time_limit_s)
     else:
-        res = simulate(act, scenario.design, ref, revolutions=sc.revolutions, trace=trace)
+        res = simulate(act, scenario.design, ref, revolutions=sc.revolutions, trace=trace,
+                       time_limit_s=time_limit_s)
     metrics = res.revolutions
     if not metrics and not res.diverged:
         raise ConfigError(f"scenario {sc.name!r} with scenario.initial_speed_rps = "

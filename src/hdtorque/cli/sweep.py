@@ -29,6 +29,9 @@ def sweep_command(
     last: int = typer.Option(5, "--last", help="Revolutions averaged at the end of each run."),
     config: Path = CONFIG,
     set_: list[str] = SET,
+    case_timeout: float = typer.Option(None, "--case-timeout", metavar="S",
+                                       help="Seconds a case may run; a longer (or hung) "
+                                            "case gets an error row and the sweep goes on."),
     workers: int = typer.Option(None, "--workers",
                                 help="Local cluster: worker processes (default: the cores)."),
     scheduler: str = typer.Option(None, "--scheduler",
@@ -43,7 +46,8 @@ def sweep_command(
     from ..sweep.summary import summary_text
 
     spec = make_spec(scenario, controllers=controller, vary=vary, sample=sample, n=n, seed=seed,
-                     last=last, overrides=set_ or (), config=config)
+                     last=last, overrides=set_ or (), config=config,
+                     case_timeout=case_timeout)
     output_dir(out)
     df, _ = execute(spec, workers=workers, scheduler=scheduler, out=out, progress=True)
     summary = write_outputs(df, spec, out)

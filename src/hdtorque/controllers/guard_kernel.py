@@ -37,6 +37,7 @@ import math
 import numba as nb
 
 from .bound_kernel import clamp
+from .jit import HOT
 from .layout import (
     P_FAULT_N,
     P_MAX_DQ,
@@ -86,7 +87,7 @@ VALID = 1.0
 REHOMED = 2.0
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def guard_inputs(pf, s, work, r, y, q):
     """Classify the sample and choose the values the controller uses (no state change).
 
@@ -121,7 +122,7 @@ def guard_inputs(pf, s, work, r, y, q):
     return rr, yy, qq
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def guard_command(pf, s, work, u_raw, u_fb):
     """Limit and ramp the command; ``W_UIN`` is its feedback part (no state change)."""
     work[W_URAW] = u_raw
@@ -136,7 +137,7 @@ def guard_command(pf, s, work, u_raw, u_fb):
     return u
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def guard_update(pf, s, work, y, q):
     """Counters, flags, stuck and re-homing tracking, the fault and its ramp.
 

@@ -34,6 +34,7 @@ import numba as nb
 from ..lti.kernels import bank_output, bank_update
 from .bound_kernel import bound_pair, clamp
 from .guard_kernel import guard_command, guard_inputs, guard_update
+from .jit import COLD, FASTMATH, HOT
 from .layout import (
     F_K,
     F_MODEL,
@@ -46,6 +47,7 @@ from .layout import (
     I_NMAP,
     I_NORD,
     I_NSPEED,
+    I_NSUP,
     I_NX,
     I_SCHED,
     I_SIGNAL,
@@ -116,11 +118,9 @@ from .supervisor_kernel import sup_gain, supervise
 __all__ = ["controller_output", "controller_update", "controller_step", "controller_run"]
 
 TWO_PI = 2.0 * math.pi
-#: LLVM fast-math flags of the hot loops: no nnan/ninf, so divergence (NaN, inf) stays visible.
-FASTMATH = {"contract", "arcp", "reassoc", "nsz"}
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def _imc_output(A, B, C, D, order, X, r, y, work):
     ymx = bank_output(A, B, C, D, order, X, F_MODEL, 0.0)
     kx = bank_output(A, B, C, D, order, X, F_K, 0.0)
@@ -134,7 +134,7 @@ def _imc_output(A, B, C, D, order, X, r, y, work):
     return u_fb
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def _fourier_synthesis(pf, pi, s, q, r):
     """CTFS: u_ff = sum_m w_a cos(m q) + w_b sin(m q), eqs. (13), (16).
 
@@ -163,7 +163,7 @@ def _fourier_synthesis(pf, pi, s, q, r):
     return u
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def _table_readout(pi, s, q):
     """Periodic linear interpolation of the memory table between cell centres."""
     n = pi[I_NGRID]
@@ -176,7 +176,7 @@ def _table_readout(pi, s, q):
     return (1.0 - frac) * s[off + j0] + frac * s[off + j1]
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
     """Command u for this sample (no state change). See the module notes.
 
@@ -237,7 +237,7 @@ def _gain_at_speed(pf, pi, j, speed):
     return kre, kim
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def _fourier_accumulate(pf, pi, s, sig, q, dq):
     """CTFA over the angle: accumulate sig cos(mq) |dq| and sig sin(mq) |dq|, eq. (12)."""
     nord, _, acc = _fourier_offsets(pi)
@@ -248,7 +248,7 @@ def _fourier_accumulate(pf, pi, s, sig, q, dq):
         s[acc + 2 * j + 1] += sig * math.sin(m * q) * dq
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**COLD)  # per revolution
 def _fourier_update(pf, pi, s, speed):
     """w <- (1 - leak) w + K theta per order, eqs. (14), (17); K = 1 in the paper."""
     nord, w, acc = _fourier_offsets(pi)
@@ -266,7 +266,8 @@ def _fourier_update(pf, pi, s, speed):
         s[w + 2 * j] = (1.0 - leak) * s[w + 2 * j] + da
         s[w + 2 * j + 1] = (1.0 - leak) * s[w + 2 * j + 1] + db
         bound_pair(pf, s, w + 2 * j)
-        supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j), False)
+        supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j),
+                  pi[I_STORE] == STORE_TABLE)  # False, as a runtime value (see _table_update)
 
 
 @nb.njit(cache=True, inline="always")
@@ -275,7 +276,7 @@ def _at_bound(pf, s, i):
     return s[i] * s[i] + s[i + 1] * s[i + 1] >= (pf[P_WMAX] * (1.0 - 1e-9)) ** 2
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**COLD)  # per revolution
 def _supervise_continuous(pf, pi, s):
     """dob-afc after a complete revolution: its orders' |theta| over the revolution."""
     nord, w, acc = _fourier_offsets(pi)
@@ -283,10 +284,11 @@ def _supervise_continuous(pf, pi, s):
     for j in range(nord):
         a = s[acc + 2 * j] * scale
         b = s[acc + 2 * j + 1] * scale
-        supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j), False)
+        supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j),
+                  pi[I_STORE] == STORE_TABLE)  # False, as a runtime value (see _table_update)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**COLD)  # per revolution
 def _map_step(pf, pi, s, speed):
     """After the update (``dob-rlc-pc``): store the weights at this revolution's speed; when
     the predicted speed of the next revolution is more than one bin away (a jump the local
@@ -320,7 +322,7 @@ def _fourier_reset_acc(pi, s):
         s[acc + j] = 0.0
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def _table_accumulate(pi, s, sig, q, dq):
     n = pi[I_NGRID]
     j = int((q / TWO_PI - math.floor(q / TWO_PI)) * n)
@@ -330,7 +332,7 @@ def _table_accumulate(pi, s, sig, q, dq):
     s[off_table_angle(pi) + j] += dq
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**COLD)  # per revolution
 def _table_update(pf, pi, s, gain, lead):
     """u_ff^{i+1} = alpha u_ff^i + gain * signal^i (shifted by lead cells), eqs. (5)-(6).
 
@@ -366,7 +368,10 @@ def _table_update(pf, pi, s, gain, lead):
     _table_reset_acc(pi, s)
     # the supervisor watches the ripple: the rms about the revolution's mean (the DC part
     # follows the load torque)
-    supervise(pf, pi, s, 0, math.sqrt(max(err2 / n - (err1 / n) ** 2, 0.0)), at_bound, True)
+    # the table is the supervisor's one unit (0); unit and flag passed as runtime values, as a
+    # literal argument would compile a specialization of supervise of its own
+    supervise(pf, pi, s, pi[I_NSUP] - 1, math.sqrt(max(err2 / n - (err1 / n) ** 2, 0.0)),
+              at_bound, pi[I_STORE] == STORE_TABLE)
 
 
 @nb.njit(cache=True, inline="always")
@@ -379,7 +384,7 @@ def _table_reset_acc(pi, s):
         s[ang + j] = 0.0
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**COLD)  # per revolution
 def _reinit_filters(pf, pi, X, dob, y):
     """After a fault: the IMC loop at rest (the command was ramped to zero), the DOB's
     filters at their steady state for the measured torque y (Q_do acting on a zero command)."""
@@ -393,7 +398,7 @@ def _reinit_filters(pf, pi, X, dob, y):
             X[F_QY, i] = pf[dc + i] * y
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """Advance the controller's filters and learning after :func:`controller_output`.
 

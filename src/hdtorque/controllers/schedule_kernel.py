@@ -34,6 +34,7 @@ Layout: the ``sched_*`` blocks of :mod:`hdtorque.controllers.schema`.
 import numba as nb
 
 from .bound_kernel import bound_pair
+from .jit import COLD
 from .layout import (
     I_NORD,
     P_DT,
@@ -117,7 +118,7 @@ def schedule_shift_torque(pi, s, sign):
         s[w + k] += s[sx + k] * ax
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**COLD)  # per revolution
 def schedule_update(pf, pi, s, speed):
     """After ``w += K theta`` of a complete revolution: targets, slopes, new anchor.
 

@@ -19,6 +19,7 @@ revolution is the 1-based index of the learning update.
 
 import numba as nb
 
+from .jit import COLD
 from .layout import (
     I_NMAP,
     I_NORD,
@@ -75,7 +76,7 @@ def _zero_order(pi, s, j):
         s[mo + b * nw + 2 * j + 1] = 0.0
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**COLD)  # per revolution
 def supervise(pf, pi, s, unit, error, at_bound, table):
     """One unit after a learning update; returns 0, :data:`ACTION_HALVE` or :data:`ACTION_RESET`."""
     if pf[P_SUP_REVS] <= 0.0 or unit >= pi[I_NSUP]:

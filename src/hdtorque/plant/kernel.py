@@ -24,6 +24,7 @@ import numba as nb
 import numpy as np
 
 from ..lti.kernels import bank_output, bank_update
+from .jit import FASTMATH
 from .layout import (
     IO_DAC_BITS,
     IO_DAC_RANGE,
@@ -48,11 +49,9 @@ __all__ = ["FASTMATH", "TWO_PI", "quantize", "linear_disturbance", "sensor_seed"
            "bench_read", "bench_apply", "run_open_loop"]
 
 TWO_PI = 2.0 * math.pi
-#: The LLVM fast-math flags of the hot loops, as the controller kernels' (no nnan/ninf).
-FASTMATH = {"contract", "arcp", "reassoc", "nsz"}
 
 
-@nb.njit(cache=True)  # no fast math: as the D/A rounds
+@nb.njit(cache=True, _nrt=False, forceinline=True)  # no fast math: as the D/A rounds
 def quantize(u, bits, full_scale):
     """D/A quantization of ``u`` (Nm) to ``bits`` over +- ``full_scale`` (0 bits: ideal)."""
     if bits <= 0:
@@ -87,7 +86,7 @@ def sensor_seed(io):
     np.random.seed(int(io[IO_SEED]))  # noqa: NPY002 (numba's per-thread generator)
 
 
-@nb.njit(cache=True, fastmath=FASTMATH)
+@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH, forceinline=True)
 def sensor_read(io, y_true):
     """Torque sensor: ``y_true`` plus noise, rounded to the resolution, Nm.
 
@@ -102,7 +101,7 @@ def sensor_read(io, y_true):
     return y
 
 
-@nb.njit(cache=True, fastmath=FASTMATH)
+@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH, forceinline=True)
 def dac_write(io, x, u):
     """D/A converter: quantize ``u`` and return the command applied over the next period.
 
@@ -115,7 +114,7 @@ def dac_write(io, x, u):
     return u_apply
 
 
-@nb.njit(cache=True, fastmath=FASTMATH)
+@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH, forceinline=True)
 def plant_read(io, pf, A, B, C, D, order, X, x, t):
     """What the plant gives at time ``t`` before the sensor.
 
@@ -135,7 +134,7 @@ def plant_read(io, pf, A, B, C, D, order, X, x, t):
     return q, speed, load_speed, 0.0, physical_measure_cached(pf, x)
 
 
-@nb.njit(cache=True, fastmath=FASTMATH)
+@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH, forceinline=True)
 def plant_advance(io, pf, A, B, C, D, order, X, x, tmp, u, d, r, dt, ideal):
     """Advance the plant over one period with ``u`` (Nm) held and the disturbance ``d``."""
     if io[IO_KIND] == PLANT_LINEAR:
@@ -179,7 +178,7 @@ def run_open_loop(plant, u, dt, y):
         plant_advance(io, pf, A, B, C, D, order, X, x, tmp, u_apply, d, 0.0, dt, False)
 
 
-@nb.njit(cache=True, fastmath=FASTMATH)
+@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH, forceinline=True)
 def plant_mean_speed(io, pf, speed, load_speed):
     """Motor speed without the kinematic error's ripple, rad/s (load speed x N when physical)."""
     if io[IO_KIND] == PLANT_LINEAR:

@@ -12,11 +12,11 @@ __all__ = [
     "IO_NOISE_STD", "IO_RESOLUTION", "IO_DAC_BITS", "IO_DAC_RANGE", "IO_DELAY", "IO_SEED",
     "IO_IDEAL_TRACKING", "IO_KIND", "N_IO",
     "LP_Q0", "LP_SPEED", "LP_STEP", "LP_T_STEP", "LP_NHARM", "X_HELD", "X_SQ", "X_CQ", "X_QSC",
-    "N_XS",
+    "X_TS", "X_DGEAR", "X_MEASURED", "X_QA", "X_LA", "N_XS",
     "PP_GEAR", "PP_JM", "PP_JL", "PP_BM", "PP_TC", "PP_WS", "PP_C", "PP_WE", "PP_ZE",
     "PP_G", "PP_K1", "PP_K2", "PP_K3", "PP_D1", "PP_D2", "PP_T1", "PP_T2", "PP_NSUB",
     "PP_CLAMP", "PP_NKE", "PP_KE_INTEGER", "PP_KE_TRIG", "PP_INV_JM", "PP_INV_JL", "PP_WE2",
-    "PP_2ZW", "N_PP_FIXED", "MAX_KE",
+    "PP_2ZW", "PP_INV_WS", "N_PP_FIXED", "MAX_KE",
     "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X",
 ]
 
@@ -68,7 +68,8 @@ PP_INV_JM = 53      # 1 / J_m (precomputed for the hot loop)
 PP_INV_JL = 54      # 1 / J_L
 PP_WE2 = 55         # w_e^2
 PP_2ZW = 56         # 2 z_e w_e
-N_PP_FIXED = 57     # (order, amplitude rad, phase rad) per harmonic follow
+PP_INV_WS = 57      # 1 / coulomb_speed
+N_PP_FIXED = 58     # (order, amplitude rad, phase rad) per harmonic follow
 MAX_KE = 16
 
 X_TM = 0      # motor torque from the drive electronics, Nm (load side)
@@ -82,4 +83,9 @@ X_HELD = 6    # command held by the D/A converter (the one-sample delay), Nm
 X_SQ = 7      # sin(q_m) and cos(q_m) at the motor angle X_QSC (load side), computed by
 X_CQ = 8      # the sensor read and reused by the first RK4 stage of the same sample
 X_QSC = 9
-N_XS = 10     # length of a plant program's state x
+X_TS = 10     # the sensor read's transmitted torque and reaction factor at that state, reused
+X_DGEAR = 11  # by the first RK4 stage (the same numbers it would compute)
+X_MEASURED = 12  # 1 from the sensor read to the next step: X_TS, X_DGEAR hold for the state
+X_QA = 13     # anchor of q_m's sin / cos: (q_m, sin, cos) at 13..15, exact libm values that
+X_LA = 16     # later angles are rotated from; (theta_L, sin, cos) of the load at 16..18
+N_XS = 19     # length of a plant program's state x

@@ -38,6 +38,7 @@ from .layout import (
     PP_GEAR,
     PP_INV_JL,
     PP_INV_JM,
+    PP_INV_WS,
     PP_JL,
     PP_JM,
     PP_K1,
@@ -307,6 +308,7 @@ class PhysicalActuator:
         pp[PP_INV_JL] = 1.0 / p.load_inertia
         pp[PP_WE2] = pp[PP_WE] ** 2
         pp[PP_2ZW] = 2.0 * pp[PP_ZE] * pp[PP_WE]
+        pp[PP_INV_WS] = 1.0 / p.coulomb_speed
         pp[PP_K1], pp[PP_K2], pp[PP_K3] = k
         pp[PP_D1], pp[PP_D2] = d1, d2
         pp[PP_T1], pp[PP_T2] = p.gear_t1, p.gear_t2

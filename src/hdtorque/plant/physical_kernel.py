@@ -21,8 +21,10 @@ import math
 
 import numba as nb
 
+from .jit import HOT
 from .layout import (
     N_PP_FIXED,
+    N_XS,
     PP_2ZW,
     PP_BM,
     PP_C,
@@ -33,6 +35,7 @@ from .layout import (
     PP_GEAR,
     PP_INV_JL,
     PP_INV_JM,
+    PP_INV_WS,
     PP_JL,
     PP_K1,
     PP_K2,
@@ -45,24 +48,29 @@ from .layout import (
     PP_T2,
     PP_TC,
     PP_WE2,
-    PP_WS,
     X_CQ,
+    X_DGEAR,
+    X_LA,
+    X_MEASURED,
+    X_QA,
     X_QSC,
     X_SQ,
     X_THL,
     X_THM,
     X_TM,
+    X_TS,
     X_WL,
     X_WM,
 )
 
-__all__ = ["sincos_near", "spring_torque", "kinematic_error", "kinematic_error_sc",
+__all__ = ["sincos_near", "sincos_anchored", "spring_torque", "kinematic_error",
+           "kinematic_error_sc",
            "transmitted_torque_sc", "physical_derivative_sc", "transmitted_torque",
            "physical_measure", "physical_measure_cached", "physical_motion", "physical_advance",
            "physical_derivative"]
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def spring_torque(pp, delta):
     """Piecewise-linear series stiffness f(delta), Nm (odd in delta)."""
     a = abs(delta)
@@ -92,12 +100,38 @@ def sincos_near(x, x0, s0, c0):
 
 
 @nb.njit(cache=True, inline="always")
+def sincos_anchored(x, a, i):
+    """sin(x), cos(x) rotated from the anchor ``a[i:i+3] = (x0, sin x0, cos x0)``.
+
+    Within 0.05 rad of the anchor the rotation of :func:`sincos_near` (exact to
+    rounding: every value is one rotation from libm's sin and cos, so errors do
+    not accumulate); farther away (or with no anchor yet: NaN or zeros) sin and
+    cos are called and become the new anchor. An angle that moves by less than 0.05 rad per call
+    calls them once every 0.05 rad.
+    """
+    d = x - a[i]
+    c0 = a[i + 2]
+    if abs(d) < 0.05 and c0 != 0.0:  # cos of a double is never 0: a zeroed anchor is none
+        d2 = d * d
+        sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)))
+        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)))
+        s0 = a[i + 1]
+        return s0 * cd + c0 * sd, c0 * cd - s0 * sd
+    s = math.sin(x)
+    c = math.cos(x)
+    a[i] = x
+    a[i + 1] = s
+    a[i + 2] = c
+    return s, c
+
+
+@nb.njit(**HOT)
 def kinematic_error(pp, q):
     """Kinematic error theta_ke(q_m) (rad, load side) and d theta_ke / d q_m."""
     return kinematic_error_sc(pp, q, math.sin(q), math.cos(q))
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def kinematic_error_sc(pp, q, s1, c1):
     """:func:`kinematic_error` given sin(q_m) and cos(q_m).
 
@@ -129,14 +163,14 @@ def kinematic_error_sc(pp, q, s1, c1):
     return e, de
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def transmitted_torque(pp, tm, wm, thl, wl, thm):
     """Torque through the gear and sensor, Nm, and the reaction factor on the motor."""
     q = pp[PP_GEAR] * thm
     return transmitted_torque_sc(pp, wm, thl, wl, thm, math.sin(q), math.cos(q))
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def transmitted_torque_sc(pp, wm, thl, wl, thm, sq, cq):
     """:func:`transmitted_torque` given sin(q_m) and cos(q_m)."""
     q = pp[PP_GEAR] * thm
@@ -147,7 +181,7 @@ def transmitted_torque_sc(pp, wm, thl, wl, thm, sq, cq):
     return spring_torque(pp, delta) + pp[PP_C] * ddelta, dgear
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def physical_measure(pp, x):
     """Transmitted torque the sensor sees, Nm."""
     ts, _ = transmitted_torque(pp, x[X_TM], x[X_WM], x[X_THL], x[X_WL], x[X_THM])
@@ -159,17 +193,21 @@ def physical_measure_cached(pp, x):
     """:func:`physical_measure` of a program state, keeping sin and cos of q_m for the step.
 
     ``x`` is a plant program's state (``N_XS`` long): ``x[X_SQ], x[X_CQ]`` are
-    set to sin(q_m), cos(q_m) at ``x[X_QSC] = theta_m``, which the first RK4
-    stage of :func:`physical_advance` reuses (the same values it would compute).
+    set to sin(q_m), cos(q_m) at ``x[X_QSC] = theta_m`` (rotated from the anchor
+    ``x[X_QA]``, :func:`sincos_anchored`) and ``x[X_TS], x[X_DGEAR]`` to the
+    transmitted torque and reaction factor, which the first RK4 stage of
+    :func:`physical_advance` reuses (the same values it would compute).
     """
     thm = x[X_THM]
     q = pp[PP_GEAR] * thm
-    sq = math.sin(q)
-    cq = math.cos(q)
+    sq, cq = sincos_anchored(q, x, X_QA)
     x[X_SQ] = sq
     x[X_CQ] = cq
     x[X_QSC] = thm
-    ts, _ = transmitted_torque_sc(pp, x[X_WM], x[X_THL], x[X_WL], thm, sq, cq)
+    ts, dgear = transmitted_torque_sc(pp, x[X_WM], x[X_THL], x[X_WL], thm, sq, cq)
+    x[X_TS] = ts
+    x[X_DGEAR] = dgear
+    x[X_MEASURED] = 1.0
     return ts
 
 
@@ -180,7 +218,7 @@ def physical_motion(pp, x):
     return n * x[X_THM], n * x[X_WM], x[X_WL]
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def physical_derivative(pp, u, tm, dtm, thm, wm, thl, wl):
     """Right-hand side of the actuator's equations (see the module notes)."""
     q = pp[PP_GEAR] * thm
@@ -188,12 +226,18 @@ def physical_derivative(pp, u, tm, dtm, thm, wm, thl, wl):
                                   math.sin(thl))
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def physical_derivative_sc(pp, u, tm, dtm, thm, wm, thl, wl, sq, cq, sl):
     """:func:`physical_derivative` given sin(q_m), cos(q_m) and sin(theta_L)."""
-    ddtm = pp[PP_WE2] * (u - tm) - pp[PP_2ZW] * dtm
     ts, dgear = transmitted_torque_sc(pp, wm, thl, wl, thm, sq, cq)
-    v = wm / pp[PP_WS]
+    return _derivative_ts(pp, u, tm, dtm, wm, wl, ts, dgear, sl)
+
+
+@nb.njit(**HOT)
+def _derivative_ts(pp, u, tm, dtm, wm, wl, ts, dgear, sl):
+    """:func:`physical_derivative` given the transmitted torque and reaction factor."""
+    ddtm = pp[PP_WE2] * (u - tm) - pp[PP_2ZW] * dtm
+    v = wm * pp[PP_INV_WS]
     fric = pp[PP_BM] * wm + pp[PP_TC] * v / math.sqrt(1.0 + v * v)
     dwm = (tm - dgear * ts - fric) * pp[PP_INV_JM]
     if pp[PP_CLAMP] > 0.5:  # load held (clamped) or driven at a constant speed
@@ -227,38 +271,50 @@ def physical_advance(pp, x, u, r, dt, ideal):
             x[X_WL] = w + h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w)
             x[X_THM] = x[X_THL]
             x[X_WM] = x[X_WL]
+        if x.shape[0] >= N_XS:
+            x[X_MEASURED] = 0.0
         return
     n = pp[PP_GEAR]
-    for _ in range(nsub):
+    program = x.shape[0] >= N_XS  # a program state: caches and anchors (else a bare state)
+    measured = program and x[X_MEASURED] == 1.0 and x[X_QSC] == x[X_THM]
+    for sub in range(nsub):
         x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
         q0 = n * x2
-        if x.shape[0] > X_QSC and x[X_QSC] == x2:  # computed by the sensor read
-            s0, c0 = x[X_SQ], x[X_CQ]
-        else:
+        if not program:
             s0, c0 = math.sin(q0), math.cos(q0)
-        sl0, cl0 = math.sin(x4), math.cos(x4)
-        a0, a1, a2, a3, a4, a5 = physical_derivative_sc(pp, u, x0, x1, x2, x3, x4, x5, s0, c0, sl0)
-        y2, y4 = x2 + 0.5 * h * a2, x4 + 0.5 * h * a4
-        sq, cq = sincos_near(n * y2, q0, s0, c0)
-        sl, _ = sincos_near(y4, x4, sl0, cl0)
-        b0, b1, b2, b3, b4, b5 = physical_derivative_sc(
-            pp, u, x0 + 0.5 * h * a0, x1 + 0.5 * h * a1, y2,
-            x3 + 0.5 * h * a3, y4, x5 + 0.5 * h * a5, sq, cq, sl)
-        y2, y4 = x2 + 0.5 * h * b2, x4 + 0.5 * h * b4
-        sq, cq = sincos_near(n * y2, q0, s0, c0)
-        sl, _ = sincos_near(y4, x4, sl0, cl0)
-        c0_, c1_, c2_, c3_, c4_, c5_ = physical_derivative_sc(
-            pp, u, x0 + 0.5 * h * b0, x1 + 0.5 * h * b1, y2,
-            x3 + 0.5 * h * b3, y4, x5 + 0.5 * h * b5, sq, cq, sl)
-        y2, y4 = x2 + h * c2_, x4 + h * c4_
-        sq, cq = sincos_near(n * y2, q0, s0, c0)
-        sl, _ = sincos_near(y4, x4, sl0, cl0)
-        d0, d1, d2, d3, d4, d5 = physical_derivative_sc(
-            pp, u, x0 + h * c0_, x1 + h * c1_, y2, x3 + h * c3_, y4, x5 + h * c5_, sq, cq, sl)
+            sl0, cl0 = math.sin(x4), math.cos(x4)
+        else:
+            if measured and sub == 0:  # computed by the sensor read
+                s0, c0 = x[X_SQ], x[X_CQ]
+            else:
+                s0, c0 = sincos_anchored(q0, x, X_QA)
+            sl0, cl0 = sincos_anchored(x4, x, X_LA)
+        if measured and sub == 0:  # the sensor read's torque at this very state
+            ts, dgear = x[X_TS], x[X_DGEAR]
+        else:
+            ts, dgear = transmitted_torque_sc(pp, x3, x4, x5, x2, s0, c0)
+        k0, k1, k2, k3, k4, k5 = _derivative_ts(pp, u, x0, x1, x3, x5, ts, dgear, sl0)
+        # stages 2-4 in one loop (one copy of the right-hand side to compile): the stage
+        # input x + f k and the sum k1 + 2 k2 + 2 k3 + k4 in the order written out by hand
+        t0, t1, t2, t3, t4, t5 = k0, k1, k2, k3, k4, k5
+        for stage in range(3):
+            f = 0.5 * h if stage < 2 else h
+            y2, y4 = x2 + f * k2, x4 + f * k4
+            sq, cq = sincos_near(n * y2, q0, s0, c0)
+            sl, _ = sincos_near(y4, x4, sl0, cl0)
+            k0, k1, k2, k3, k4, k5 = physical_derivative_sc(
+                pp, u, x0 + f * k0, x1 + f * k1, y2, x3 + f * k3, y4, x5 + f * k5, sq, cq, sl)
+            if stage < 2:
+                t0, t1, t2, t3, t4, t5 = (t0 + 2 * k0, t1 + 2 * k1, t2 + 2 * k2, t3 + 2 * k3,
+                                          t4 + 2 * k4, t5 + 2 * k5)
+            else:
+                t0, t1, t2, t3, t4, t5 = t0 + k0, t1 + k1, t2 + k2, t3 + k3, t4 + k4, t5 + k5
         s = h / 6.0
-        x[0] = x0 + s * (a0 + 2 * b0 + 2 * c0_ + d0)
-        x[1] = x1 + s * (a1 + 2 * b1 + 2 * c1_ + d1)
-        x[2] = x2 + s * (a2 + 2 * b2 + 2 * c2_ + d2)
-        x[3] = x3 + s * (a3 + 2 * b3 + 2 * c3_ + d3)
-        x[4] = x4 + s * (a4 + 2 * b4 + 2 * c4_ + d4)
-        x[5] = x5 + s * (a5 + 2 * b5 + 2 * c5_ + d5)
+        x[0] = x0 + s * t0
+        x[1] = x1 + s * t1
+        x[2] = x2 + s * t2
+        x[3] = x3 + s * t3
+        x[4] = x4 + s * t4
+        x[5] = x5 + s * t5
+    if program:
+        x[X_MEASURED] = 0.0

@@ -25,6 +25,8 @@ from .layout import (
     N_X,
     N_XS,
     PLANT_LINEAR,
+    X_LA,
+    X_QA,
     X_QSC,
 )
 
@@ -105,6 +107,8 @@ def state(x_physical=None) -> np.ndarray:
     """A program state ``x`` from the physical state (zeros if None) and a zero held command."""
     x = np.zeros(N_XS)
     x[X_QSC] = np.nan  # no sin / cos of q_m cached yet
+    x[X_QA] = np.nan  # no anchor of the rotated sin / cos yet (the first call sets one)
+    x[X_LA] = np.nan
     if x_physical is not None:
         x[:N_X] = x_physical
     return x

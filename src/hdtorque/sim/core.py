@@ -24,6 +24,7 @@ from ..plant.kernel import (
 )
 from ..plant.kernel import quantize as _quantize  # noqa: F401 (re-exported)
 from ..plant.layout import IO_IDEAL_TRACKING
+from ..plant.physical_kernel import sincos_anchored
 from .layout import (
     CH_DHAT,
     CH_LOAD_SPEED,
@@ -35,6 +36,13 @@ from .layout import (
     CH_UFF,
     CH_Y,
     CH_YTRUE,
+    L_ENDED,
+    L_K,
+    L_NROWS,
+    L_NUPD,
+    L_PASSED,
+    L_QSTART,
+    L_RA,
     R_AMP_Q,
     R_AMP_T,
     R_CONST,
@@ -69,6 +77,12 @@ TWO_PI = 2.0 * math.pi
 @nb.njit(cache=True)
 def reference(rp, t, q):
     """r(t, q_m), Nm: the paper's references (section 3.3, eq. (18)) and time sinusoids."""
+    return _reference_sq(rp, t, q, math.sin(q / rp[R_GEAR]) if rp[R_AMP_Q] != 0.0 else 0.0)
+
+
+@nb.njit(cache=True, inline="always")
+def _reference_sq(rp, t, q, sq):
+    """:func:`reference` given ``sq`` = sin(q_m / N) (unused when its amplitude is 0)."""
     if rp[R_CYCLES] > 1.0 and rp[R_Q_SWITCH] < 0.0 and q <= 0.0:
         seg = math.floor(q / rp[R_Q_SWITCH])  # segments of |q_switch| travelled
         hi = seg % 2 == 0 and seg < 2.0 * rp[R_CYCLES]
@@ -77,7 +91,7 @@ def reference(rp, t, q):
         r = rp[R_OFF_HI] if q >= rp[R_Q_SWITCH] else rp[R_OFF_LO]
     r += rp[R_CONST]
     if rp[R_AMP_Q] != 0.0:
-        r += rp[R_AMP_Q] * math.sin(q / rp[R_GEAR])
+        r += rp[R_AMP_Q] * sq
     if rp[R_AMP_T] != 0.0:
         r += rp[R_AMP_T] * math.sin(TWO_PI * rp[R_FREQ_T] * t + rp[R_PHASE_T])
     return r
@@ -86,8 +100,8 @@ def reference(rp, t, q):
 # _nrt=False: no reference counting of the array arguments in the hot loop
 # (it cost ~5x); the loop therefore allocates nothing (scratch is passed in).
 @nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
-def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
-    """Run the closed loop for at most ``n_max`` samples.
+def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp):
+    """Run the closed loop up to sample ``n_max`` (from where ``lp`` says it stands).
 
     Parameters
     ----------
@@ -109,11 +123,15 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
         Learned state after each revolution (updates, n_weights).
     rows, macc : ndarray
         Per-revolution metrics and their accumulator (:mod:`hdtorque.sim.revolutions`).
+    lp : ndarray
+        Where the run stands (``L_*`` of :mod:`hdtorque.sim.layout`; zeros: at the
+        start). A run continued call after call with a larger ``n_max`` equals one
+        run: the sensor is seeded at sample 0 only.
 
     Returns
     -------
     n_done : int
-        Samples run.
+        Samples run (since sample 0).
     n_updates : int
         Learning updates recorded in ``weights_out``.
     n_rows : int
@@ -125,28 +143,35 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
     """
     cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, ctmp = ctrl
     io, pf, pA, pB, pC, pD, porder, pX, px, ptmp = plant
-    sensor_seed(io)
+    k = int(lp[L_K])
+    if k == 0:
+        sensor_seed(io)
+        lp[L_RA] = math.nan  # no anchor yet
+    amp_q = rp[R_AMP_Q] != 0.0
     ideal = io[IO_IDEAL_TRACKING] > 0.5
     mode = int(stop[ST_MODE])
     y_limit = stop[ST_Y_LIMIT]
     n_weights = int(stop[ST_N_WEIGHTS])
     n_trace = out.shape[1]
     feedthrough = pD[0]
-    n_upd = 0
-    n_rows = 0
+    n_upd = int(lp[L_NUPD])
+    n_rows = int(lp[L_NROWS])
     diverged = -1
     status = STATUS_DONE
-    q_start = 0.0
-    passed_switch = False
-    k = 0
-    while k < n_max:
+    q_start = lp[L_QSTART]
+    passed_switch = lp[L_PASSED] > 0.5
+    ended = lp[L_ENDED] > 0.5
+    while k < n_max and not ended:
         t = k * dt
         q, speed, load_speed, d, y_free = plant_read(io, pf, pA, pB, pC, pD, porder, pX, px, t)
+        sq = 0.0
+        if amp_q:  # sin(q_m / N) rotated on from an anchor (libm's sin every 0.05 rad)
+            sq, _ = sincos_anchored(q / rp[R_GEAR], lp, L_RA)
+        r = _reference_sq(rp, t, q, sq)
         if ideal:  # the sensed torque is imposed equal to the reference
-            y_free = reference(rp, t, q)
+            y_free = r
         if k == 0:
             q_start = q
-        r = reference(rp, t, q)
         # With a direct feedthrough y = y_free + D (u + d) and u affine in y: solve
         # exactly from the outputs at y = 0 and y = 1. One call site of the
         # (inlined) controller output serves the three evaluations.
@@ -176,6 +201,7 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
             if n_upd >= weights_out.shape[0]:
                 status = STATUS_WEIGHTS_FULL
                 k += 1
+                ended = True
                 break
             for j in range(n_weights):
                 weights_out[n_upd, j] = cs[N_FIXED_STATES + j]
@@ -185,6 +211,7 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
             if k >= n_trace:
                 status = STATUS_TRACE_FULL
                 k += 1
+                ended = True
                 break
             out[CH_T, k] = t
             out[CH_Q, k] = q
@@ -200,12 +227,14 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
         if n_rows < 0:
             status = STATUS_ROWS_FULL
             k += 1
+            ended = True
             break
         # divergence: |y_true| beyond the limit or a non-finite state (the command is limited,
         # so its value before the limit shows it)
         if not (abs(y_true) < y_limit and abs(cwork[W_URAW]) < math.inf):
             diverged = k
             k += 1
+            ended = True
             break
         plant_advance(io, pf, pA, pB, pC, pD, porder, pX, px, ptmp, u_apply, d, r, dt, ideal)
         k += 1
@@ -214,13 +243,22 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc):
             # complete revolutions as the records count them: a pendulum that stalls or turns
             # back completes none while it does, so a run asked for N has N records
             if n_rows >= stop[ST_REVS]:
+                ended = True
                 break
         elif mode == STOP_VARIABLE_SPEED:
             if q < stop[ST_Q_SWITCH]:
                 passed_switch = True
             smooth = plant_mean_speed(io, pf, speed, load_speed)
             if passed_switch and abs(smooth) < stop[ST_SPEED0]:
+                ended = True
                 break
             if travelled >= stop[ST_MAX_REVS] * TWO_PI:
+                ended = True
                 break
+    lp[L_K] = k
+    lp[L_NUPD] = n_upd
+    lp[L_NROWS] = n_rows
+    lp[L_QSTART] = q_start
+    lp[L_PASSED] = 1.0 if passed_switch else 0.0
+    lp[L_ENDED] = 1.0 if ended else 0.0
     return k, n_upd, n_rows, diverged, status

@@ -9,6 +9,7 @@ __all__ = [
     "ST_MODE", "ST_REVS", "ST_MAX_REVS", "ST_SPEED0", "ST_Q_SWITCH", "ST_Y_LIMIT", "ST_N_WEIGHTS",
     "N_STOP", "STOP_STEPS", "STOP_REVOLUTIONS", "STOP_VARIABLE_SPEED",
     "STATUS_DONE", "STATUS_TRACE_FULL", "STATUS_WEIGHTS_FULL", "STATUS_ROWS_FULL",
+    "L_K", "L_NUPD", "L_NROWS", "L_QSTART", "L_PASSED", "L_ENDED", "L_RA", "N_LOOP",
     "CH_T", "CH_Q", "CH_SPEED", "CH_R", "CH_Y", "CH_U", "CH_UFF", "CH_DHAT", "CH_YTRUE",
     "CH_LOAD_SPEED", "N_CH",
 ]
@@ -60,6 +61,16 @@ STATUS_DONE = 0
 STATUS_TRACE_FULL = 1
 STATUS_WEIGHTS_FULL = 2
 STATUS_ROWS_FULL = 3
+
+# where a run stands between two calls of run_loop (a run in chunks equals one run)
+L_K = 0        # samples done
+L_NUPD = 1     # learning updates recorded
+L_NROWS = 2    # revolutions recorded
+L_QSTART = 3   # q_m at sample 0, rad
+L_PASSED = 4   # 1 once q_m passed the switching angle (variable speed)
+L_ENDED = 5    # 1 once the run ended (stop rule, divergence or a full buffer)
+L_RA = 6       # anchor (q_m / N, sin, cos) of the reference's sin(q_m / N) at 6..8
+N_LOOP = 9
 
 # recorded channels
 CH_T = 0

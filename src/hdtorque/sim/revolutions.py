@@ -54,7 +54,7 @@ def metrics_state(n_orders: int = 6) -> np.ndarray:
     return m
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, _nrt=False, forceinline=True)
 def revolution_step(m, rows, n_rows, k, t, q, e):
     """Add sample ``k`` (time s, angle rad, error Nm); returns the rows written so far.
 

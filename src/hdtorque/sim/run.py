@@ -12,7 +12,7 @@ import numpy as np
 from .._validate import positive
 from ..controllers.layout import N_WORK, P_MAX_Y
 from ..controllers.program import ControllerProgram, fault_counters, supervisor_events
-from ..errors import ParameterError
+from ..errors import ParameterError, SimulationTimeout
 from .core import run_loop
 from .layout import (
     CH_DHAT,
@@ -25,7 +25,10 @@ from .layout import (
     CH_UFF,
     CH_Y,
     CH_YTRUE,
+    L_ENDED,
+    L_K,
     N_CH,
+    N_LOOP,
     N_STOP,
     ST_MAX_REVS,
     ST_MODE,
@@ -53,6 +56,9 @@ __all__ = ["simulate", "controller_arrays"]
 N_ORDERS = 6
 #: First trace length tried when the run's length is not known in advance, samples.
 _TRACE_CHUNK = 1 << 16
+#: Samples per call of the compiled loop when the run has a wall-clock limit (the clock is
+#: read between two calls: about 10 ms of simulation).
+_TIMED_CHUNK = 1 << 15
 #: Cold compilation of the first simulate on an empty cache (78 s CPU measured on 2 cores), s.
 COMPILE_SECONDS = 80
 
@@ -85,7 +91,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
              duration: float | None = None, revolutions: float | None = None,
              variable_speed_stop: tuple | None = None, max_revolutions: float = 1e9,
              ideal_tracking: bool = False, y_limit: float | None = None,
-             trace: bool = True) -> SimulationResult:
+             trace: bool = True, time_limit_s: float | None = None) -> SimulationResult:
     """Simulate a controller on a plant in closed loop.
 
     Parameters
@@ -116,10 +122,19 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         Record the sampled signals (``t``, ``y``, ...). Without a trace the
         run's memory does not grow with its length: the per-revolution metrics
         (``revolutions``) and the learned weights are kept either way.
+    time_limit_s : float, optional
+        Wall-clock limit of the compiled loop, s (compilation excluded). The
+        loop then runs in chunks of samples and reads the clock between them;
+        a run in chunks equals one run.
 
     Returns
     -------
     SimulationResult
+
+    Raises
+    ------
+    SimulationTimeout
+        The run was not done after ``time_limit_s``.
     """
     program = controller if isinstance(controller, ControllerProgram) else controller.program()
     dt = program.dt
@@ -165,6 +180,9 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     n_trace = min(n_trace, n_max) if trace else 0
     check_samples(n_trace, "the recorded trace", trace=True)
     rp = reference.array()
+    if time_limit_s is not None:
+        positive("time_limit_s", time_limit_s, "s")
+    deadline = None
     while True:  # a buffer sized too small: grow it and run again (rare, deterministic)
         ctrl = controller_arrays(program)
         parr = pprog.arrays(ideal_tracking=ideal_tracking)
@@ -172,11 +190,23 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         weights = np.empty((n_revs + 2, max(1, program.n_weights)))
         rows = np.empty((n_revs, N_ROW_FIXED + N_ORDERS))
         macc = metrics_state(N_ORDERS)
+        lp = np.zeros(N_LOOP)
         _announce_compile(run_loop)
-        run_loop(0, dt, ctrl, parr, rp, stop, out, weights, rows, macc)  # compile or load
+        run_loop(0, dt, ctrl, parr, rp, stop, out, weights, rows, macc, lp)  # compile or load
+        if time_limit_s is not None and deadline is None:
+            deadline = time.monotonic() + time_limit_s
         t0 = time.perf_counter()
-        n, n_upd, n_rows, div, status = run_loop(n_max, dt, ctrl, parr, rp, stop, out, weights,
-                                                 rows, macc)
+        chunk = n_max if deadline is None else _TIMED_CHUNK
+        while True:
+            n, n_upd, n_rows, div, status = run_loop(min(n_max, int(lp[L_K]) + chunk), dt,
+                                                     ctrl, parr, rp, stop, out, weights, rows,
+                                                     macc, lp)
+            if lp[L_ENDED] > 0.5 or n >= n_max:
+                break
+            if time.monotonic() > deadline:
+                raise SimulationTimeout(
+                    f"simulation time_limit_s = {time_limit_s:g} s reached at sample {n} of "
+                    f"at most {n_max} ({n * dt:.3g} s simulated)")
         wall = time.perf_counter() - t0
         if status == STATUS_DONE:
             break

@@ -83,15 +83,40 @@ def _error_row(exc: BaseException) -> dict:
             "converged": False, "error": f"{type(exc).__name__}: {msg}"}
 
 
+def _time_left(spec, spent, name):
+    """Seconds of simulation the case has left (None: no timeout); raises once it has none."""
+    from ..errors import SimulationTimeout
+
+    if spec.case_timeout is None:
+        return None
+    left = spec.case_timeout - spent
+    if left <= 0:
+        raise SimulationTimeout(f"case ran longer than --case-timeout = {spec.case_timeout:g} s "
+                                f"before {name} ran")
+    return left
+
+
 def run_case(spec, case) -> list[dict]:
-    """The rows of one case: IMC first, then each learning controller."""
+    """The rows of one case: IMC first, then each learning controller.
+
+    With ``spec.case_timeout`` the case's simulations (the compiled loops of all
+    its controllers, one after the other) have that many seconds of wall time:
+    each runs with the time the ones before it left (:func:`hdtorque.simulate`'s
+    ``time_limit_s``: the loop runs in chunks and the clock is read between
+    them). A worker's one-time costs (loading the compiled kernels, building a
+    design) do not count. A controller not done in time gets an error row
+    (``SimulationTimeout: ...``), as do the ones after it; the rows that
+    finished keep their numbers.
+    """
     from ..analysis.loop_models import FOURIER_KINDS
     from ..app.preflight import check_scenario_size
     from ..app.scenario import build_scenario, run_scenario, scenario_plant
     from ..config import load_config
+    from ..errors import SimulationTimeout
 
     rows = []
     plant = None  # linearized once per case (the plant is the same for every controller)
+    spent = 0.0  # wall time of the case's simulation loops so far, s
     for name in spec.controllers:
         t0 = time.perf_counter()
         row = {"case": case.index, "controller": name, **dict(case.values)}
@@ -99,8 +124,15 @@ def run_case(spec, case) -> list[dict]:
             cfg = load_config(_config_path(spec), spec.set_items(case, name))
             check_scenario_size(cfg)  # as `hdtorque simulate` refuses an oversized run
             built = build_scenario(cfg, design=_design(cfg))
-            run = run_scenario(built, trace=False)
+            left = _time_left(spec, spent, name)
+            try:
+                run = run_scenario(built, trace=False, time_limit_s=left)
+            except SimulationTimeout as exc:
+                spent = math.inf
+                raise SimulationTimeout(f"case ran longer than --case-timeout = "
+                                        f"{spec.case_timeout:g} s ({name}: {exc})") from None
             res = run.result
+            spent += res.wall_s
             resets = int(getattr(res, "supervisor_resets", 0) or 0)  # when the runtime has one
             row.update(row_metrics(run.revolutions, spec.last))
             row.update(diverged=bool(res.diverged),

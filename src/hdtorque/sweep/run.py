@@ -12,7 +12,8 @@ __all__ = ["run_sweep", "make_spec", "write_outputs"]
 
 
 def make_spec(scenario: str, *, controllers=("dob-rlc",), vary=None, sample=None, n: int = 1,
-              seed: int = 0, last: int = 5, overrides=(), config=None) -> SweepSpec:
+              seed: int = 0, last: int = 5, overrides=(), config=None,
+              case_timeout: float | None = None) -> SweepSpec:
     """A validated :class:`SweepSpec` from the arguments of :func:`run_sweep`."""
     if isinstance(controllers, str):
         controllers = controllers.split(",")
@@ -21,7 +22,8 @@ def make_spec(scenario: str, *, controllers=("dob-rlc",), vary=None, sample=None
     return SweepSpec(scenario=scenario, controllers=tuple(controllers), grid=tuple(grid),
                      samples=tuple(samples), n=n, seed=seed, last=last,
                      overrides=tuple(overrides or ()),
-                     config_file=None if config is None else str(config))
+                     config_file=None if config is None else str(config),
+                     case_timeout=case_timeout)
 
 
 def _items(spec):
@@ -58,8 +60,8 @@ def _draw(key, value) -> Draw:
 
 def run_sweep(scenario: str, *, controllers=("dob-rlc",), vary=None, sample=None, n: int = 1,
               seed: int = 0, last: int = 5, overrides=(), config=None,
-              workers: int | None = None, scheduler: str | None = None, out=None,
-              progress: bool = False):
+              case_timeout: float | None = None, workers: int | None = None,
+              scheduler: str | None = None, out=None, progress: bool = False):
     """Run every case of a sweep (each an ``hdtorque simulate`` run) and return the rows.
 
     Parameters
@@ -87,6 +89,11 @@ def run_sweep(scenario: str, *, controllers=("dob-rlc",), vary=None, sample=None
         ``--set section.key=value`` items for every case.
     config : str or Path, optional
         TOML configuration for every case.
+    case_timeout : float, optional
+        Wall-clock seconds a case's simulations may take (all its controllers'
+        runs together); a case that runs longer (or hangs) gets an ``error`` row
+        (``SimulationTimeout: ...``) for each controller not done, as an
+        invalid case does, and the sweep goes on.
     workers : int, optional
         Local cluster size (default: the cores).
     scheduler : str, optional
@@ -110,10 +117,11 @@ def run_sweep(scenario: str, *, controllers=("dob-rlc",), vary=None, sample=None
     ------
     ConfigError
         Unknown or non-numeric key, unknown distribution, n < 1, too many cases,
-        an invalid configuration, an unreachable scheduler.
+        an invalid configuration, a case timeout <= 0, an unreachable scheduler.
     """
     spec = make_spec(scenario, controllers=controllers, vary=vary, sample=sample, n=n,
-                     seed=seed, last=last, overrides=overrides, config=config)
+                     seed=seed, last=last, overrides=overrides, config=config,
+                     case_timeout=case_timeout)
     df, _ = execute(spec, workers=workers, scheduler=scheduler, out=out, progress=progress)
     return df
 

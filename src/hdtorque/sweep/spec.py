@@ -230,6 +230,12 @@ class SweepSpec:
         ``--set`` items applied to every case before its own values.
     config_file : str or None
         ``--config`` file.
+    case_timeout : float or None
+        Wall-clock seconds one case's simulations (all its controllers' runs)
+        may take; a case still running then ends with an ``error`` row per
+        remaining controller
+        (``--case-timeout``). Not part of the sweep's identity: a resume may
+        change it.
     """
 
     scenario: str
@@ -241,6 +247,7 @@ class SweepSpec:
     last: int = 5
     overrides: tuple = ()
     config_file: str | None = None
+    case_timeout: float | None = None
 
     def __post_init__(self):
         from ..config import SCENARIOS, load_config
@@ -260,6 +267,12 @@ class SweepSpec:
                     name != "seed" and v < 1):
                 rule = "an integer" if name == "seed" else "an integer >= 1"
                 raise ConfigError(f"--{name} must be {rule}, got {v!r}")
+        if self.case_timeout is not None:
+            t = self.case_timeout
+            if isinstance(t, bool) or not isinstance(t, int | float) or not (
+                    math.isfinite(t) and t > 0):
+                raise ConfigError(f"--case-timeout must be a number of seconds > 0, got {t!r}")
+            object.__setattr__(self, "case_timeout", float(t))
         keys = [a.key for a in self.grid] + [d.key for d in self.samples]
         dup = sorted({k for k in keys if keys.count(k) > 1})
         if dup:

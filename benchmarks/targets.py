@@ -1,0 +1,163 @@
+"""Benchmark: each speed target of issue 16, measured from outside in fresh processes.
+
+1. Marginal real-time factor from the command line: (simulated time of
+   ``hdtorque simulate quasi-constant -c imc --set scenario.revolutions=240``
+   minus that of the same at 12 revolutions) / (wall time of the first minus
+   wall time of the second); medians over ``--repeats`` alternating runs.
+   The same ratio on CPU time (user + sys of the process) is printed beside:
+   it depends less on what else the machine runs.
+2. ``make bench``'s loop (IMC on the physical actuator without noise or
+   quantization, ``benchmarks/run.py``'s setup): real-time factor of the
+   compiled loop over 2 s (with a trace) and 20 s (without), best of
+   ``--bench-repeats``, and its nanoseconds per sample.
+3. The first ``hdtorque simulate`` on an empty ``NUMBA_CACHE_DIR``: wall and
+   CPU time (the numba kernels compile), and whether stderr said so.
+4. Peak resident memory of a 1000-revolution ``simulate`` (``ru_maxrss``).
+
+Every number runs the hdtorque that this interpreter imports (``PYTHONPATH``
+picks the tree). Writes ``out/bench_targets.json``.
+
+Usage::
+
+    .venv/bin/python benchmarks/targets.py [--repeats 5] [--skip-cold]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+OUT = Path(__file__).resolve().parents[1] / "out" / "bench_targets.json"
+TARGETS = {"marginal_rtf": 250.0, "bench_rtf": 400.0, "cold_s": 40.0, "rss_mb": 400.0}
+SIMULATE = [sys.executable, "-m", "hdtorque", "simulate", "quasi-constant", "-c", "imc",
+            "--set"]
+
+_BENCH = """
+import json, sys
+sys.path.insert(0, {bench_dir!r})
+import run as bench
+act, design, ref = bench._setup()
+out = {{}}
+for dur, trace in ((2.0, True), (20.0, False)):
+    res = bench._best_hdtorque(act, design, ref, dur, {repeats}, trace=trace)
+    out[f"{{dur:g}}"] = {{"rtf": res.real_time_factor,
+                         "ns_per_sample": res.wall_s / res.samples * 1e9}}
+print(json.dumps(out))
+"""
+
+
+def _run(args, env=None) -> dict:
+    """Run a command; its wall time, CPU time (user + sys), peak RSS and output."""
+    with tempfile.TemporaryFile("w+") as fo, tempfile.TemporaryFile("w+") as fe:
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(args, stdout=fo, stderr=fe, env=env, text=True)
+        _, status, ru = os.wait4(proc.pid, 0)
+        wall = time.perf_counter() - t0
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        fo.seek(0)
+        fe.seek(0)
+        out, err = fo.read(), fe.read()
+    if proc.returncode != 0:
+        raise SystemExit(f"{' '.join(args)} failed ({proc.returncode}):\n{err}")
+    return {"wall_s": wall, "cpu_s": ru.ru_utime + ru.ru_stime, "rss_mb": ru.ru_maxrss / 1024,
+            "stdout": out, "stderr": err}
+
+
+def marginal(repeats: int) -> dict:
+    """Marginal real-time factor of 240 against 12 revolutions (medians of alternating runs)."""
+    sim = {n: json.loads(_run(SIMULATE + [f"scenario.revolutions={n}", "--json"])["stdout"])
+           ["sim_time_s"] for n in (12, 240)}
+    runs = {12: [], 240: []}
+    for _ in range(repeats):
+        for n in (12, 240):
+            runs[n].append(_run(SIMULATE + [f"scenario.revolutions={n}"]))
+    med = {n: {k: statistics.median(r[k] for r in runs[n]) for k in ("wall_s", "cpu_s")}
+           for n in runs}
+    dsim = sim[240] - sim[12]
+    return {"sim_time_s": sim, "median": med, "repeats": repeats,
+            "rtf_wall": dsim / (med[240]["wall_s"] - med[12]["wall_s"]),
+            "rtf_cpu": dsim / (med[240]["cpu_s"] - med[12]["cpu_s"])}
+
+
+def bench(repeats: int) -> dict:
+    """``make bench``'s loop: real-time factor over 2 s and 20 s simulated."""
+    code = _BENCH.format(bench_dir=str(Path(__file__).resolve().parent), repeats=repeats)
+    return json.loads(_run([sys.executable, "-c", code])["stdout"])
+
+
+def cold() -> dict:
+    """The first ``simulate`` on an empty numba cache (12 revolutions)."""
+    with tempfile.TemporaryDirectory(prefix="hdtorque-numba-") as d:
+        env = dict(os.environ, NUMBA_CACHE_DIR=d)
+        r = _run(SIMULATE + ["scenario.revolutions=12"], env=env)
+        warm = _run(SIMULATE + ["scenario.revolutions=12"], env=env)
+    said = "compiling numba kernels" in r["stderr"]
+    return {"wall_s": r["wall_s"], "cpu_s": r["cpu_s"], "announced": said,
+            "warm_wall_s": warm["wall_s"], "warm_cpu_s": warm["cpu_s"]}
+
+
+def rss() -> dict:
+    """Peak RSS of a 1000-revolution run."""
+    r = _run(SIMULATE + ["scenario.revolutions=1000"])
+    return {"rss_mb": r["rss_mb"], "wall_s": r["wall_s"]}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=5,
+                    help="alternating command-line runs per length (default 5)")
+    ap.add_argument("--bench-repeats", type=int, default=5,
+                    help="best-of repeats of the bench loop (default 5)")
+    ap.add_argument("--skip-cold", action="store_true",
+                    help="skip the cold compile (about 40-80 s of CPU)")
+    ap.add_argument("--out", type=Path, default=OUT, help=f"JSON output (default {OUT})")
+    args = ap.parse_args(argv)
+    import hdtorque
+
+    res = {"hdtorque": hdtorque.__file__, "loadavg_before": os.getloadavg()}
+    if not args.skip_cold:
+        res["cold"] = cold()  # first: the other measurements then find the cache warm
+    _run(SIMULATE + ["scenario.revolutions=1"])  # warm this tree's own cache
+    res["marginal"] = marginal(args.repeats)
+    res["bench"] = bench(args.bench_repeats)
+    res["rss_1000_revolutions"] = rss()
+    res["loadavg_after"] = os.getloadavg()
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(res, indent=1) + "\n")
+
+    def met(ok):
+        return "met" if ok else "MISSED"
+
+    m = res["marginal"]
+    print(f"hdtorque {res['hdtorque']}, load average {res['loadavg_before'][0]:.1f} -> "
+          f"{res['loadavg_after'][0]:.1f} on {os.cpu_count()} cores")
+    print(f"marginal real-time factor (240 - 12 revolutions, medians of {m['repeats']}): "
+          f"{m['rtf_wall']:.0f}x wall, {m['rtf_cpu']:.0f}x CPU "
+          f"(target >= {TARGETS['marginal_rtf']:.0f}: {met(m['rtf_wall'] >= 250)}); walls "
+          f"{m['median'][12]['wall_s']:.2f} s and {m['median'][240]['wall_s']:.2f} s")
+    for dur, b in res["bench"].items():
+        print(f"bench loop {dur} s simulated: {b['rtf']:.0f}x real time, "
+              f"{b['ns_per_sample']:.0f} ns/sample "
+              f"(target >= {TARGETS['bench_rtf']:.0f}x: {met(b['rtf'] >= TARGETS['bench_rtf'])})")
+    if "cold" in res:
+        c = res["cold"]
+        print(f"first simulate on an empty NUMBA_CACHE_DIR: {c['wall_s']:.1f} s wall, "
+              f"{c['cpu_s']:.1f} s CPU (target <= {TARGETS['cold_s']:.0f} s: "
+              f"{met(c['wall_s'] <= TARGETS['cold_s'])}), message on stderr: "
+              f"{'yes' if c['announced'] else 'NO'}; then {c['warm_wall_s']:.1f} s warm")
+    r = res["rss_1000_revolutions"]
+    print(f"peak RSS of 1000 revolutions: {r['rss_mb']:.0f} MB "
+          f"(target <= {TARGETS['rss_mb']:.0f}: {met(r['rss_mb'] <= TARGETS['rss_mb'])})")
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
