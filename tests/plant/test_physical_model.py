@@ -86,3 +86,12 @@ def test_bad_parameters(field, value, msg):
 def test_bad_load():
     with pytest.raises(ParameterError, match="load must be one of"):
         PhysicalActuator(load="free")
+
+
+def test_the_linearization_leaves_out_the_kinematic_error():
+    """P_n's comparison model has no ripple: the kinematic error is a disturbance, not a dynamic
+    (the dense harmonic table must be switched off with the harmonics)."""
+    with_ke = PhysicalActuator(ActuatorParams()).linearize(load_angle=0.3)
+    without = PhysicalActuator(ActuatorParams(ke_scale=0.0)).linearize(load_angle=0.3)
+    for a, b in ((with_ke.A, without.A), (with_ke.B, without.B), (with_ke.C, without.C)):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=0)

@@ -355,7 +355,7 @@ def _table_update(pf, pi, s, gain, lead):
         s[tmp + j] = acc
     err1 = 0.0
     err2 = 0.0
-    at_bound = False
+    at_bound = wmax < 0.0  # False, as a runtime value (see the supervise call below)
     for j in range(n):
         k = (j + lead) % n
         length = s[ang + k]

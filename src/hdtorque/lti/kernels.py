@@ -25,6 +25,21 @@ def bank_output(A, B, C, D, order, X, f, u):
 def bank_update(A, B, C, D, order, X, f, u, tmp):
     """Advance filter ``f``: x <- A x + B u (``tmp`` is scratch of length nmax)."""
     n = order[f]
+    if n == 4:  # every controller filter today: written out (no scratch round trip), the
+        # sums in the order of the loop below
+        x0 = X[f, 0]
+        x1 = X[f, 1]
+        x2 = X[f, 2]
+        x3 = X[f, 3]
+        X[f, 0] = (B[f, 0] * u + A[f, 0, 0] * x0 + A[f, 0, 1] * x1 + A[f, 0, 2] * x2
+                   + A[f, 0, 3] * x3)
+        X[f, 1] = (B[f, 1] * u + A[f, 1, 0] * x0 + A[f, 1, 1] * x1 + A[f, 1, 2] * x2
+                   + A[f, 1, 3] * x3)
+        X[f, 2] = (B[f, 2] * u + A[f, 2, 0] * x0 + A[f, 2, 1] * x1 + A[f, 2, 2] * x2
+                   + A[f, 2, 3] * x3)
+        X[f, 3] = (B[f, 3] * u + A[f, 3, 0] * x0 + A[f, 3, 1] * x1 + A[f, 3, 2] * x2
+                   + A[f, 3, 3] * x3)
+        return
     for i in range(n):
         acc = B[f, i] * u
         for j in range(n):

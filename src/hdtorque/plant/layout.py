@@ -16,7 +16,7 @@ __all__ = [
     "PP_GEAR", "PP_JM", "PP_JL", "PP_BM", "PP_TC", "PP_WS", "PP_C", "PP_WE", "PP_ZE",
     "PP_G", "PP_K1", "PP_K2", "PP_K3", "PP_D1", "PP_D2", "PP_T1", "PP_T2", "PP_NSUB",
     "PP_CLAMP", "PP_NKE", "PP_KE_INTEGER", "PP_KE_TRIG", "PP_INV_JM", "PP_INV_JL", "PP_WE2",
-    "PP_2ZW", "PP_INV_WS", "N_PP_FIXED", "MAX_KE",
+    "PP_2ZW", "PP_INV_WS", "PP_KE_MMAX", "N_PP_FIXED", "MAX_KE", "KE_DENSE_MAX",
     "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X",
 ]
 
@@ -69,8 +69,12 @@ PP_INV_JL = 54      # 1 / J_L
 PP_WE2 = 55         # w_e^2
 PP_2ZW = 56         # 2 z_e w_e
 PP_INV_WS = 57      # 1 / coulomb_speed
-N_PP_FIXED = 58     # (order, amplitude rad, phase rad) per harmonic follow
+PP_KE_MMAX = 58     # integer orders <= KE_DENSE_MAX: the highest (its dense table follows the
+                    # harmonics: a cos(phi), a sin(phi), a m cos(phi), a m sin(phi) for m = 0..);
+                    # -1: no table
+N_PP_FIXED = 59     # (order, amplitude rad, phase rad) per harmonic follow
 MAX_KE = 16
+KE_DENSE_MAX = 32   # highest integer order of the dense table
 
 X_TM = 0      # motor torque from the drive electronics, Nm (load side)
 X_DTM = 1     # its derivative, Nm/s

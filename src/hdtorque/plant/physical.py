@@ -24,6 +24,7 @@ from .._fields import documented as _f
 from .._validate import finite, in_range, nonnegative, positive
 from ..errors import ParameterError
 from .layout import (
+    KE_DENSE_MAX,
     MAX_KE,
     N_PP_FIXED,
     N_X,
@@ -45,6 +46,7 @@ from .layout import (
     PP_K2,
     PP_K3,
     PP_KE_INTEGER,
+    PP_KE_MMAX,
     PP_KE_TRIG,
     PP_NKE,
     PP_NSUB,
@@ -293,7 +295,11 @@ class PhysicalActuator:
         """Parameters for the compiled kernels (layout in :mod:`hdtorque.plant.layout`)."""
         p = self.params
         k, d1, d2 = p.stiffness_segments()
-        pp = np.zeros(N_PP_FIXED + 3 * len(p.ke_orders))
+        nke = len(p.ke_orders)
+        integer = all(m == round(m) and m >= 0 for m in p.ke_orders)
+        mmax = int(max(p.ke_orders)) if integer and nke and max(p.ke_orders) <= KE_DENSE_MAX \
+            else -1
+        pp = np.zeros(N_PP_FIXED + 3 * nke + 4 * (mmax + 1))
         pp[PP_GEAR] = p.gear_ratio
         pp[PP_JM] = p.motor_inertia
         pp[PP_JL] = p.load_inertia
@@ -322,6 +328,14 @@ class PhysicalActuator:
             m, a, ph = p.ke_orders[j], p.ke_amplitudes[j], p.ke_phases[j]
             pp[N_PP_FIXED + 3 * i: N_PP_FIXED + 3 * i + 3] = (m, a, ph)
             pp[PP_KE_TRIG + 2 * i: PP_KE_TRIG + 2 * i + 2] = (math.cos(ph), math.sin(ph))
+        # the dense table of integer orders (one rotation per order, no branch in the kernel)
+        pp[PP_KE_MMAX] = mmax
+        dense = N_PP_FIXED + 3 * nke
+        for m, a, ph in zip(p.ke_orders, p.ke_amplitudes, p.ke_phases, strict=True):
+            if mmax >= 0:
+                o = dense + 4 * int(round(m))
+                pp[o:o + 4] += (a * math.cos(ph), a * math.sin(ph), a * m * math.cos(ph),
+                                a * m * math.sin(ph))
         return pp
 
     def initial_state(self) -> np.ndarray:
@@ -404,6 +418,7 @@ class PhysicalActuator:
             raise ParameterError(f"load must be 'clamped' or 'pendulum', got {load!r}")
         pp = self.parameter_array()
         pp[PP_NKE] = 0.0  # kinematic error is a disturbance, not a dynamic
+        pp[PP_KE_MMAX] = -1.0
         pp[PP_CLAMP] = 1.0 if load == "clamped" else 0.0
         n = self.params.gear_ratio
         spd = self.initial_speed_rps if operating_speed_rps is None else operating_speed_rps

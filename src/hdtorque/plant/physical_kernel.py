@@ -41,6 +41,7 @@ from .layout import (
     PP_K2,
     PP_K3,
     PP_KE_INTEGER,
+    PP_KE_MMAX,
     PP_KE_TRIG,
     PP_NKE,
     PP_NSUB,
@@ -135,11 +136,24 @@ def kinematic_error(pp, q):
 def kinematic_error_sc(pp, q, s1, c1):
     """:func:`kinematic_error` given sin(q_m) and cos(q_m).
 
-    Integer orders use the angle-addition recurrence from that one pair.
+    Integer orders use the angle-addition recurrence from that one pair: up to
+    order ``KE_DENSE_MAX`` over the dense table (order by order, no branch),
+    beyond it harmonic by harmonic.
     """
     n = int(pp[PP_NKE])
     e = 0.0
     de = 0.0
+    mmax = int(pp[PP_KE_MMAX])
+    if mmax >= 0 and n > 0:  # (no harmonic: no kinematic error, whatever the table holds)
+        o = N_PP_FIXED + 3 * n
+        sk, ck = 0.0, 1.0  # sin(m q), cos(m q) from m = 0
+        for _ in range(mmax + 1):
+            # a sin(m q + phi) = sin(mq) a cos(phi) + cos(mq) a sin(phi), and its m-fold derivative
+            e += sk * pp[o] + ck * pp[o + 1]
+            de += ck * pp[o + 2] - sk * pp[o + 3]
+            sk, ck = sk * c1 + ck * s1, ck * c1 - sk * s1
+            o += 4
+        return e, de
     if pp[PP_KE_INTEGER] > 0.5:
         sk, ck = 0.0, 1.0
         m = 0
