@@ -8,7 +8,7 @@ def cluster():
     """A real two-worker Dask LocalCluster (processes, one thread each), shared by the tests."""
     from distributed import LocalCluster
 
-    c = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+    c = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                      silence_logs=logging.ERROR)
     yield c
     c.close()
