@@ -59,8 +59,9 @@ _TRACE_CHUNK = 1 << 16
 #: Samples per call of the compiled loop when the run has a wall-clock limit (the clock is
 #: read between two calls: about 10 ms of simulation).
 _TIMED_CHUNK = 1 << 15
-#: Cold compilation of the first simulate on an empty cache (78 s CPU measured on 2 cores), s.
-COMPILE_SECONDS = 80
+#: Cold compilation of the first simulate on an empty cache, s: 75.6 s CPU measured on a loaded
+#: 2-core machine where the previous kernels took 153.9 s (77.6 s when quiet): about 40 s.
+COMPILE_SECONDS = 40
 
 
 def controller_arrays(program: ControllerProgram) -> tuple:
