@@ -87,35 +87,68 @@ def _weight_block(ctrl):
     return s[layout.off_weights(ints):layout.off_weights(ints) + layout.len_weights(ints)].copy()
 
 
-def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3, **settings):
-    """Learn ``warm_revolutions``, inject ``fault``, run ``after_revolutions`` more."""
+#: A learner is given time to converge before the fault: at least ``warm_revolutions``, then
+#: until its learned state moved by less than this fraction of its norm over one revolution.
+CONVERGED = 0.01
+#: ... or at most this many revolutions.
+MAX_WARM_REVOLUTIONS = 80
+
+
+def _continuous(ctrl) -> bool:
+    return bool(registry.kind(ctrl.program.name).stages.continuous)
+
+
+def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
+              converged=CONVERGED, max_warm_revolutions=MAX_WARM_REVOLUTIONS, **settings):
+    """Learn until converged (at least ``warm_revolutions``), inject ``fault``, run
+    ``after_revolutions`` more.
+
+    The learned state compared is the weights (or the table) at the fault's
+    start and at the end; for a learner that adapts every sample (``dob-afc``)
+    it is the weights' mean over the revolution before the fault and over the
+    last revolution (within a revolution its weights wobble with the residual
+    they follow).
+    """
     design, pp, x = _setup(name, **settings)
     ctrl = design.controller()
     limit = design.settings.max_command_nm
     dt = design.dt
     rev = int(round(1.0 / SPEED_RPS / dt))
-    n_warm = warm_revolutions * rev
     n_fault = fault.samples
     n_after = after_revolutions * rev
-    n = n_warm + n_fault + n_after
-    err = np.empty(n)
+    continuous = _continuous(ctrl)
+    n_warm = None
+    err = []
     bad = 0
     beyond = 0
     stuck_y = 0.0
     w_load = x[X_WL]
-    for k in range(n):
+    w_sum = 0.0
+    w_tail = 0.0
+    w_rev = None  # learned state of the last complete revolution (mean or snapshot)
+    w_before = None
+    k = 0
+    while n_warm is None or k < n_warm + n_fault + n_after:
+        if k % rev == 0 and k > 0:
+            w_now = w_sum / rev if continuous else _weight_block(ctrl)
+            w_sum = 0.0
+            if n_warm is None and k >= warm_revolutions * rev:
+                moved = _relative(w_now, w_rev) if w_rev is not None else math.inf
+                if moved <= converged or k >= max_warm_revolutions * rev:
+                    n_warm = k
+                    w_before = w_now
+            w_rev = w_now
         q, _, _ = physical_motion(pp, x)
         y = physical_measure(pp, x)
         r = TORQUE
-        err[k] = r - y
+        err.append(r - y)
         rr, yy, qq = r, y, q
-        in_fault = n_warm <= k < n_warm + n_fault
+        in_fault = n_warm is not None and n_warm <= k < n_warm + n_fault
         if k == n_warm:
             stuck_y = y
-            w_before = _weight_block(ctrl)
         if fault.channel == "reversal" and in_fault:
             x[X_WL] = w_load * math.cos(math.pi * (k - n_warm + 1) / n_fault)
-        elif fault.mode == "lasting" and k >= n_warm:
+        elif fault.mode == "lasting" and n_warm is not None and k >= n_warm:
             qq = q + fault.value
         elif in_fault:
             if fault.mode == "stuck":
@@ -136,10 +169,22 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3, *
         if abs(u) > limit:
             beyond += 1
         physical_advance(pp, x, u, r, dt, False)
+        if continuous:
+            block = _weight_block(ctrl)
+            w_sum = w_sum + block
+            if n_warm is not None and k >= n_warm + n_fault + n_after - rev:
+                w_tail = w_tail + block
+        k += 1
+    err = np.asarray(err)
     before = float(np.sqrt(np.mean(err[n_warm - rev:n_warm] ** 2)))
     a = n_warm + n_fault + rev
     after = float(np.sqrt(np.mean(err[a:a + rev] ** 2)))
-    w_after = _weight_block(ctrl)
-    norm = float(np.linalg.norm(w_before))
-    change = float(np.linalg.norm(w_after - w_before) / norm) if norm > 0 else 0.0
-    return FaultOutcome(n, bad, beyond, before, after, change, ctrl.status())
+    w_after = w_tail / rev if continuous else _weight_block(ctrl)
+    change = _relative(w_after, w_before)
+    return FaultOutcome(k, bad, beyond, before, after, change, ctrl.status())
+
+
+def _relative(w, ref) -> float:
+    """||w - ref|| / ||ref|| (0 when ref is zero: nothing learned)."""
+    norm = float(np.linalg.norm(ref))
+    return float(np.linalg.norm(w - ref) / norm) if norm > 0 else 0.0

@@ -11,15 +11,23 @@ One rule set for every kind (issue 12, items 1-2). A sample (r, y, q_m) is
 * y stayed bit-identical for ``stuck_ms`` (``P_STUCK_N`` samples) while the
   command changed (by more than ``P_STUCK_DU``).
 
-An invalid sample is fed to no filter and no learner: the filters advance on
-the last valid r, y, q_m (the internal model on the applied command), so the
-command is computed from them; no revolution is learned from that contains
-an invalid sample or one of the ``4 x fault_ms`` after it (the filters'
-transient). After ``fault_ms`` of consecutive invalid samples the controller
-is in **fault**: the command ramps to zero within 10 ms. The first valid
-sample ends the fault: the filters are re-initialized (IMC at rest, the DOB's
-filters at their steady state for the measured torque), the command ramps
-back in over 10 ms, the learned weights are kept.
+An invalid sample is fed to no filter and no learner. The command is computed
+from the last valid values: the reference, the disturbance estimate
+d = y - y_model of the IMC (held; the measurement the filters then see is the
+internal model's prediction y_model + d, so the internal model, which is
+driven by the command actually applied, and the DOB stay consistent with the
+plant) and the angle predicted at the last valid speed (the learned
+feedforward keeps its phase). No revolution is learned from that contains an
+invalid sample or one of the ``4 x fault_ms`` after it (the filters'
+transient); a learner that adapts every sample (``dob-afc``) is frozen as long.
+After ``fault_ms`` of consecutive invalid samples the controller is in
+**fault**: the command ramps to zero within 10 ms. The first valid sample ends
+the fault, bumplessly: the IMC controller's state is scaled by the command's
+scale reached, so u_fb continues from the command applied and returns to the
+full command through K's own step response (which cancels the actuator's
+resonance instead of exciting it, as a ramp would); the learned feedforward
+ramps back in over 40 ms (``RAMP_IN_S``: four times the fault ramp, so that
+it hardly excites the actuator's 33 Hz resonance); the learned weights are kept.
 
 A q_m offset that lasts (``P_REHOME_N`` samples moving consistently among
 themselves, e.g. an encoder re-homed by a whole number of turns) is taken as
@@ -42,6 +50,7 @@ from .layout import (
     P_MAX_DQ,
     P_MAX_U,
     P_MAX_Y,
+    P_RAMP_IN_STEP,
     P_RAMP_STEP,
     P_REHOME_N,
     P_STUCK_DU,
@@ -50,6 +59,7 @@ from .layout import (
     S_FAULT,
     S_GAP,
     S_HAVE_VALID,
+    S_HOLD_D,
     S_INIT,
     S_INVALID,
     S_LIMITED,
@@ -64,6 +74,7 @@ from .layout import (
     S_STUCK_N,
     S_STUCK_UHI,
     S_STUCK_ULO,
+    S_VALID_DQ,
     S_VALID_Q,
     S_VALID_R,
     S_VALID_Y,
@@ -75,6 +86,7 @@ from .layout import (
     W_URAW,
     W_VALID,
     W_Y,
+    W_YM,
 )
 
 __all__ = ["guard_inputs", "guard_command", "guard_update", "Q_LIMIT", "VALID", "REHOMED"]
@@ -115,6 +127,7 @@ def guard_inputs(pf, s, work, r, y, q):
         rr = s[S_VALID_R]
         yy = s[S_VALID_Y]
         qq = s[S_VALID_Q]
+        qq += (s[S_GAP] + 1.0) * s[S_VALID_DQ]  # the angle predicted at the last speed
     work[W_R] = rr
     work[W_Y] = yy
     work[W_Q] = qq
@@ -125,8 +138,15 @@ def guard_inputs(pf, s, work, r, y, q):
 def guard_command(pf, s, work, u_raw, u_fb):
     """Limit and ramp the command; ``W_UIN`` is its feedback part (no state change)."""
     work[W_URAW] = u_raw
-    u = clamp(u_raw, pf[P_MAX_U])
     ramp = s[S_RAMP]
+    if ramp < 1.0 and s[S_FAULT] == 0.0:
+        # resuming: the feedback continues from its (scaled) state, the rest ramps back in
+        v = u_fb + ramp * (u_raw - u_fb)
+        u = clamp(v, pf[P_MAX_U])
+        work[W_UIN] = u_fb if u == v else u - ramp * clamp(u_raw - u_fb, pf[P_MAX_U])
+        work[W_U] = u
+        return u
+    u = clamp(u_raw, pf[P_MAX_U])
     if u == u_raw and ramp == 1.0:
         work[W_UIN] = u_fb
     else:
@@ -191,16 +211,21 @@ def guard_update(pf, s, work, y, q):
     if s[S_FAULT] != 0.0:
         s[S_FAULT] = 0.0
         resumed = True
-    if s[S_RAMP] < 1.0:
-        s[S_RAMP] = min(s[S_RAMP] + pf[P_RAMP_STEP], 1.0)
+    if s[S_RAMP] < 1.0:  # the learned feedforward ramps back in (u_fb continues, see above)
+        s[S_RAMP] = min(s[S_RAMP] + pf[P_RAMP_IN_STEP], 1.0)
     if s[S_SETTLE] > 0.0:
         s[S_SETTLE] -= 1.0
         s[S_ENTRY_VALID] = 0.0
     gap = s[S_GAP]
     s[S_GAP] = 0.0
     s[S_INVALID] = 0.0
+    if s[S_HAVE_VALID] != 0.0 and flag != REHOMED:
+        s[S_VALID_DQ] = (work[W_Q] - s[S_VALID_Q]) / (gap + 1.0)
+    else:
+        s[S_VALID_DQ] = 0.0
     s[S_HAVE_VALID] = 1.0
     s[S_VALID_R] = work[W_R]
     s[S_VALID_Y] = work[W_Y]
     s[S_VALID_Q] = work[W_Q]
+    s[S_HOLD_D] = work[W_Y] - work[W_YM]
     return True, resumed, gap

@@ -46,7 +46,6 @@ from .layout import (
     I_NMAP,
     I_NORD,
     I_NSPEED,
-    I_NX,
     I_SCHED,
     I_SIGNAL,
     I_STORE,
@@ -62,12 +61,16 @@ from .layout import (
     S_CELL,
     S_ENTRY,
     S_ENTRY_VALID,
+    S_GAP,
+    S_HOLD_D,
     S_INIT,
     S_LAST_SPEED,
     S_NSAMP,
     S_NUPD,
     S_PREV_SPEED,
     S_QPREV,
+    S_RAMP,
+    S_SETTLE,
     W_DHAT,
     W_E,
     W_EVENT,
@@ -77,10 +80,10 @@ from .layout import (
     W_UFB,
     W_UFF,
     W_UIN,
+    W_VALID,
     W_Y,
     W_YM,
     off_alpha,
-    off_bank_dc,
     off_gain_im,
     off_gain_re,
     off_gain_speeds,
@@ -91,6 +94,7 @@ from .layout import (
     off_table_signal,
     off_weight_acc,
     off_weights,
+    off_weights_entry,
 )
 from .map_kernel import map_bin_width, map_lookup, map_store
 from .schedule_kernel import (
@@ -103,7 +107,6 @@ from .schedule_kernel import (
 )
 from .stages import (
     DOB_IN_LOOP,
-    DOB_NONE,
     DOB_OBSERVER,
     SIGNAL_DHAT,
     SIGNAL_ERROR,
@@ -121,17 +124,30 @@ FASTMATH = {"contract", "arcp", "reassoc", "nsz"}
 
 
 @nb.njit(cache=True, inline="always")
-def _imc_output(A, B, C, D, order, X, r, y, work):
+def _imc_output(A, B, C, D, order, X, r, y, work, hold, d_held):
+    """u_fb of eqs. (3)-(4); returns it and the y the filters are fed.
+
+    On an invalid sample (``hold``) the disturbance estimate y - y_m is held
+    at its last valid value ``d_held`` and the measurement is the model's
+    prediction y_m + d_held: the IMC, the internal model and the DOB stay
+    consistent with the command actually applied (a fault's ramp included).
+    """
     ymx = bank_output(A, B, C, D, order, X, F_MODEL, 0.0)
     kx = bank_output(A, B, C, D, order, X, F_K, 0.0)
     dk = D[F_K]
     dm = D[F_MODEL]
-    u_fb = (kx + dk * (r - y + ymx)) / (1.0 - dk * dm)
-    y_m = ymx + dm * u_fb
+    if hold:
+        u_fb = kx + dk * (r - d_held)
+        y_m = ymx + dm * u_fb
+        y = y_m + d_held
+    else:
+        u_fb = (kx + dk * (r - y + ymx)) / (1.0 - dk * dm)
+        y_m = ymx + dm * u_fb
     work[W_UFB] = u_fb
     work[W_YM] = y_m
     work[W_E] = r - y + y_m
-    return u_fb
+    work[W_Y] = y
+    return u_fb, y
 
 
 @nb.njit(cache=True, inline="always")
@@ -186,7 +202,8 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
     """
     store = pi[I_STORE]
     r, y, q = guard_inputs(pf, s, work, r, y, q)
-    u_fb = _imc_output(A, B, C, D, order, X, r, y, work)
+    hold = work[W_VALID] == 0.0
+    u_fb, y = _imc_output(A, B, C, D, order, X, r, y, work, hold, s[S_HOLD_D])
     u_ff = 0.0
     u = u_fb
     if pi[I_DOB] == DOB_IN_LOOP:
@@ -380,17 +397,35 @@ def _table_reset_acc(pi, s):
 
 
 @nb.njit(cache=True, inline="always")
-def _reinit_filters(pf, pi, X, dob, y):
-    """After a fault: the IMC loop at rest (the command was ramped to zero), the DOB's
-    filters at their steady state for the measured torque y (Q_do acting on a zero command)."""
-    for f in range(X.shape[0]):
-        for i in range(X.shape[1]):
-            X[f, i] = 0.0
-    if dob != DOB_NONE:
-        nx = pi[I_NX]
-        dc = off_bank_dc(pi) + F_QY * nx
-        for i in range(nx):
-            X[F_QY, i] = pf[dc + i] * y
+def _store_entry_weights(pi, s):
+    """Weights adapted every sample: keep their value at the revolution's entry."""
+    nord, w, _ = _fourier_offsets(pi)
+    e = off_weights_entry(pi)
+    for j in range(2 * nord):
+        s[e + j] = s[w + j]
+
+
+@nb.njit(cache=True, inline="always")
+def _restore_entry_weights(pi, s):
+    """Weights adapted every sample: back to their value at the revolution's entry (invalid
+    data in the revolution, e.g. a stuck y before it was detected, is not learned from)."""
+    nord, w, _ = _fourier_offsets(pi)
+    e = off_weights_entry(pi)
+    for j in range(2 * nord):
+        s[w + j] = s[e + j]
+
+
+@nb.njit(cache=True, inline="always")
+def _resume_filters(X, ramp):
+    """After a fault: the IMC controller's state scaled by the command's scale reached.
+
+    The internal model and the DOB were fed the applied command and the model's
+    prediction of y throughout, so they are consistent with the plant; K's
+    state times ``ramp`` makes u_fb continue from the applied command, and its
+    return to the full command is K's own (resonance-cancelling) step response.
+    """
+    for i in range(X.shape[1]):
+        X[F_K, i] *= ramp
 
 
 @nb.njit(cache=True, inline="always")
@@ -404,6 +439,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """
     store = pi[I_STORE]
     work[W_EVENT] = 0.0
+    ramp = s[S_RAMP]
     valid, resumed, gap = guard_update(pf, s, work, y, q)
     # the filters advance on the values the command used (the last valid ones on an invalid
     # sample); an invalid sample is never learned from
@@ -412,7 +448,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     q = work[W_Q]
     dob = pi[I_DOB]
     if resumed:
-        _reinit_filters(pf, pi, X, dob, y)
+        _resume_filters(X, ramp)
     u_fb = work[W_UIN]  # the feedback part of the applied (limited) command
     bank_update(A, B, C, D, order, X, F_K, work[W_E], tmp)
     bank_update(A, B, C, D, order, X, F_MODEL, u_fb, tmp)
@@ -426,6 +462,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         bank_update(A, B, C, D, order, X, F_QU, u_fb, tmp)
         bank_update(A, B, C, D, order, X, F_QY, y, tmp)
         work[W_DHAT] = d_hat
+    if not valid and pi[I_CONTINUOUS] and s[S_GAP] == 1.0:
+        _restore_entry_weights(pi, s)  # as the per-revolution learners, drop this revolution
     if store == STORE_NONE or not valid:
         return 0
     if s[S_INIT] == 0.0:
@@ -446,7 +484,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         nord, w, _ = _fourier_offsets(pi)
         mo = off_orders(pi)
         acc = off_weight_acc(pi)
-        g = pf[P_GAIN] * dt
+        # frozen while the filters settle after invalid data, as the per-revolution learners
+        g = pf[P_GAIN] * dt if s[S_SETTLE] <= 0.0 else 0.0
         for j in range(nord):
             m = pf[mo + j]
             c = math.cos(m * q)
@@ -491,6 +530,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         event = 1
     if store == STORE_FOURIER:
         _fourier_reset_acc(pi, s)
+        if not per_revolution:
+            _store_entry_weights(pi, s)
     elif store == STORE_TABLE:
         _table_reset_acc(pi, s)
     s[S_ENTRY] = boundary

@@ -52,6 +52,8 @@ __all__ = [
     "P_SUP_REVS",
     "P_SUP_GROWTH",
     "P_SUP_FLOOR",
+    "P_SUP_JUMP",
+    "P_RAMP_IN_STEP",
     "N_FIXED_FLOATS",
     "S_ENTRY",
     "S_ENTRY_VALID",
@@ -98,6 +100,8 @@ __all__ = [
     "S_N_TRIPS",
     "S_N_REHOMED",
     "S_N_EVENTS",
+    "S_HOLD_D",
+    "S_VALID_DQ",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -160,6 +164,8 @@ __all__ = [
     "len_sup_gain",
     "off_sup_events",
     "len_sup_events",
+    "off_weights_entry",
+    "len_weights_entry",
     "state_size",
 ]
 
@@ -250,6 +256,10 @@ P_SUP_REVS = 19
 P_SUP_GROWTH = 20
 #: supervisor: error below which no growth counts, Nm
 P_SUP_FLOOR = 21
+#: supervisor: growth factor in one revolution that trips at once (0: off)
+P_SUP_JUMP = 22
+#: guard: scale change per sample of the learned feedforward's ramp back in after a fault (dt / 40 ms)
+P_RAMP_IN_STEP = 23
 #: length of the fixed part of floats
 N_FIXED_FLOATS = 28
 
@@ -344,6 +354,10 @@ S_N_TRIPS = 42
 S_N_REHOMED = 43
 #: supervisor: events recorded in sup_events
 S_N_EVENTS = 44
+#: guard: disturbance estimate y - y_model of the last valid sample, Nm
+S_HOLD_D = 45
+#: guard: q_m change per sample at the last valid sample, rad (invalid samples use the angle predicted from it)
+S_VALID_DQ = 46
 #: length of the fixed part of state
 N_FIXED_STATES = 48
 
@@ -440,7 +454,7 @@ def len_alpha(pi):
 
 @nb.njit(cache=True, inline="always")
 def off_bank_dc(pi):
-    """Start of bank_dc in floats: DC steady state per unit input of each bank filter, (I - A)^-1 B (the resume after a fault)."""
+    """Start of bank_dc in floats: DC steady state per unit input of each bank filter, (I - A)^-1 B."""
     return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 2 * pi[I_NORD] * pi[I_NSPEED]
 
 
@@ -661,6 +675,18 @@ def len_sup_events(pi):
 
 
 @nb.njit(cache=True, inline="always")
+def off_weights_entry(pi):
+    """Start of weights_entry in state: weights adapted every sample (dob-afc): their value when the revolution was entered, restored on invalid data."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_weights_entry(pi):
+    """Length of weights_entry in state (CONTINUOUS*2*NORD)."""
+    return 2 * pi[I_CONTINUOUS] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
 def state_size(pi):
     """Length of the state array of a program with these ints."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 2 * pi[I_CONTINUOUS] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]

@@ -39,6 +39,7 @@ from .layout import (
     P_MAX_DQ,
     P_MAX_U,
     P_MAX_Y,
+    P_RAMP_IN_STEP,
     P_RAMP_STEP,
     P_REHOME_N,
     P_SCHED_FORGET,
@@ -50,6 +51,7 @@ from .layout import (
     P_STUCK_N,
     P_SUP_FLOOR,
     P_SUP_GROWTH,
+    P_SUP_JUMP,
     P_SUP_REVS,
     P_WMAX,
     S_NUPD,
@@ -64,7 +66,8 @@ from .stages import STORE_TABLE
 
 __all__ = ["ControllerProgram", "Controller", "Schedule", "Safety", "build_program",
            "runtime_status", "fault_counters",
-           "SUPERVISOR_GROWTH", "SUPERVISOR_FLOOR", "SUPERVISOR_FLOOR_TABLE", "RAMP_S"]
+           "SUPERVISOR_GROWTH", "SUPERVISOR_FLOOR", "SUPERVISOR_FLOOR_TABLE",
+           "SUPERVISOR_JUMP", "RAMP_S", "RAMP_IN_S"]
 
 #: Supervisor: relative growth of a revolution's compensation error over the last one's that
 #: makes the revolution bad.
@@ -73,7 +76,11 @@ SUPERVISOR_GROWTH = 0.05
 #: (orders of a Fourier learner; the whole signal of a table learner, which carries every order).
 SUPERVISOR_FLOOR = 0.02
 SUPERVISOR_FLOOR_TABLE = 0.1
-#: Duration of the command's ramp to zero in a fault, and back in after it, s.
+#: Supervisor: growth of the error in one revolution that trips at once (0: off).
+SUPERVISOR_JUMP = 0.0
+#: Duration of the learned feedforward's ramp back in after a fault, s.
+RAMP_IN_S = 0.040
+#: Duration of the command's ramp to zero in a fault, s.
 RAMP_S = 0.010
 
 
@@ -309,6 +316,8 @@ class Safety:
         fixed[P_SUP_REVS] = self.supervisor_revolutions
         fixed[P_SUP_GROWTH] = SUPERVISOR_GROWTH
         fixed[P_SUP_FLOOR] = SUPERVISOR_FLOOR * bound
+        fixed[P_SUP_JUMP] = SUPERVISOR_JUMP
+        fixed[P_RAMP_IN_STEP] = min(dt / RAMP_IN_S, 1.0)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -109,6 +109,9 @@ FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 28, (
     ("SUP_REVS", "supervisor: consecutive bad revolutions that trip an order (0: off)"),
     ("SUP_GROWTH", "supervisor: relative growth per revolution of an error that counts"),
     ("SUP_FLOOR", "supervisor: error below which no growth counts, Nm"),
+    ("SUP_JUMP", "supervisor: growth factor in one revolution that trips at once (0: off)"),
+    ("RAMP_IN_STEP", "guard: scale change per sample of the learned feedforward's ramp back in "
+                     "after a fault (dt / 40 ms)"),
 ))
 
 STATE = FixedArray("state", "S_", "N_FIXED_STATES", 48, (
@@ -157,6 +160,9 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 48, (
     ("N_TRIPS", "status: supervisor trips so far"),
     ("N_REHOMED", "status: re-anchorings of the motor angle so far"),
     ("N_EVENTS", "supervisor: events recorded in sup_events"),
+    ("HOLD_D", "guard: disturbance estimate y - y_model of the last valid sample, Nm"),
+    ("VALID_DQ", "guard: q_m change per sample at the last valid sample, rad (invalid samples "
+                 "use the angle predicted from it)"),
 ))
 
 WORK = FixedArray("work", "W_", "N_WORK", 16, (
@@ -192,7 +198,7 @@ BLOCKS = (
     Block("floats", "gain_im", "NSPEED*NORD", "imaginary part of the gain per (speed, order)"),
     Block("floats", "alpha", "NGRID", "circular convolution kernel of the table's alpha"),
     Block("floats", "bank_dc", "4*NX", "DC steady state per unit input of each bank filter, "
-                                       "(I - A)^-1 B (the resume after a fault)"),
+                                       "(I - A)^-1 B"),
     Block("state", "weights", "2*NORD", "learned cos/sin weights per order, Nm"),
     Block("state", "weight_acc", "2*NORD", "their accumulators over the revolution, eq. (12)"),
     Block("state", "table", "NGRID", "angle table of the learned feedforward, Nm"),
@@ -211,6 +217,8 @@ BLOCKS = (
     Block("state", "sup_gain", "NSUP", "supervisor: factor on the learning gain (1, 1/2, 0)"),
     Block("state", "sup_events", "6*NSUP", "supervisor: (revolution, unit, action) of each event "
                                           "(at most two per unit)"),
+    Block("state", "weights_entry", "CONTINUOUS*2*NORD", "weights adapted every sample "
+          "(dob-afc): their value when the revolution was entered, restored on invalid data"),
 )
 
 _FIXED = {a.array: a for a in ARRAYS}

@@ -26,6 +26,7 @@ from .layout import (
     I_SCHED,
     P_SUP_FLOOR,
     P_SUP_GROWTH,
+    P_SUP_JUMP,
     P_SUP_REVS,
     S_N_EVENTS,
     S_N_TRIPS,
@@ -92,6 +93,8 @@ def supervise(pf, pi, s, unit, error, at_bound, table):
         s[c] += 1.0
     else:
         s[c] = 0.0
+    if grew and pf[P_SUP_JUMP] > 0.0 and error > prev * pf[P_SUP_JUMP]:
+        s[c] = max(s[c], pf[P_SUP_REVS])  # a learner that runs away trips at once
     if s[c] < pf[P_SUP_REVS]:
         return 0.0
     s[c] = 0.0

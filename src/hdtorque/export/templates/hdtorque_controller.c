@@ -190,7 +190,8 @@ static void hdt__guard_inputs(hdt_controller *c, hdt_real *r, hdt_real *y, hdt_r
         W[HDT_W_VALID] = R(0.0);
         *r = S[HDT_S_VALID_R];
         *y = S[HDT_S_VALID_Y];
-        *q = S[HDT_S_VALID_Q];
+        /* the angle predicted at the last valid speed */
+        *q = S[HDT_S_VALID_Q] + (S[HDT_S_GAP] + R(1.0)) * S[HDT_S_VALID_DQ];
     }
     W[HDT_W_R] = *r;
     W[HDT_W_Y] = *y;
@@ -200,9 +201,18 @@ static void hdt__guard_inputs(hdt_controller *c, hdt_real *r, hdt_real *y, hdt_r
 /* Limit and ramp the command; W_UIN is its feedback part (no state change). */
 static hdt_real hdt__guard_command(hdt_controller *c, hdt_real u_raw, hdt_real u_fb)
 {
-    hdt_real u = hdt__clamp(u_raw, PF[HDT_P_MAX_U]);
+    hdt_real u;
     hdt_real ramp = S[HDT_S_RAMP];
     W[HDT_W_URAW] = u_raw;
+    if (ramp < R(1.0) && S[HDT_S_FAULT] == R(0.0)) {
+        /* resuming: the feedback continues from its (scaled) state, the rest ramps back in */
+        hdt_real v = u_fb + ramp * (u_raw - u_fb);
+        u = hdt__clamp(v, PF[HDT_P_MAX_U]);
+        W[HDT_W_UIN] = u == v ? u_fb : u - ramp * hdt__clamp(u_raw - u_fb, PF[HDT_P_MAX_U]);
+        W[HDT_W_U] = u;
+        return u;
+    }
+    u = hdt__clamp(u_raw, PF[HDT_P_MAX_U]);
     if (u == u_raw && ramp == R(1.0)) {
         W[HDT_W_UIN] = u_fb;
     } else {
@@ -281,7 +291,7 @@ static int hdt__guard_update(hdt_controller *c, hdt_real y, hdt_real q, int *res
         *resumed = 1;
     }
     if (S[HDT_S_RAMP] < R(1.0)) {
-        hdt_real v = S[HDT_S_RAMP] + PF[HDT_P_RAMP_STEP];
+        hdt_real v = S[HDT_S_RAMP] + PF[HDT_P_RAMP_IN_STEP]; /* the feedforward ramps back in */
         S[HDT_S_RAMP] = v < R(1.0) ? v : R(1.0);
     }
     if (S[HDT_S_SETTLE] > R(0.0)) { /* the filters' transient after invalid data */
@@ -291,30 +301,27 @@ static int hdt__guard_update(hdt_controller *c, hdt_real y, hdt_real q, int *res
     *gap = S[HDT_S_GAP];
     S[HDT_S_GAP] = R(0.0);
     S[HDT_S_INVALID] = R(0.0);
+    if (S[HDT_S_HAVE_VALID] != R(0.0) && flag != HDT__REHOMED) {
+        S[HDT_S_VALID_DQ] = hdt__qdiff(W[HDT_W_Q], S[HDT_S_VALID_Q]) / (*gap + R(1.0));
+    } else {
+        S[HDT_S_VALID_DQ] = R(0.0);
+    }
     S[HDT_S_HAVE_VALID] = R(1.0);
     S[HDT_S_VALID_R] = W[HDT_W_R];
     S[HDT_S_VALID_Y] = W[HDT_W_Y];
     S[HDT_S_VALID_Q] = W[HDT_W_Q];
+    S[HDT_S_HOLD_D] = W[HDT_W_Y] - W[HDT_W_YM];
     return 1;
 }
 
-/* kernels.py: _reinit_filters. After a fault: the IMC loop at rest (the command was ramped
- * to zero), the DOB's filters at their steady state for the measured torque y. */
-static void hdt__reinit_filters(hdt_controller *c, hdt_real y)
+/* kernels.py: _resume_filters. After a fault: the IMC controller's state scaled by the
+ * command's scale reached (the internal model and the DOB stayed consistent with the plant). */
+static void hdt__resume_filters(hdt_controller *c, hdt_real ramp)
 {
-    int f, i;
-    for (f = 0; f < HDT_NF; ++f) {
-        for (i = 0; i < HDT_NMAX; ++i) {
-            c->x[f][i] = R(0.0);
-        }
+    int i;
+    for (i = 0; i < HDT_NMAX; ++i) {
+        c->x[HDT_F_K][i] *= ramp;
     }
-#if HDT_DOB != HDT_DOB_NONE
-    for (i = 0; i < HDT_NX; ++i) {
-        c->x[HDT_F_QY][i] = PF[HDT_OFF_BANK_DC + HDT_F_QY * HDT_NX + i] * y;
-    }
-#else
-    (void)y;
-#endif
 }
 
 #if HDT__LEARNS
@@ -390,6 +397,10 @@ static hdt_real hdt__supervise(hdt_controller *c, int unit, hdt_real error, int 
     } else {
         S[k] = R(0.0);
     }
+    if (grew && PF[HDT_P_SUP_JUMP] > R(0.0) && error > prev * PF[HDT_P_SUP_JUMP]
+        && S[k] < PF[HDT_P_SUP_REVS]) {
+        S[k] = PF[HDT_P_SUP_REVS]; /* a learner that runs away trips at once */
+    }
     if (S[k] < PF[HDT_P_SUP_REVS]) {
         return R(0.0);
     }
@@ -427,17 +438,35 @@ static hdt_real hdt__supervise(hdt_controller *c, int unit, hdt_real error, int 
 
 /* ---- output phase (kernels.py: controller_output) -------------------------------------- */
 
-static hdt_real hdt__imc_output(hdt_controller *c, hdt_real r, hdt_real y)
+/* On an invalid sample (hold) the disturbance estimate y - y_m is held at its last valid value
+ * and *y becomes the model's prediction y_m + d_held (kernels.py: _imc_output). */
+static hdt_real hdt__imc_output(hdt_controller *c, hdt_real r, hdt_real *y, int hold)
 {
     hdt_real ymx = hdt__bank_output(c, HDT_F_MODEL, R(0.0));
     hdt_real kx = hdt__bank_output(c, HDT_F_K, R(0.0));
     hdt_real dk = hdt__design->D[HDT_F_K];
     hdt_real dm = hdt__design->D[HDT_F_MODEL];
-    hdt_real u_fb = (kx + dk * (r - y + ymx)) / (R(1.0) - dk * dm);
-    hdt_real y_m = ymx + dm * u_fb;
+    hdt_real u_fb, y_m;
+#if HDT_SAFE_RUNTIME
+    if (hold) {
+        hdt_real d_held = S[HDT_S_HOLD_D];
+        u_fb = kx + dk * (r - d_held);
+        y_m = ymx + dm * u_fb;
+        *y = y_m + d_held;
+    } else
+#else
+    (void)hold;
+#endif
+    {
+        u_fb = (kx + dk * (r - *y + ymx)) / (R(1.0) - dk * dm);
+        y_m = ymx + dm * u_fb;
+    }
     W[HDT_W_UFB] = u_fb;
     W[HDT_W_YM] = y_m;
-    W[HDT_W_E] = r - y + y_m;
+    W[HDT_W_E] = r - *y + y_m;
+#if HDT_SAFE_RUNTIME
+    W[HDT_W_Y] = *y;
+#endif
     return u_fb;
 }
 
@@ -538,10 +567,12 @@ static hdt_real hdt__table_readout(const hdt_controller *c, hdt_real q)
 static hdt_real hdt__output(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 {
     hdt_real u_fb, u_ff, u;
+    int hold = 0;
 #if HDT_SAFE_RUNTIME
     hdt__guard_inputs(c, &r, &y, &q); /* the last valid values on an invalid sample */
+    hold = W[HDT_W_VALID] == R(0.0);
 #endif
-    u_fb = hdt__imc_output(c, r, y);
+    u_fb = hdt__imc_output(c, r, &y, hold);
     u_ff = R(0.0);
     u = u_fb;
 #if HDT_DOB == HDT_DOB_IN_LOOP
@@ -1003,6 +1034,7 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     hdt_real u_fb, gap = R(0.0);
 #if HDT_SAFE_RUNTIME
     int resumed, valid;
+    hdt_real ramp = S[HDT_S_RAMP];
     W[HDT_W_EVENT] = R(0.0);
     valid = hdt__guard_update(c, y, q, &resumed, &gap);
     /* the filters advance on the values the command used (the last valid ones on an invalid
@@ -1011,7 +1043,7 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     y = W[HDT_W_Y];
     q = W[HDT_W_Q];
     if (resumed) {
-        hdt__reinit_filters(c, y);
+        hdt__resume_filters(c, ramp);
     }
     u_fb = W[HDT_W_UIN]; /* the feedback part of the applied (limited) command */
 #else
@@ -1043,6 +1075,14 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     (void)y;
 #if HDT_SAFE_RUNTIME
     if (!valid) {
+#if HDT__FOURIER && !HDT__PER_REVOLUTION
+        if (S[HDT_S_GAP] == R(1.0)) { /* drop this revolution's adaptation, as the others do */
+            int j;
+            for (j = 0; j < 2 * HDT_NORD; ++j) {
+                S[HDT_OFF_WEIGHTS + j] = S[HDT_OFF_WEIGHTS_ENTRY + j];
+            }
+        }
+#endif
         return 0;
     }
 #else
@@ -1088,8 +1128,13 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #endif
 #if HDT__FOURIER && !HDT__PER_REVOLUTION
     {
-        /* Lu and Lin [5]: weights adapted continuously from the signal */
+        /* Lu and Lin [5]: weights adapted continuously from the signal (frozen while the
+         * filters settle after invalid data) */
+#if HDT_SAFE_RUNTIME
+        hdt_real g = S[HDT_S_SETTLE] <= R(0.0) ? PF[HDT_P_GAIN] * dt : R(0.0);
+#else
         hdt_real g = PF[HDT_P_GAIN] * dt;
+#endif
         int j;
         for (j = 0; j < HDT_NORD; ++j) {
             hdt_real cq, sq;
@@ -1170,6 +1215,14 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     hdt__fourier_reset_acc(c);
 #elif HDT__TABLE
     hdt__table_reset_acc(c);
+#endif
+#if HDT__FOURIER && !HDT__PER_REVOLUTION && HDT_SAFE_RUNTIME
+    { /* the weights adapted every sample, at the revolution's entry */
+        int j;
+        for (j = 0; j < 2 * HDT_NORD; ++j) {
+            S[HDT_OFF_WEIGHTS_ENTRY + j] = S[HDT_OFF_WEIGHTS + j];
+        }
+    }
 #endif
 #if HDT_WRAPPED_ANGLE
     c->entry = boundary;
