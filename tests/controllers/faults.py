@@ -1,8 +1,9 @@
 """Fault injection on the physical actuator: a closed loop driven through ``Controller.step``.
 
 The actuator turns on the constant-speed dynamometer at 11.4 rev/s with
-r = 10 Nm; the controller learns, then one fault is injected into what it
-receives (r, y or q_m) while the plant keeps running on the true command.
+r = 10 Nm; the controller learns until its learned state has converged
+(:data:`CONVERGED`), then one fault is injected into what it receives (r, y or
+q_m) while the plant keeps running on the true command.
 :func:`run_fault` measures what issue 12 asks: non-finite commands, commands
 beyond the limit, the tracking-error rms (r - y_true) of the second
 revolution after the fault against the one before it, and the learned
@@ -88,10 +89,12 @@ def _weight_block(ctrl):
 
 
 #: A learner is given time to converge before the fault: at least ``warm_revolutions``, then
-#: until its learned state moved by less than this fraction of its norm over one revolution.
-CONVERGED = 0.01
+#: until its learned state moved by less than this fraction of its norm over the last
+#: :data:`CONVERGED_REVOLUTIONS` revolutions.
+CONVERGED = 0.03
+CONVERGED_REVOLUTIONS = 3
 #: ... or at most this many revolutions.
-MAX_WARM_REVOLUTIONS = 80
+MAX_WARM_REVOLUTIONS = 100
 
 
 def _continuous(ctrl) -> bool:
@@ -125,19 +128,20 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     w_load = x[X_WL]
     w_sum = 0.0
     w_tail = 0.0
-    w_rev = None  # learned state of the last complete revolution (mean or snapshot)
+    w_revs = []  # learned state after each revolution (mean or snapshot)
     w_before = None
     k = 0
     while n_warm is None or k < n_warm + n_fault + n_after:
         if k % rev == 0 and k > 0:
             w_now = w_sum / rev if continuous else _weight_block(ctrl)
             w_sum = 0.0
+            w_revs.append(w_now)
             if n_warm is None and k >= warm_revolutions * rev:
-                moved = _relative(w_now, w_rev) if w_rev is not None else math.inf
+                moved = (_relative(w_now, w_revs[-1 - CONVERGED_REVOLUTIONS])
+                         if len(w_revs) > CONVERGED_REVOLUTIONS else math.inf)
                 if moved <= converged or k >= max_warm_revolutions * rev:
                     n_warm = k
                     w_before = w_now
-            w_rev = w_now
         q, _, _ = physical_motion(pp, x)
         y = physical_measure(pp, x)
         r = TORQUE

@@ -19,7 +19,9 @@ driven by the command actually applied, and the DOB stay consistent with the
 plant) and the angle predicted at the last valid speed (the learned
 feedforward keeps its phase). No revolution is learned from that contains an
 invalid sample or one of the ``4 x fault_ms`` after it (the filters'
-transient); a learner that adapts every sample (``dob-afc``) is frozen as long.
+transient); a learner that adapts every sample (``dob-afc``) drops what it
+adapted since the revolution began at the first invalid sample of a gap (a
+stuck y is only seen after ``stuck_ms``).
 After ``fault_ms`` of consecutive invalid samples the controller is in
 **fault**: the command ramps to zero within 10 ms. The first valid sample ends
 the fault, bumplessly: the IMC controller's state is scaled by the command's

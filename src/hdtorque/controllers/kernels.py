@@ -70,7 +70,6 @@ from .layout import (
     S_PREV_SPEED,
     S_QPREV,
     S_RAMP,
-    S_SETTLE,
     W_DHAT,
     W_E,
     W_EVENT,
@@ -484,8 +483,9 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         nord, w, _ = _fourier_offsets(pi)
         mo = off_orders(pi)
         acc = off_weight_acc(pi)
-        # frozen while the filters settle after invalid data, as the per-revolution learners
-        g = pf[P_GAIN] * dt if s[S_SETTLE] <= 0.0 else 0.0
+        # (not frozen while the filters settle: its weights move within a revolution as part of
+        # the compensation, frozen they would be stale; invalid data is dropped, see below)
+        g = pf[P_GAIN] * dt
         for j in range(nord):
             m = pf[mo + j]
             c = math.cos(m * q)

@@ -77,7 +77,7 @@ SUPERVISOR_GROWTH = 0.05
 SUPERVISOR_FLOOR = 0.02
 SUPERVISOR_FLOOR_TABLE = 0.1
 #: Supervisor: growth of the error in one revolution that trips at once (0: off).
-SUPERVISOR_JUMP = 0.0
+SUPERVISOR_JUMP = 1.5
 #: Duration of the learned feedforward's ramp back in after a fault, s.
 RAMP_IN_S = 0.040
 #: Duration of the command's ramp to zero in a fault, s.

@@ -1128,13 +1128,8 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #endif
 #if HDT__FOURIER && !HDT__PER_REVOLUTION
     {
-        /* Lu and Lin [5]: weights adapted continuously from the signal (frozen while the
-         * filters settle after invalid data) */
-#if HDT_SAFE_RUNTIME
-        hdt_real g = S[HDT_S_SETTLE] <= R(0.0) ? PF[HDT_P_GAIN] * dt : R(0.0);
-#else
+        /* Lu and Lin [5]: weights adapted continuously from the signal */
         hdt_real g = PF[HDT_P_GAIN] * dt;
-#endif
         int j;
         for (j = 0; j < HDT_NORD; ++j) {
             hdt_real cq, sq;
