@@ -125,3 +125,20 @@ def test_memory_table_coefficients_match_the_feedforward(capsys):
     a, b = revolution_bounds(run.result.q_m)[-1]
     amp = order_amplitudes(run.result.q_m[a:b + 1], run.result.u_ff[a:b + 1], [2])[0]
     assert amp == pytest.approx((last["cos"] ** 2 + last["sin"] ** 2) ** 0.5, rel=0.05)
+
+
+def test_a_loop_held_at_the_command_limit_is_reported(capsys):
+    # imc at wc = 20000 fails condition (8); the safe runtime holds it at +-max_command_nm
+    # (|y_true| stays below max_measurement_nm: not diverged by the rule), and says so
+    code, out, err = run(capsys, "simulate", "quasi-constant", "--controller", "imc", "--json",
+                         "--set", "scenario.revolutions=6", "--set", "controller.wc=20000")
+    assert code == 0
+    d = json.loads(out)
+    assert d["diverged"] is False
+    samples = round(d["sim_time_s"] / 1.024e-4)
+    assert d["faults"]["limited_commands"] > 0.5 * samples  # at the limit nearly always
+    assert any("at its limit" in w for w in d["warnings"])
+    assert "warning: the command was at its limit" in err
+    code, out, err = run(capsys, "simulate", "quasi-constant", "--controller", "imc", "--json",
+                         "--set", "scenario.revolutions=3")
+    assert json.loads(out)["warnings"] == [] and "at its limit" not in err

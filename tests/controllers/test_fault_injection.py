@@ -2,8 +2,10 @@
 
 Each fault of :data:`faults.FAULTS` is injected into a learned closed loop:
 no command may be non-finite or beyond ``max_command_nm``; the second
-revolution after the fault tracks within 1.5x the revolution before it; the
-learned weights stay within 10 % of theirs. ``make test`` runs a short set;
+revolution after the fault (the window [end of the fault + 1 revolution, + 2
+revolutions]) tracks within 1.5x the revolution before the fault (rms of
+r - y_true); the learned weights stay within 10 % of theirs, the learner having
+converged before the fault. ``make test`` runs a short set;
 ``make check-long`` (marker ``long``) every fault on every kind, more than
 1e6 closed-loop steps in total.
 """
@@ -16,27 +18,27 @@ from hdtorque.controllers import registry
 SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump-plus-1000")
 
 
-#: Not met yet (measured, see the branch's report): after a fault of 10 ms or more the
-#: command's ramp to zero and back leaves a transient of the lightly damped actuator that
-#: lasts beyond 2 revolutions; rlc-error's table still moves by 20-40 % per few revolutions
-#: after 12-20 revolutions on this bench, fault or not; dob-afc's weights adapt every sample
-#: (two snapshots differ by the ripple they follow); dob-rlc-memory's table moved 10.3 % after
-#: a 5 ms NaN burst.
-KNOWN_GAPS = "after a fault entry, rlc-error's or dob-afc's weights, or a table within 15 %"
+#: Not met (measured, see the branch's report): after a fault entry the command's 10 ms ramp
+#: to zero (fixed by the issue) sets the actuator's 33 Hz resonance ringing (damping 0.068,
+#: decay time 72 ms); the IMC keeps the plant's poles (it cannot damp that ringing), so about
+#: a third of it is left in the second revolution after the fault. A loop that tracks to
+#: 0.03 Nm rms (dob-rlc-memory, converged) is then 2-6x its pre-fault rms there, while
+#: imc, dob-rlc, dob-rlc-pc, dob-feedback stay within 1.5x.
+RINGING = ("after a fault entry the 10 ms ramp to zero leaves the actuator's lightly damped "
+           "resonance ringing beyond 2 revolutions")
 
 
 def _check(name, fault, out):
     assert out.non_finite_commands == 0
     assert out.beyond_limit == 0
-    problems = []
+    if registry.kind(name).stages.learns:
+        assert out.weight_change <= 0.10, f"{name}/{fault.name}: weights moved " \
+                                          f"{out.weight_change:.1%}"
     if not out.rms_after <= 1.5 * out.rms_before:
-        problems.append(f"rms {out.rms_before:.4f} -> {out.rms_after:.4f} Nm")
-    if registry.kind(name).stages.learns and not out.weight_change <= 0.10:
-        problems.append(f"weights moved {out.weight_change:.1%}")
-    if problems and (out.status["fault_entries"] > 0 or name in ("rlc-error", "dob-afc")
-                     or out.weight_change <= 0.15):
-        pytest.xfail(f"{name}/{fault.name}: {', '.join(problems)} ({KNOWN_GAPS})")
-    assert not problems, f"{name}/{fault.name}: {', '.join(problems)}"
+        msg = f"{name}/{fault.name}: rms {out.rms_before:.4f} -> {out.rms_after:.4f} Nm"
+        if out.status["fault_entries"] > 0:
+            pytest.xfail(f"{msg} ({RINGING})")
+        raise AssertionError(msg)
 
 
 @pytest.mark.parametrize("fault", [f for f in FAULTS if f.name in SHORT], ids=lambda f: f.name)

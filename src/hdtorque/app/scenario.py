@@ -31,7 +31,7 @@ from ..controllers.pc_loop_gain import LoadOperatingPoints, operating_points
 from ..errors import ConfigError
 from ..plant.physical import PhysicalActuator
 from ..sim.reference import Reference
-from ..sim.result import SimulationResult
+from ..sim.result import SimulationResult, runtime_warnings
 from ..sim.run import simulate
 from .preflight import check_scenario_size
 
@@ -194,7 +194,8 @@ class ScenarioRun:
              "diverged": res.diverged, "diverged_at_revolution": self.diverged_at_revolution,
              "sim_time_s": res.sim_time_s, "wall_s": res.wall_s,
              "real_time_factor": res.real_time_factor, "faults": dict(res.faults),
-             "supervisor_events": [dict(e) for e in res.supervisor_events]}
+             "supervisor_events": [dict(e) for e in res.supervisor_events],
+             "warnings": runtime_warnings(res)}
         if self.design.name in registry.learning_kinds():
             d["learned_weights"] = learned_weights(self)
         return d

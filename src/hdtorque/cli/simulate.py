@@ -47,6 +47,7 @@ def simulate_command(
     warn(scenario_warnings(built))
     run = run_scenario(built, trace=trace or plot)
     data = run.to_dict()
+    warn(data["warnings"])  # what the safe runtime held back (a saturated or faulting loop)
     if result_file:
         write_output(result_file[0], to_json(data, indent=1))
     if plot:

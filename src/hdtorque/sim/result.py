@@ -8,7 +8,10 @@ import numpy as np
 
 from ..errors import DataError
 
-__all__ = ["SimulationResult"]
+__all__ = ["SimulationResult", "runtime_warnings", "LIMITED_SHARE"]
+
+#: Share of the samples with a limited command beyond which a run is reported as saturated.
+LIMITED_SHARE = 0.01
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -114,3 +117,38 @@ class SimulationResult:
             for f in ("t", "q_m", "speed", "r", "y", "u", "u_ff", "d_hat"):
                 d[f] = getattr(self, f).tolist()
         return d
+
+
+def runtime_warnings(result: SimulationResult) -> list:
+    """What the safe runtime held back in a run, as warnings (empty on a nominal run).
+
+    A simulation injects no faulty sample, so any invalid sample means the loop
+    itself produced measurements the guard refused (a torque beyond
+    ``max_measurement_nm``, a stuck sensor), and a command at its limit on more
+    than :data:`LIMITED_SHARE` of the samples means the loop saturates. Either
+    is how an unstable loop shows when the runtime holds it (a limit cycle at
+    the command limit, or a fault cycle) instead of letting it diverge; the
+    run's ``diverged`` keeps its definition (|y_true| > ``max_measurement_nm``
+    or a non-finite state).
+
+    Examples
+    --------
+    >>> r = SimulationResult(np.zeros((0, 0)), 1e-4, "imc", None, wall_s=1.0,
+    ...                      samples=1000, faults={"invalid_samples": 0, "fault_entries": 0,
+    ...                      "limited_commands": 1000, "supervisor_trips": 0})
+    >>> runtime_warnings(r)[0][:44]
+    'the command was at its limit on 100 % of the'
+    """
+    f = result.faults
+    out = []
+    n = max(int(result.samples), 1)
+    if f.get("invalid_samples", 0) or f.get("fault_entries", 0):
+        out.append(f"the guard refused {f['invalid_samples']} samples and entered fault "
+                   f"{f['fault_entries']} times: the loop produced measurements it cannot trust "
+                   f"(an unstable loop held in a fault cycle?)")
+    limited = f.get("limited_commands", 0)
+    if limited > LIMITED_SHARE * n:
+        out.append(f"the command was at its limit on {100 * limited / n:.0f} % of the samples "
+                   f"({limited} of {n}): the loop saturates (an unstable loop held at the "
+                   f"command limit?)")
+    return out
