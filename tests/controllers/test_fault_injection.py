@@ -18,14 +18,14 @@ from hdtorque.controllers import registry
 SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump-plus-1000")
 
 
-#: Not met (measured, see the branch's report): after a fault entry the command's 10 ms ramp
+#: Not met after a fault entry (measured, see the branch's report): the command's 10 ms ramp
 #: to zero (fixed by the issue) sets the actuator's 33 Hz resonance ringing (damping 0.068,
 #: decay time 72 ms); the IMC keeps the plant's poles (it cannot damp that ringing), so about
-#: a third of it is left in the second revolution after the fault. A loop that tracks to
-#: 0.03 Nm rms (dob-rlc-memory, converged) is then 2-6x its pre-fault rms there, while
-#: imc, dob-rlc, dob-rlc-pc, dob-feedback stay within 1.5x.
-RINGING = ("after a fault entry the 10 ms ramp to zero leaves the actuator's lightly damped "
-           "resonance ringing beyond 2 revolutions")
+#: a third of it is left in the second revolution after the fault: a loop that tracks to
+#: 0.03 Nm rms (dob-rlc-memory, converged) is then 2-7x its pre-fault rms there (imc,
+#: dob-rlc, dob-rlc-pc, rlc-error, dob-feedback stay within 1.5x). dob-afc's weights move
+#: within a revolution as part of its compensation: 10 ms of them held leave it 1.5-1.9x.
+KNOWN_GAP = "not met after a fault entry, see the comment above"
 
 
 def _check(name, fault, out):
@@ -37,7 +37,7 @@ def _check(name, fault, out):
     if not out.rms_after <= 1.5 * out.rms_before:
         msg = f"{name}/{fault.name}: rms {out.rms_before:.4f} -> {out.rms_after:.4f} Nm"
         if out.status["fault_entries"] > 0:
-            pytest.xfail(f"{msg} ({RINGING})")
+            pytest.xfail(f"{msg} ({KNOWN_GAP})")
         raise AssertionError(msg)
 
 
@@ -55,8 +55,14 @@ def test_fault_is_survived(name, fault):
 @pytest.mark.parametrize("name", registry.names())
 def test_every_fault_is_survived(name):
     steps = 0
-    for fault in FAULTS:
+    gaps = []
+    for fault in FAULTS:  # every fault is checked; the known gaps are reported together
         out = run_fault(name, fault)
         steps += out.steps
-        _check(name, fault, out)
+        try:
+            _check(name, fault, out)
+        except pytest.xfail.Exception as gap:
+            gaps.append(str(gap))
     assert steps * len(registry.names()) >= 1_000_000
+    if gaps:
+        pytest.xfail("; ".join(gaps))
