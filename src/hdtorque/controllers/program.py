@@ -76,7 +76,10 @@ SUPERVISOR_GROWTH = 0.05
 #: (orders of a Fourier learner; the whole signal of a table learner, which carries every order).
 SUPERVISOR_FLOOR = 0.02
 SUPERVISOR_FLOOR_TABLE = 0.1
-#: Supervisor: growth of the error in one revolution that trips at once (0: off).
+#: Supervisor: growth of the error in one revolution that trips at once (0: off). An
+#: over-inverting learner grows 2-10x per revolution and diverges before three bad
+#: revolutions (dob-rlc-pc at pc_gamma 2.2 and 3, or with the inertias x0.7); the demo's
+#: errors above the floor never grow more than 1.04x in a revolution.
 SUPERVISOR_JUMP = 1.5
 #: Duration of the learned feedforward's ramp back in after a fault, s.
 RAMP_IN_S = 0.040
