@@ -24,6 +24,10 @@ def test_an_invalid_sample_feeds_no_learner(name):
     ints = ctrl.program.ints
     w = slice(layout.off_weights(ints), layout.off_weights(ints) + 2 * int(ints[layout.I_NORD]))
     weights = ctrl.learned_state()[w]
+    if registry.kind(name).stages.continuous:
+        # adapted every sample: the revolution's adaptation is dropped (back to its entry value)
+        e = layout.off_weights_entry(ints)
+        weights = ctrl.learned_state()[e:e + 2 * int(ints[layout.I_NORD])]
     q = ctrl.learned_state()[layout.S_VALID_Q]
     for r, y, qq in ((5.0, math.nan, q), (math.inf, 5.0, q), (5.0, 5.0, math.nan),
                      (5.0, 1e3, q), (5.0, 5.0, q + 1000.0)):
