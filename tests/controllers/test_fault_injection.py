@@ -22,7 +22,9 @@ SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump
 #: to zero (fixed by the issue) sets the actuator's 33 Hz resonance ringing (damping 0.068,
 #: decay time 72 ms); the IMC keeps the plant's poles (it cannot damp that ringing), so about
 #: a third of it is left in the second revolution after the fault: a loop that tracks to
-#: 0.03 Nm rms (dob-rlc-memory, converged) is then 2.6-6.8x its pre-fault rms there (imc,
+#: 0.03 Nm rms (dob-rlc-memory, converged) is then 4.2-6.8x its pre-fault rms there; after
+#: q_m lost for 100 samples (barely ramped) 2.6x, 0.075 Nm: 10 ms without feedback (the
+#: disturbance estimate held) and the return of the measured one excite the same mode (imc,
 #: dob-rlc, dob-rlc-pc, rlc-error, dob-feedback stay within 1.22x). dob-afc's weights move
 #: within a revolution as part of its compensation: held for 10 ms or more they leave it
 #: 1.6-2.1x.
