@@ -63,6 +63,8 @@ __all__ = [
     "P_EST_PHASE",
     "P_EST_DITHER",
     "P_EST_DSPEED",
+    "P_SUP_JUMP",
+    "P_RAMP_IN_STEP",
     "N_FIXED_FLOATS",
     "S_ENTRY",
     "S_ENTRY_VALID",
@@ -111,6 +113,8 @@ __all__ = [
     "S_N_EVENTS",
     "S_EST_HAVE",
     "S_EST_SPEED",
+    "S_HOLD_D",
+    "S_VALID_DQ",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -183,6 +187,8 @@ __all__ = [
     "len_sup_gain",
     "off_sup_events",
     "len_sup_events",
+    "off_weights_entry",
+    "len_weights_entry",
     "state_size",
 ]
 
@@ -295,8 +301,12 @@ P_EST_PHASE = 28
 P_EST_DITHER = 29
 #: online gain: largest relative speed change between two revolutions it pairs
 P_EST_DSPEED = 30
+#: supervisor: growth factor in one revolution that trips at once (0: off)
+P_SUP_JUMP = 31
+#: guard: scale change per sample of the learned feedforward's ramp back in after a fault (dt / 40 ms)
+P_RAMP_IN_STEP = 32
 #: length of the fixed part of floats
-N_FIXED_FLOATS = 32
+N_FIXED_FLOATS = 40
 
 # state
 #: revolution boundary (units of 2 pi) through which the current one was entered
@@ -393,8 +403,12 @@ S_N_EVENTS = 44
 S_EST_HAVE = 45
 #: online gain: mean speed of that revolution, rad/s
 S_EST_SPEED = 46
+#: guard: disturbance estimate y - y_model of the last valid sample, Nm
+S_HOLD_D = 47
+#: guard: q_m change per sample at the last valid sample, rad (invalid samples use the angle predicted from it)
+S_VALID_DQ = 48
 #: length of the fixed part of state
-N_FIXED_STATES = 48
+N_FIXED_STATES = 56
 
 # work
 #: IMC feedback command u_fb, Nm
@@ -501,7 +515,7 @@ def len_est_prior(pi):
 
 @nb.njit(cache=True, inline="always")
 def off_bank_dc(pi):
-    """Start of bank_dc in floats: DC steady state per unit input of each bank filter, (I - A)^-1 B (the resume after a fault)."""
+    """Start of bank_dc in floats: DC steady state per unit input of each bank filter, (I - A)^-1 B."""
     return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_NSPEED]
 
 
@@ -770,6 +784,18 @@ def len_sup_events(pi):
 
 
 @nb.njit(cache=True, inline="always")
+def off_weights_entry(pi):
+    """Start of weights_entry in state: weights adapted every sample (dob-afc): their value when the revolution was entered, restored on invalid data."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_weights_entry(pi):
+    """Length of weights_entry in state (CONTINUOUS*2*NORD)."""
+    return 2 * pi[I_CONTINUOUS] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
 def state_size(pi):
     """Length of the state array of a program with these ints."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 2 * pi[I_CONTINUOUS] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]

@@ -86,7 +86,7 @@ INTS = FixedArray("ints", "I_", "N_INTS", 16, (
     ("NEST", "speed bins of the online loop-gain estimate (NMAP, at least 1; 0: off)"),
 ))
 
-FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 32, (
+FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 40, (
     ("DT", "sample period, s"),
     ("GAIN", "learning gain (table update: dimensionless; continuous Fourier: 1/s)"),
     ("WMAX", "bound of each learned component (cos/sin pair magnitude, table cell), Nm"),
@@ -120,9 +120,12 @@ FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 32, (
     ("EST_PHASE", "online gain: largest change of the estimate's phase per revolution, rad"),
     ("EST_DITHER", "online gain: probing kick added to a converged order's weights, Nm (0: off)"),
     ("EST_DSPEED", "online gain: largest relative speed change between two revolutions it pairs"),
+    ("SUP_JUMP", "supervisor: growth factor in one revolution that trips at once (0: off)"),
+    ("RAMP_IN_STEP", "guard: scale change per sample of the learned feedforward's ramp back in "
+                     "after a fault (dt / 40 ms)"),
 ))
 
-STATE = FixedArray("state", "S_", "N_FIXED_STATES", 48, (
+STATE = FixedArray("state", "S_", "N_FIXED_STATES", 56, (
     ("ENTRY", "revolution boundary (units of 2 pi) through which the current one was entered"),
     ("ENTRY_VALID", "1 when S_ENTRY is known"),
     ("CELL", "floor(q_m / 2 pi) at the previous sample"),
@@ -170,6 +173,9 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 48, (
     ("N_EVENTS", "supervisor: events recorded in sup_events"),
     ("EST_HAVE", "online gain: 1 when est_prev holds the last revolution's theta and weights"),
     ("EST_SPEED", "online gain: mean speed of that revolution, rad/s"),
+    ("HOLD_D", "guard: disturbance estimate y - y_model of the last valid sample, Nm"),
+    ("VALID_DQ", "guard: q_m change per sample at the last valid sample, rad (invalid samples "
+                 "use the angle predicted from it)"),
 ))
 
 WORK = FixedArray("work", "W_", "N_WORK", 16, (
@@ -207,7 +213,7 @@ BLOCKS = (
     Block("floats", "est_prior", "NEST*2*NORD", "online gain: prior (nominal) learning-loop "
                                                 "gain K G_n per (bin, order), re/im"),
     Block("floats", "bank_dc", "4*NX", "DC steady state per unit input of each bank filter, "
-                                       "(I - A)^-1 B (the resume after a fault)"),
+                                       "(I - A)^-1 B"),
     Block("state", "weights", "2*NORD", "learned cos/sin weights per order, Nm"),
     Block("state", "weight_acc", "2*NORD", "their accumulators over the revolution, eq. (12)"),
     Block("state", "table", "NGRID", "angle table of the learned feedforward, Nm"),
@@ -233,6 +239,8 @@ BLOCKS = (
     Block("state", "sup_gain", "NSUP", "supervisor: factor on the learning gain (1, 1/2, 0)"),
     Block("state", "sup_events", "6*NSUP", "supervisor: (revolution, unit, action) of each event "
                                           "(at most two per unit)"),
+    Block("state", "weights_entry", "CONTINUOUS*2*NORD", "weights adapted every sample "
+          "(dob-afc): their value when the revolution was entered, restored on invalid data"),
 )
 
 _FIXED = {a.array: a for a in ARRAYS}
