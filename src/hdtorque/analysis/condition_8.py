@@ -17,7 +17,8 @@ from ..lti.realize import continuous_ss
 from .formatting import complex_pairs, format_complex
 from .loop_models import discrete_plant, imc_of, plant_cases, plant_zpk
 
-__all__ = ["Condition8Result", "condition_8"]
+__all__ = ["Condition8Result", "condition_8", "condition_8_realized", "plant_realizations",
+           "imc_feedback_ss"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -187,13 +188,30 @@ def condition_8(design, plant=None, *, actuator=None, plant_method: str = "zoh"
     if len(case) != 1:
         raise ParameterError("condition_8 takes one plant; use stability_report for a set")
     case = case[0]
-    pz = plant_zpk(case.sys)
+    pss, pd = plant_realizations(case.sys, design.dt, plant_method)
+    return condition_8_realized(design, pss, pd, case.label)
+
+
+def plant_realizations(plant, dt: float, plant_method: str = "zoh"):
+    """The continuous and the sampled realization of P that :func:`condition_8` uses.
+
+    Computed once per plant, they serve many designs (:mod:`.robust_imc`'s search over wc).
+    """
+    pz = plant_zpk(plant)
+    pss = continuous_ss(plant if isinstance(plant, control.StateSpace) else pz, name="P")
+    return pss, discrete_plant(pz, dt, plant_method)
+
+
+def condition_8_realized(design, pss, pd, label: str = "P", css=None) -> Condition8Result:
+    """:func:`condition_8` on the realizations of :func:`plant_realizations`.
+
+    ``css`` is the continuous feedback C = Q_im P_n^-1 / (1 - Q_im) of ``design``
+    (computed when not given; :func:`imc_feedback_ss`).
+    """
     dt = design.dt
-    pss = continuous_ss(case.sys if isinstance(case.sys, control.StateSpace) else pz, name="P")
-    css = continuous_ss(_imc_feedback_zpk(design), name="C")
+    css = imc_feedback_ss(design) if css is None else css
     a = _feedback_a(pss.A, pss.B, pss.C, pss.D[0, 0], css.A, css.B, css.C, css.D[0, 0])
     roots = np.sort_complex(np.linalg.eigvals(a))
-    pd = discrete_plant(pz, dt, plant_method)
     zpoles = np.linalg.eigvals(_runtime_loop_a(design, pd))
     zpoles = zpoles[np.argsort(-np.abs(zpoles))]
     with np.errstate(divide="ignore"):
@@ -202,4 +220,9 @@ def condition_8(design, plant=None, *, actuator=None, plant_method: str = "zoh"
     max_re = float(np.max(roots.real)) if roots.size else -math.inf
     radius = float(np.max(np.abs(zpoles))) if zpoles.size else 0.0
     return Condition8Result(roots, bool(max_re < 0), zpoles, bool(radius < 1.0), max_re, radius,
-                            shift, case.label)
+                            shift, label)
+
+
+def imc_feedback_ss(design):
+    """C = Q_im P_n^-1 / (1 - Q_im) of a design, balanced continuous state space."""
+    return continuous_ss(_imc_feedback_zpk(design), name="C")

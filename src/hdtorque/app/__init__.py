@@ -20,6 +20,7 @@ _WHERE = {
     "DEFAULT_CONTROLLERS": "demo", "DemoResult": "demo", "run_demo": "demo",
     "IdentifyRun": "identify", "identify_file": "identify", "identify_simulated": "identify",
     "output_dir": "output", "to_json": "output",
+    "robust_imc": "design", "clamped_actuator": "design",
 }
 
 __all__ = list(_WHERE)

@@ -27,7 +27,7 @@ def _register() -> None:
     import importlib
 
     for module in ("demo", "simulate", "config_cmd", "plant_cmd", "identify", "stability",
-                   "sweep", "export"):
+                   "sweep", "export", "design"):
         try:
             importlib.import_module(f"{__name__}.{module}")
         except ModuleNotFoundError as exc:  # a command whose module is not there yet
