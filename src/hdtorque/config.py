@@ -18,7 +18,7 @@ import tomli_w
 from . import paper
 from ._fields import Documented
 from ._fields import documented as _f
-from ._validate import finite, nonnegative
+from ._validate import finite, nonnegative, positive
 from .controllers.settings import ControllerSettings
 from .errors import ConfigError, HdtorqueError, ParameterError
 from .plant.physical import ActuatorParams
@@ -26,7 +26,7 @@ from .plant.physical import ActuatorParams
 __all__ = ["ScenarioSettings", "NominalSettings", "Config", "load_config", "parse_override",
            "SCENARIOS", "default_config_toml"]
 
-SCENARIOS = ("quasi-constant", "variable-speed", "constant-speed")
+SCENARIOS = ("quasi-constant", "variable-speed", "constant-speed", "speed-steps")
 
 
 
@@ -39,22 +39,49 @@ class ScenarioSettings(Documented):
                                   "initial motor speed magnitude (paper: 11.4); the motion is "
                                   "negative, q_m decreasing from 0 as in eq. (18)")
     revolutions: int = _f(12, "rev", "quasi-constant and constant-speed: complete motor "
-                                     "revolutions to run")
+                                     "revolutions to run (speed-steps: see step_revolutions)")
     max_revolutions: int = _f(15, "rev", "variable-speed: stop after this many revolutions "
                                          "at the latest")
     torque_nm: float = _f(0.0, "Nm", "constant-speed: constant torque reference")
     cycles: int = _f(1, "-", "variable-speed: repetitions of eq. (18)'s acceleration and "
                              "deceleration (5 revolutions each after the first)")
+    step_speeds_rps: tuple = _f((10.0, 30.0, 10.0), "rev/s",
+                                "speed-steps: motor speed magnitudes the dynamometer holds one "
+                                "after the other, in the scenario's direction of rotation")
+    step_revolutions: int = _f(20, "rev", "speed-steps: motor revolutions of each step, its ramp "
+                                          "included (the run is the sum of the steps)")
+    step_ramp_s: float = _f(0.2, "s", "speed-steps: duration of the dynamometer's ramp into "
+                                      "each step after the first")
 
     def __post_init__(self):
         if self.name not in SCENARIOS:
             raise ParameterError(f"name must be one of {', '.join(SCENARIOS)}, got {self.name!r}")
         nonnegative("initial_speed_rps", self.initial_speed_rps, "rev/s")
-        for n in ("revolutions", "max_revolutions", "cycles"):
+        for n in ("revolutions", "max_revolutions", "cycles", "step_revolutions"):
             v = getattr(self, n)
             if isinstance(v, bool) or not float(v).is_integer() or v < 1:
                 raise ParameterError(f"{n} must be an integer >= 1, got {v!r}")
         finite("torque_nm", self.torque_nm, "Nm")
+        v = self.step_speeds_rps
+        if not isinstance(v, tuple | list) or not v or not all(
+                isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+                and x > 0 for x in v):
+            raise ParameterError(f"step_speeds_rps must be a non-empty list of speeds > 0 rev/s, "
+                                 f"got {list(v) if isinstance(v, tuple) else v!r}")
+        object.__setattr__(self, "step_speeds_rps", tuple(float(x) for x in v))
+        positive("step_ramp_s", self.step_ramp_s, "s")
+        try:
+            self.speed_steps()
+        except ParameterError as exc:
+            raise ParameterError(f"step_{exc}") from None
+
+    def speed_steps(self):
+        """The :class:`~hdtorque.plant.speed_steps.SpeedSteps` of ``speed-steps`` (negative
+        speeds: the scenarios' direction of rotation)."""
+        from .plant.speed_steps import SpeedSteps
+
+        return SpeedSteps(speeds_rps=tuple(-v for v in self.step_speeds_rps),
+                          revolutions=self.step_revolutions, ramp_s=self.step_ramp_s)
 
 
 

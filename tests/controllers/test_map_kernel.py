@@ -101,3 +101,48 @@ def test_the_controller_stores_its_weights_in_the_map_each_revolution():
     stored = s[off_map_weights(pi) + 2 * b:off_map_weights(pi) + 2 * b + 2]
     assert np.all(stored != 0.0)
     assert np.allclose(stored, s[off_weights(pi):off_weights(pi) + 2], rtol=0.5)
+
+
+def _jump_run(prog, phases):
+    """Step a controller through phases of (speed rev/s, revolutions); y = 0.3 cos(2 q).
+    Returns the state after every sample and the phase boundaries (sample indices)."""
+    from hdtorque.controllers import Controller
+
+    ctrl = Controller(prog)
+    dt = prog.dt
+    q, states, bounds = 0.0, [], []
+    for speed, revs in phases:
+        bounds.append(len(states))
+        for _ in range(int(round(revs / speed / dt))):
+            ctrl.step(0.0, 0.3 * (1.0 + 0.2 * speed) * math.cos(2 * q), q)
+            states.append(ctrl.learned_state())
+            q -= 2 * math.pi * speed * dt
+    return np.array(states), bounds
+
+
+def test_back_at_a_learned_speed_the_map_is_read_from_the_first_sample_after_the_jump():
+    from hdtorque.controllers.layout import S_MAP_JUMP, S_MAP_SPEED, S_SPEED_EST
+
+    prog = _program(bins=8)  # bins 0.5 rps wide over 1-5 rps
+    pf, pi = prog.floats, prog.ints
+    st, (_, at_b, back) = _jump_run(prog, [(2.0, 4.0), (4.0, 4.0), (2.0, 2.0)])
+    w = off_weights(pi)
+    flags = st[-1, off_map_flags(pi):off_map_flags(pi) + 8]
+    # 2 rps sits between bins 1 and 2, 4 rps between 5 and 6; the revolutions across the jumps
+    # ran at no steady speed and stored nothing in between
+    assert flags.tolist() == [0, 1, 1, 0, 0, 1, 1, 0]
+    # nothing learned at 4 rps: going up the jump is marked, the map not read
+    assert np.any(st[at_b:back, S_MAP_JUMP] == 1.0) and not np.any(st[:back, S_MAP_JUMP] == 2.0)
+    k = back + int(np.argmax(st[back:, S_MAP_JUMP] == 2.0))
+    assert st[k, S_MAP_JUMP] == 2.0 and st[k - 1, S_MAP_JUMP] < 2.0
+    # the weights of sample k + 1 on are the map's at the speed estimate of sample k
+    expect = st[k - 1].copy()
+    assert map_lookup(pf, pi, expect, st[k, S_SPEED_EST], w)
+    assert np.allclose(st[k, w:w + 2], expect[w:w + 2], rtol=1e-12)
+    assert st[k, S_MAP_SPEED] == pytest.approx(abs(st[k, S_SPEED_EST]))
+    assert abs(st[k, S_SPEED_EST]) < 2 * math.pi * 2.25  # the map knows only from there down
+    # that revolution updates nothing: at its end the weights are read again, no K theta added
+    end = k + int(np.argmax(st[k:, S_MAP_JUMP] != 2.0))
+    again = st[end - 1].copy()
+    assert map_lookup(pf, pi, again, st[end, S_SPEED_EST], w)
+    assert np.allclose(st[end, w:w + 2], again[w:w + 2], rtol=1e-12)

@@ -16,10 +16,11 @@ PHASES = {
     "variable-speed": {"rev 1": (0, 0), "revs 2-5 (accel.)": (1, 4),
                        "revs 6-end (decel.)": (5, None), "revs 3-end": (2, None)},
     "constant-speed": {"rev 1": (0, 0), "revs 2-4": (1, 3), "revs 5-end": (4, None)},
+    "speed-steps": {"rev 1": (0, 0), "revs 2-4": (1, 3), "revs 5-end": (4, None)},
 }
 #: Phase over which reductions are reported (issue's must-show windows).
 STEADY = {"quasi-constant": "revs 5-end", "variable-speed": "revs 3-end",
-          "constant-speed": "revs 5-end"}
+          "constant-speed": "revs 5-end", "speed-steps": "revs 5-end"}
 
 
 @dataclasses.dataclass(frozen=True)

@@ -8,7 +8,7 @@ from ..analysis.stability import condition_warnings
 from ..config import Config
 from ..controllers import registry
 from ..errors import HdtorqueError
-from .scenario import Scenario, build_scenario
+from .scenario import Scenario, build_scenario, scenario_speed_rps
 
 __all__ = ["CHECKED_KINDS", "scenario_speeds", "scenario_warnings"]
 
@@ -17,7 +17,10 @@ CHECKED_KINDS = registry.imc_loop_kinds()
 
 
 def scenario_speeds(config: Config) -> np.ndarray:
-    """Speeds the learning meets, rev/s: the initial one, or 11 up to twice it (variable-speed)."""
+    """Speeds the learning meets, rev/s: the initial one, 11 up to twice it (variable-speed),
+    or the steps' (speed-steps)."""
+    if config.scenario.name == "speed-steps":
+        return np.unique(np.asarray(config.scenario.step_speeds_rps, float))
     v0 = config.scenario.initial_speed_rps
     return (np.linspace(v0, 2 * v0, 11) if config.scenario.name == "variable-speed"
             else np.array([v0]))
@@ -29,7 +32,7 @@ def scenario_warnings(scenario: Scenario | Config) -> list[str]:
     Condition (15) (Fourier forms) at :func:`scenario_speeds`, condition (9)
     likewise for the memory form, both on the scenario's linearized actuator
     (:func:`~hdtorque.app.scenario.scenario_plant`); condition (8) on the
-    dynamometer-driven (clamped) plant of ``constant-speed`` only (on the free
+    dynamometer-driven (clamped) plant of ``constant-speed`` and ``speed-steps`` only (on the free
     pendulum it always fails through the load's rigid-body motion, which the
     scenarios' gravity-compensating reference handles, see
     :func:`~hdtorque.analysis.stability.rigid_body_note`).
@@ -63,13 +66,14 @@ def scenario_warnings(scenario: Scenario | Config) -> list[str]:
     ['condition (15) fails for order 2 at 50 rps: rho = 1.36 >= 1, the order-2 learning diverges']
     """
     config = scenario.config if isinstance(scenario, Scenario) else scenario
-    if config.controller.name not in CHECKED_KINDS or config.scenario.initial_speed_rps <= 0:
+    if config.controller.name not in CHECKED_KINDS or scenario_speed_rps(config) <= 0:
         return []
     if not isinstance(scenario, Scenario):
         scenario = build_scenario(config)
     try:
         return condition_warnings(scenario.design, scenario.plant,
                                   speeds_rps=scenario_speeds(config),
-                                  check_8=config.scenario.name == "constant-speed")
+                                  check_8=config.scenario.name in ("constant-speed",
+                                                                   "speed-steps"))
     except HdtorqueError as exc:
         return [f"stability conditions not checked: {exc}"]

@@ -22,7 +22,10 @@ __all__ = ["check_scenario_size", "nyquist_warnings", "scenario_speeds_rps"]
 
 def scenario_speeds_rps(cfg) -> tuple[float, float]:
     """Lowest and highest |motor speed| of the scenario, rev/s (variable-speed: up to twice
-    the initial speed, as :func:`hdtorque.analysis.stability.scenario_warnings`)."""
+    the initial speed, as :func:`hdtorque.analysis.stability.scenario_warnings`; speed-steps:
+    its slowest and fastest step)."""
+    if cfg.scenario.name == "speed-steps":
+        return min(cfg.scenario.step_speeds_rps), max(cfg.scenario.step_speeds_rps)
     v = float(cfg.scenario.initial_speed_rps)
     return (v, 2 * v) if cfg.scenario.name == "variable-speed" else (v, v)
 
@@ -55,6 +58,11 @@ def check_scenario_size(cfg) -> int:
     hdtorque.errors.ParameterError: scenario.revolutions = 1e+09 at controller.dt = ...
     """
     sc, dt = cfg.scenario, float(cfg.controller.dt)
+    if sc.name == "speed-steps":  # each step at its own speed
+        what = (f"scenario.step_revolutions = {sc.step_revolutions} over "
+                f"{len(sc.step_speeds_rps)} steps at controller.dt = {dt:g} s")
+        return check_samples(sum(buffer_samples(float(sc.step_revolutions), 2 * math.pi * v, dt)
+                                 for v in sc.step_speeds_rps), what)
     speed = 2 * math.pi * float(sc.initial_speed_rps)
     if sc.name == "variable-speed":
         key, revs, speed = "scenario.max_revolutions", sc.max_revolutions, max(speed, 1e-3)

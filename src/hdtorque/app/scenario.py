@@ -9,6 +9,10 @@ The paper's experiments as data (section 3.3):
   ``scenario.max_revolutions`` revolutions.
 * ``constant-speed``: the output driven at the initial speed by a stiff
   dynamometer, r = ``scenario.torque_nm``; for speed sweeps.
+* ``speed-steps``: the dynamometer holds each speed of ``scenario.step_speeds_rps``
+  for ``scenario.step_revolutions`` motor revolutions, ramping into each
+  step after the first in ``scenario.step_ramp_s`` (:mod:`hdtorque.plant.speed_steps`);
+  r = ``scenario.torque_nm``; the run is the sum of the steps' revolutions.
 
 This is the only module that maps a configuration onto the library's objects;
 the designs, the analysis and the simulator never see a ``Config``.
@@ -37,7 +41,7 @@ from .preflight import check_scenario_size
 
 __all__ = ["Scenario", "ScenarioRun", "nominal_model", "build_actuator", "build_reference",
            "build_design", "scenario_plant", "build_scenario", "run_scenario",
-           "learned_weights"]
+           "learned_weights", "scenario_speed_rps", "scenario_revolutions", "step_records"]
 
 
 def nominal_model(config: Config):
@@ -58,13 +62,31 @@ def nominal_model(config: Config):
 def build_actuator(config: Config) -> PhysicalActuator:
     """The physical actuator with the scenario's load and initial speed.
 
-    ``constant-speed`` drives the output with a dynamometer; the other
-    scenarios run on the free pendulum. The motion is negative, q_m
+    ``constant-speed`` and ``speed-steps`` drive the output with a dynamometer;
+    the other scenarios run on the free pendulum. The motion is negative, q_m
     decreasing from 0 as in eq. (18).
     """
     sc = config.scenario
+    if sc.name == "speed-steps":
+        steps = sc.speed_steps()
+        return PhysicalActuator(config.plant, initial_speed_rps=steps.speeds_rps[0],
+                                load="constant-speed", speed_steps=steps)
     load = "constant-speed" if sc.name == "constant-speed" else "pendulum"
     return PhysicalActuator(config.plant, initial_speed_rps=-sc.initial_speed_rps, load=load)
+
+
+def scenario_speed_rps(config: Config) -> float:
+    """|Motor speed| the scenario starts at, rev/s (``speed-steps``: its first step's)."""
+    sc = config.scenario
+    return sc.step_speeds_rps[0] if sc.name == "speed-steps" else sc.initial_speed_rps
+
+
+def scenario_revolutions(config: Config) -> int:
+    """Revolutions the scenario runs (variable-speed: at most)."""
+    sc = config.scenario
+    if sc.name == "speed-steps":
+        return sc.step_revolutions * len(sc.step_speeds_rps)
+    return sc.max_revolutions if sc.name == "variable-speed" else sc.revolutions
 
 
 def build_reference(config: Config) -> Reference:
@@ -81,11 +103,14 @@ def build_reference(config: Config) -> Reference:
 def scenario_load(config: Config, reference: Reference | None = None) -> LoadOperatingPoints:
     """The scenario's load and the operating points its run meets, for dob-rlc-pc's gains."""
     sc = config.scenario
-    revs = sc.max_revolutions if sc.name == "variable-speed" else sc.revolutions
-    load = "clamped" if sc.name == "constant-speed" else "pendulum"
+    load = "clamped" if sc.name in ("constant-speed", "speed-steps") else "pendulum"
+    extra = {}
+    if sc.name == "speed-steps":
+        extra["speed_range_rps"] = (min(sc.step_speeds_rps), max(sc.step_speeds_rps))
     return operating_points(load, reference or build_reference(config),
-                            speed_rps=sc.initial_speed_rps, revolutions=revs,
-                            gear_ratio=config.plant.gear_ratio)
+                            speed_rps=scenario_speed_rps(config),
+                            revolutions=scenario_revolutions(config),
+                            gear_ratio=config.plant.gear_ratio, **extra)
 
 
 def build_design(config: Config, nominal=None) -> ControllerDesign:
@@ -99,10 +124,10 @@ def build_design(config: Config, nominal=None) -> ControllerDesign:
 def scenario_plant(config: Config, actuator: PhysicalActuator | None = None) -> PlantCase:
     """The actual plant P of the stability analysis: the scenario's actuator, linearized.
 
-    ``constant-speed`` gives the clamped linearization (the dynamometer holds
-    the speed); ``quasi-constant`` and ``variable-speed`` the free pendulum,
-    whose rigid-body pole near the upper position the IMC loop must
-    stabilize, condition (8).
+    ``constant-speed`` and ``speed-steps`` give the clamped linearization (the
+    dynamometer holds the speed; speed-steps: at its first speed); ``quasi-constant``
+    and ``variable-speed`` the free pendulum, whose rigid-body pole near the upper
+    position the IMC loop must stabilize, condition (8).
 
     Examples
     --------
@@ -152,7 +177,7 @@ def build_scenario(config: Config, *, design: ControllerDesign | None = None) ->
         When the scenario cannot complete a motor revolution.
     """
     sc = config.scenario
-    if sc.initial_speed_rps <= 0:
+    if scenario_speed_rps(config) <= 0:
         raise ConfigError(f"scenario.initial_speed_rps = {sc.initial_speed_rps} never completes "
                           "a motor revolution (it must be > 0 rev/s)")
     check_scenario_size(config)
@@ -188,9 +213,11 @@ class ScenarioRun:
     def to_dict(self) -> dict:
         """The JSON of ``hdtorque simulate --json``."""
         res = self.result
+        steps = (step_records(self.config, self.design.dt, self.revolutions)
+                 if self.scenario == "speed-steps" else [{}] * len(self.revolutions))
         d = {"scenario": self.scenario, "controller": self.design.name,
-             "revolutions": [{"revolution": m.index + 1, **m.to_dict()}
-                             for m in self.revolutions],
+             "revolutions": [{"revolution": m.index + 1, **m.to_dict(), **st}
+                             for m, st in zip(self.revolutions, steps, strict=True)],
              "diverged": res.diverged, "diverged_at_revolution": self.diverged_at_revolution,
              "sim_time_s": res.sim_time_s, "wall_s": res.wall_s,
              "real_time_factor": res.real_time_factor, "faults": dict(res.faults),
@@ -198,6 +225,29 @@ class ScenarioRun:
         if self.design.name in registry.learning_kinds():
             d["learned_weights"] = learned_weights(self)
         return d
+
+
+def step_records(config: Config, dt: float, revolutions) -> list[dict]:
+    """Per revolution of a ``speed-steps`` run: its step and the dynamometer's speed.
+
+    Returns
+    -------
+    list of dict
+        ``step`` (from 1), ``step_speed_rps`` (that step's speed magnitude) and
+        ``ramp`` (True when the dynamometer ramped during the revolution) per
+        record of ``revolutions``.
+    """
+    sc = config.scenario
+    sched = sc.speed_steps().schedule(dt, config.plant.gear_ratio)
+    out = []
+    for m in revolutions:
+        i = sched.step_of((m.start + m.stop) // 2)
+        # a revolution that overlaps a ramp by more than 1 % (the twist the ramp leaves moves
+        # the motor's revolution boundaries by a few samples against the load's)
+        overlap = np.minimum(m.stop, sched.ramp_end) - np.maximum(m.start, sched.ramp_start)
+        ramp = bool(np.any(overlap > max(2, 0.01 * (m.stop - m.start))))
+        out.append({"step": i + 1, "step_speed_rps": float(sc.step_speeds_rps[i]), "ramp": ramp})
+    return out
 
 
 def learned_weights(run: ScenarioRun) -> dict:
@@ -253,7 +303,8 @@ def run_scenario(config: Config | Scenario, *, design: ControllerDesign | None =
                        variable_speed_stop=(abs(act.initial_speed), last_switch),
                        max_revolutions=sc.max_revolutions, trace=trace)
     else:
-        res = simulate(act, scenario.design, ref, revolutions=sc.revolutions, trace=trace)
+        res = simulate(act, scenario.design, ref, revolutions=scenario_revolutions(scenario.config),
+                       trace=trace)
     metrics = res.revolutions
     if not metrics and not res.diverged:
         raise ConfigError(f"scenario {sc.name!r} with scenario.initial_speed_rps = "

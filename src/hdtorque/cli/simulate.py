@@ -16,7 +16,8 @@ __all__ = ["simulate_command"]
 
 @app.command("simulate")
 def simulate_command(
-    scenario: str = typer.Argument(..., help="quasi-constant, variable-speed or constant-speed."),
+    scenario: str = typer.Argument(..., help="quasi-constant, variable-speed, constant-speed "
+                                             "or speed-steps."),
     controller: str = typer.Option(None, "--controller", "-c",
                                    help="imc, dob-rlc, dob-rlc-memory, rlc-error, dob-feedback, "
                                         "dob-afc, dob-rlc-pc (default: the configuration's)."),

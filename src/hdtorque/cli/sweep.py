@@ -14,7 +14,8 @@ __all__ = ["sweep_command"]
 
 @app.command("sweep")
 def sweep_command(
-    scenario: str = typer.Argument(..., help="quasi-constant, variable-speed or constant-speed."),
+    scenario: str = typer.Argument(..., help="quasi-constant, variable-speed, constant-speed "
+                                             "or speed-steps."),
     controller: str = typer.Option("dob-rlc", "--controller", "-c",
                                    help="Learning controllers, comma-separated (IMC always "
                                         "runs too, as each case's reference)."),

@@ -64,10 +64,14 @@ from .layout import (
     S_ENTRY_VALID,
     S_INIT,
     S_LAST_SPEED,
+    S_MAP_JUMP,
+    S_MAP_SPEED,
     S_NSAMP,
     S_NUPD,
     S_PREV_SPEED,
     S_QPREV,
+    S_SCHED_HAVE,
+    S_SPEED_EST,
     W_DHAT,
     W_E,
     W_EVENT,
@@ -100,6 +104,7 @@ from .schedule_kernel import (
     schedule_update,
     slope_offsets,
     speed_feature,
+    speed_track,
 )
 from .stages import (
     DOB_IN_LOOP,
@@ -287,30 +292,67 @@ def _supervise_continuous(pf, pi, s):
 
 
 @nb.njit(cache=True, inline="always")
+def _map_read(pf, pi, s, speed):
+    """Live weights from the map at ``speed`` (rad/s), anchored there; False where the map
+    has not learned both bins around it (the weights are then left as they are)."""
+    nord, w, _ = _fourier_offsets(pi)
+    if not map_lookup(pf, pi, s, speed, w):
+        return False
+    for j in range(nord):
+        bound_pair(pf, s, w + 2 * j)
+    if pi[I_SCHED]:  # the map holds weights for zero torque, at its own speed
+        s[S_ANCHOR_X] = 0.0
+        s[S_ANCHOR_V] = speed_feature(pf, speed)
+    s[S_MAP_SPEED] = abs(speed)
+    return True
+
+
+@nb.njit(cache=True, inline="always")
+def _map_follow(pf, pi, s):
+    """Every sample (``dob-rlc-pc``): when the low-passed speed is more than one bin from
+    the speed the live weights hold for (a jump the schedule cannot follow), load the map's
+    weights at that speed, from the next sample on, where the map has learned it
+    (``S_MAP_JUMP`` 2); where it has not, only mark the jump (1)."""
+    v = s[S_SPEED_EST]
+    if abs(abs(v) - s[S_MAP_SPEED]) > map_bin_width(pf, pi):
+        if _map_read(pf, pi, s, v):
+            s[S_MAP_JUMP] = 2.0
+        elif s[S_MAP_JUMP] < 0.5:
+            s[S_MAP_JUMP] = 1.0
+
+
+@nb.njit(cache=True, inline="always")
+def _map_jumped(pf, pi, s):
+    """End of a revolution whose weights came from the map: it ran on two sets of weights
+    and at changing speed, so it updates neither the weights nor the map; the map is read
+    again at the speed reached, and the schedule's slopes are held (its pairs of revolutions
+    restart, so no slope is fitted across the jump)."""
+    s[S_MAP_JUMP] = 0.0
+    _map_read(pf, pi, s, s[S_SPEED_EST])
+    if pi[I_SCHED]:
+        s[S_SCHED_HAVE] = 0.0
+
+
+@nb.njit(cache=True, inline="always")
 def _map_step(pf, pi, s, speed):
-    """After the update (``dob-rlc-pc``): store the weights at this revolution's speed; when
-    the predicted speed of the next revolution is more than one bin away (a jump the local
-    schedule cannot follow), load its weights from the map there, where the map has learned
-    both neighbouring bins; otherwise the updated (scheduled) weights are kept."""
+    """After the update (``dob-rlc-pc``): store the weights at this revolution's speed when it
+    ran at a steady speed (no jump in it, within one bin of the revolution before, same
+    direction), so that ramps and jumps never write the map; the weights now hold for this
+    speed."""
     if pi[I_NMAP] == 0:
         return
-    nord, w, _ = _fourier_offsets(pi)
     prev = s[S_PREV_SPEED]
-    predicted = speed + (speed - prev) if prev * speed > 0.0 else speed
-    # scheduled weights are stored for zero torque (the torque slope is not speed-indexed)
-    sched = pi[I_SCHED] != 0
-    if sched:
-        schedule_shift_torque(pi, s, -1.0)
-    map_store(pf, pi, s, speed, w)
-    jump = abs(abs(predicted) - abs(speed)) > map_bin_width(pf, pi)
-    if jump and map_lookup(pf, pi, s, predicted, w):
-        for j in range(nord):
-            bound_pair(pf, s, w + 2 * j)
+    if (s[S_MAP_JUMP] < 0.5 and prev * speed > 0.0
+            and abs(abs(speed) - abs(prev)) <= map_bin_width(pf, pi)):
+        # scheduled weights are stored for zero torque (the torque slope is not speed-indexed)
+        sched = pi[I_SCHED] != 0
         if sched:
-            s[S_ANCHOR_X] = 0.0
-            s[S_ANCHOR_V] = speed_feature(pf, predicted)
-    elif sched:
-        schedule_shift_torque(pi, s, 1.0)
+            schedule_shift_torque(pi, s, -1.0)
+        map_store(pf, pi, s, speed, off_weights(pi))
+        if sched:
+            schedule_shift_torque(pi, s, 1.0)
+    s[S_MAP_SPEED] = abs(speed)
+    s[S_MAP_JUMP] = 0.0
 
 
 @nb.njit(cache=True, inline="always")
@@ -441,6 +483,10 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     per_revolution = pi[I_CONTINUOUS] == 0
     if pi[I_SCHED]:
         schedule_track(pf, s, r, dq, (q - s[S_QPREV]) / steps)
+    elif pi[I_NMAP]:
+        speed_track(pf, s, (q - s[S_QPREV]) / steps)
+    if pi[I_NMAP] and store == STORE_FOURIER and per_revolution:
+        _map_follow(pf, pi, s)
     if store == STORE_FOURIER and not per_revolution:
         # Lu and Lin [5]: weights adapted continuously from the signal
         nord, w, _ = _fourier_offsets(pi)
@@ -476,7 +522,9 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         speed = math.copysign(s[S_ACC_LEN] / (s[S_NSAMP] * dt), signed)
         s[S_PREV_SPEED] = s[S_LAST_SPEED]
         s[S_LAST_SPEED] = speed
-        if store == STORE_FOURIER and per_revolution:
+        if store == STORE_FOURIER and per_revolution and s[S_MAP_JUMP] > 1.5:
+            _map_jumped(pf, pi, s)
+        elif store == STORE_FOURIER and per_revolution:
             _fourier_update(pf, pi, s, speed)
             if pi[I_SCHED]:
                 schedule_update(pf, pi, s, speed)

@@ -98,6 +98,8 @@ __all__ = [
     "S_N_TRIPS",
     "S_N_REHOMED",
     "S_N_EVENTS",
+    "S_MAP_SPEED",
+    "S_MAP_JUMP",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -344,6 +346,10 @@ S_N_TRIPS = 42
 S_N_REHOMED = 43
 #: supervisor: events recorded in sup_events
 S_N_EVENTS = 44
+#: speed map: |motor speed| the live weights hold for, rad/s (the last revolution's, or where the map was last read)
+S_MAP_SPEED = 45
+#: speed map: 1 when the speed left the live weights' bin in this revolution (a jump: nothing stored), 2 when the weights were then read from the map (nothing updated, the schedule's slopes held)
+S_MAP_JUMP = 46
 #: length of the fixed part of state
 N_FIXED_STATES = 48
 

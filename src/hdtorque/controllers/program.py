@@ -117,7 +117,7 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
                   gain_re=None, gain_im=None, n_grid: int = 0, lead_cells: int = 0,
                   gain: float = 0.0, alpha_kernel=None, leak: float = 0.0,
                   map_bins: int = 0, map_range=(0.0, 0.0), bound: float = 1e9,
-                  schedule: Schedule | None = None,
+                  schedule: Schedule | None = None, speed_filter_s: float = 0.005,
                   safety: Safety | None = None) -> ControllerProgram:
     """Pack a controller's realizations and parameters into a :class:`ControllerProgram`.
 
@@ -154,6 +154,9 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         Speed-indexed map of learned weights (number of bins, |speed| range rad/s).
     schedule : Schedule, optional
         Speed and torque schedule of the Fourier weights (``dob-rlc-pc``).
+    speed_filter_s : float
+        Time constant of the low-passed speed the map follows when there is no
+        schedule (with one: ``schedule.speed_filter_s``), s.
     safety : Safety, optional
         Guard, command limit and supervisor (default :class:`Safety` ()).
     """
@@ -196,7 +199,8 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         fixed[P_SCHED_RIDGE] = schedule.ridge
         fixed[P_SCHED_SPEED] = schedule.speed_scale
         fixed[P_SCHED_TORQUE] = schedule.torque_scale
-        tau = schedule.speed_filter_s
+    if schedule is not None or map_bins:
+        tau = schedule.speed_filter_s if schedule is not None else speed_filter_s
         fixed[P_SPEED_ALPHA] = min(dt / tau, 1.0) if tau > 0 else 1.0
     if alpha_kernel is None:
         alpha_kernel = np.zeros(n_grid)

@@ -65,7 +65,7 @@ from .layout import (
 )
 
 __all__ = ["schedule_deviation", "schedule_shift_torque", "schedule_track", "schedule_update",
-           "slope_offsets", "speed_feature", "torque_feature"]
+           "slope_offsets", "speed_feature", "speed_track", "torque_feature"]
 
 
 @nb.njit(cache=True, inline="always")
@@ -96,9 +96,15 @@ def schedule_deviation(pf, s, r):
 
 
 @nb.njit(cache=True, inline="always")
+def speed_track(pf, s, signed_dq):
+    """Per sample: low-pass the motor speed (rad/s) from the angle step ``signed_dq``."""
+    s[S_SPEED_EST] += pf[P_SPEED_ALPHA] * (signed_dq / pf[P_DT] - s[S_SPEED_EST])
+
+
+@nb.njit(cache=True, inline="always")
 def schedule_track(pf, s, r, dq, signed_dq):
     """Per sample: low-pass the speed, accumulate the revolution's mean features."""
-    s[S_SPEED_EST] += pf[P_SPEED_ALPHA] * (signed_dq / pf[P_DT] - s[S_SPEED_EST])
+    speed_track(pf, s, signed_dq)
     s[S_ACC_V] += abs(s[S_SPEED_EST]) * dq
     s[S_ACC_R] += r * dq
 

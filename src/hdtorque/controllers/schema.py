@@ -157,6 +157,11 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 48, (
     ("N_TRIPS", "status: supervisor trips so far"),
     ("N_REHOMED", "status: re-anchorings of the motor angle so far"),
     ("N_EVENTS", "supervisor: events recorded in sup_events"),
+    ("MAP_SPEED", "speed map: |motor speed| the live weights hold for, rad/s (the last "
+                  "revolution's, or where the map was last read)"),
+    ("MAP_JUMP", "speed map: 1 when the speed left the live weights' bin in this revolution "
+                 "(a jump: nothing stored), 2 when the weights were then read from the map "
+                 "(nothing updated, the schedule's slopes held)"),
 ))
 
 WORK = FixedArray("work", "W_", "N_WORK", 16, (

@@ -16,8 +16,8 @@ __all__ = [
     "PP_GEAR", "PP_JM", "PP_JL", "PP_BM", "PP_TC", "PP_WS", "PP_C", "PP_WE", "PP_ZE",
     "PP_G", "PP_K1", "PP_K2", "PP_K3", "PP_D1", "PP_D2", "PP_T1", "PP_T2", "PP_NSUB",
     "PP_CLAMP", "PP_NKE", "PP_KE_INTEGER", "PP_KE_TRIG", "PP_INV_JM", "PP_INV_JL", "PP_WE2",
-    "PP_2ZW", "N_PP_FIXED", "MAX_KE",
-    "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X",
+    "PP_2ZW", "PP_NSEG", "N_PP_FIXED", "MAX_KE",
+    "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X", "X_SAMPLE",
 ]
 
 PLANT_LINEAR = 0
@@ -68,7 +68,10 @@ PP_INV_JM = 53      # 1 / J_m (precomputed for the hot loop)
 PP_INV_JL = 54      # 1 / J_L
 PP_WE2 = 55         # w_e^2
 PP_2ZW = 56         # 2 z_e w_e
-N_PP_FIXED = 57     # (order, amplitude rad, phase rad) per harmonic follow
+PP_NSEG = 57        # segments of the dynamometer's speed schedule (0: constant speed)
+N_PP_FIXED = 58     # (order, amplitude rad, phase rad) per harmonic follow, then the
+#                     schedule's (end sample, mean load acceleration rad/s^2, shape)
+#                     per segment
 MAX_KE = 16
 
 X_TM = 0      # motor torque from the drive electronics, Nm (load side)
@@ -82,4 +85,5 @@ X_HELD = 6    # command held by the D/A converter (the one-sample delay), Nm
 X_SQ = 7      # sin(q_m) and cos(q_m) at the motor angle X_QSC (load side), computed by
 X_CQ = 8      # the sensor read and reused by the first RK4 stage of the same sample
 X_QSC = 9
-N_XS = 10     # length of a plant program's state x
+X_SAMPLE = 10  # samples advanced so far (the clock of the dynamometer's speed schedule)
+N_XS = 11     # length of a plant program's state x

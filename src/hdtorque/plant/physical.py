@@ -46,6 +46,7 @@ from .layout import (
     PP_KE_INTEGER,
     PP_KE_TRIG,
     PP_NKE,
+    PP_NSEG,
     PP_NSUB,
     PP_T1,
     PP_T2,
@@ -61,6 +62,7 @@ from .layout import (
 )
 from .physical_kernel import kinematic_error, physical_derivative, transmitted_torque
 from .program import PlantProgram, sensor_array, state, zero_bank
+from .speed_steps import SpeedSteps
 
 LOADS = ("pendulum", "clamped", "constant-speed")
 
@@ -258,6 +260,10 @@ class PhysicalActuator:
         The paper's pendulum (section 3.3); the output locked (identification);
         or the output driven at the initial speed by a stiff dynamometer, which
         holds the speed constant whatever the torque (speed sweeps).
+    speed_steps : SpeedSteps, optional
+        With ``load="constant-speed"``: the dynamometer holds these speeds one
+        after the other (:mod:`hdtorque.plant.speed_steps`); its first speed
+        must be ``initial_speed_rps``.
 
     Examples
     --------
@@ -268,9 +274,17 @@ class PhysicalActuator:
 
     def __init__(self, params: ActuatorParams = ActuatorParams(), *,
                  initial_speed_rps: float = -paper.INITIAL_SPEED_RPS, q0: float = 0.0,
-                 load: str = "pendulum"):
+                 load: str = "pendulum", speed_steps: SpeedSteps | None = None):
         if load not in LOADS:
             raise ParameterError(f"load must be one of {', '.join(LOADS)}, got {load!r}")
+        if speed_steps is not None:
+            if load != "constant-speed":
+                raise ParameterError(f"speed_steps needs load 'constant-speed', got {load!r}")
+            if speed_steps.speeds_rps[0] != initial_speed_rps:
+                raise ParameterError(f"initial_speed_rps must be the first step's speed "
+                                     f"{speed_steps.speeds_rps[0]:g} rev/s, got "
+                                     f"{initial_speed_rps!r}")
+        self.speed_steps = speed_steps
         self.params = params.resolved()  # the scale factors act on top of the explicit values
         self.initial_speed_rps = finite("initial_speed_rps", initial_speed_rps, "rev/s")
         self.q0 = finite("q0", q0, "rad")
@@ -355,8 +369,16 @@ class PhysicalActuator:
         io = sensor_array(PLANT_PHYSICAL, noise=p.sensor_noise, resolution=p.sensor_resolution,
                           dac_bits=p.dac_bits, dac_range=p.dac_range, delay=p.delay_samples,
                           seed=p.seed)
-        return PlantProgram(io, self.parameter_array(), zero_bank(), state(self.initial_state()),
-                            float(positive("dt", dt, "s")), self.initial_speed)
+        dt = float(positive("dt", dt, "s"))
+        pp = self.parameter_array()
+        slowest = None
+        if self.speed_steps is not None:
+            seg = self.speed_steps.schedule(dt, p.gear_ratio).segments
+            pp = np.concatenate([pp, seg.ravel()])
+            pp[PP_NSEG] = len(seg)
+            slowest = 2 * math.pi * min(abs(v) for v in self.speed_steps.speeds_rps)
+        return PlantProgram(io, pp, zero_bank(), state(self.initial_state()), dt,
+                            self.initial_speed, slowest)
 
     def sim_arrays(self, dt: float) -> PlantProgram:
         """Alias of :meth:`program`."""

@@ -9,12 +9,16 @@ theta_m = q_m / N. Equations::
     J_m omega_m' = tau_m - (1 + d theta_ke/d theta_m) tau_s
                    - b_m omega_m - tau_c sigma(omega_m / w_s)
     J_L omega_L' = tau_s + G sin(theta_L)                              pendulum
+    omega_L' = a(k)                                  clamped or driven by the dynamometer
 
 sigma(v) = v / sqrt(1 + v^2) smooths Coulomb friction through zero (as tanh
 does, at a fraction of the cost). f is the piecewise-linear stiffening of the
 gear in series with the sensor; theta_ke(q_m) = sum_i a_i sin(m_i q_m + phi_i)
 is the kinematic error. The pendulum's angle is measured from its upper
 position, so that a sensed torque r = -G sin(q_m/N) holds the load at constant speed (section 3.3).
+The dynamometer's acceleration a(k) is 0 (a constant speed) unless the
+parameters carry a speed schedule (:mod:`hdtorque.plant.speed_steps`): then it
+is the schedule's acceleration at sample k, constant within the sample.
 """
 
 import math
@@ -40,6 +44,7 @@ from .layout import (
     PP_KE_INTEGER,
     PP_KE_TRIG,
     PP_NKE,
+    PP_NSEG,
     PP_NSUB,
     PP_T1,
     PP_T2,
@@ -48,6 +53,7 @@ from .layout import (
     PP_WS,
     X_CQ,
     X_QSC,
+    X_SAMPLE,
     X_SQ,
     X_THL,
     X_THM,
@@ -57,6 +63,7 @@ from .layout import (
 )
 
 __all__ = ["sincos_near", "spring_torque", "kinematic_error", "kinematic_error_sc",
+           "load_acceleration",
            "transmitted_torque_sc", "physical_derivative_sc", "transmitted_torque",
            "physical_measure", "physical_measure_cached", "physical_motion", "physical_advance",
            "physical_derivative"]
@@ -185,24 +192,54 @@ def physical_derivative(pp, u, tm, dtm, thm, wm, thl, wl):
     """Right-hand side of the actuator's equations (see the module notes)."""
     q = pp[PP_GEAR] * thm
     return physical_derivative_sc(pp, u, tm, dtm, thm, wm, thl, wl, math.sin(q), math.cos(q),
-                                  math.sin(thl))
+                                  math.sin(thl), 0.0)
 
 
 @nb.njit(cache=True, inline="always")
-def physical_derivative_sc(pp, u, tm, dtm, thm, wm, thl, wl, sq, cq, sl):
-    """:func:`physical_derivative` given sin(q_m), cos(q_m) and sin(theta_L)."""
+def physical_derivative_sc(pp, u, tm, dtm, thm, wm, thl, wl, sq, cq, sl, acc):
+    """:func:`physical_derivative` given sin(q_m), cos(q_m), sin(theta_L) and the
+    dynamometer's load acceleration ``acc`` (rad/s^2; used when the load is imposed)."""
     ddtm = pp[PP_WE2] * (u - tm) - pp[PP_2ZW] * dtm
     ts, dgear = transmitted_torque_sc(pp, wm, thl, wl, thm, sq, cq)
     v = wm / pp[PP_WS]
     fric = pp[PP_BM] * wm + pp[PP_TC] * v / math.sqrt(1.0 + v * v)
     dwm = (tm - dgear * ts - fric) * pp[PP_INV_JM]
-    if pp[PP_CLAMP] > 0.5:  # load held (clamped) or driven at a constant speed
-        dwl = 0.0
+    if pp[PP_CLAMP] > 0.5:  # load held (clamped) or driven by the dynamometer
+        dwl = acc
         dthl = wl
     else:
         dwl = (ts + pp[PP_G] * sl) * pp[PP_INV_JL]
         dthl = wl
     return dtm, ddtm, wm, dwm, dthl, dwl
+
+
+@nb.njit(cache=True, inline="always")
+def load_acceleration(pp, x):
+    """The dynamometer's load acceleration over this sample, rad/s^2 (0 without a schedule).
+
+    The schedule follows the kinematic-error harmonics in ``pp``: ``PP_NSEG``
+    triples (end sample, mean acceleration, shape), each segment starting where
+    the one before ended; shape 0 holds the acceleration constant, shape 1 makes it
+    the raised cosine ``2 a sin^2(pi (k - start + 1/2) / n)`` over the segment's n
+    samples (same mean, no step in it); after the last segment, 0. The sample
+    count is ``x[X_SAMPLE]``.
+    """
+    n = int(pp[PP_NSEG])
+    if n == 0 or x.shape[0] <= X_SAMPLE:
+        return 0.0
+    o = N_PP_FIXED + 3 * int(pp[PP_NKE])
+    k = x[X_SAMPLE]
+    start = 0.0
+    for i in range(n):
+        end = pp[o + 3 * i]
+        if k < end:
+            a = pp[o + 3 * i + 1]
+            if pp[o + 3 * i + 2] > 0.5:
+                sn = math.sin(math.pi * (k - start + 0.5) / (end - start))
+                return 2.0 * a * sn * sn
+            return a
+        start = end
+    return 0.0
 
 
 @nb.njit(cache=True, inline="always")
@@ -229,6 +266,9 @@ def physical_advance(pp, x, u, r, dt, ideal):
             x[X_WM] = x[X_WL]
         return
     n = pp[PP_GEAR]
+    acc = load_acceleration(pp, x)
+    if x.shape[0] > X_SAMPLE:
+        x[X_SAMPLE] += 1.0
     for _ in range(nsub):
         x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
         q0 = n * x2
@@ -237,24 +277,25 @@ def physical_advance(pp, x, u, r, dt, ideal):
         else:
             s0, c0 = math.sin(q0), math.cos(q0)
         sl0, cl0 = math.sin(x4), math.cos(x4)
-        a0, a1, a2, a3, a4, a5 = physical_derivative_sc(pp, u, x0, x1, x2, x3, x4, x5, s0, c0, sl0)
+        a0, a1, a2, a3, a4, a5 = physical_derivative_sc(pp, u, x0, x1, x2, x3, x4, x5, s0, c0,
+                                                        sl0, acc)
         y2, y4 = x2 + 0.5 * h * a2, x4 + 0.5 * h * a4
         sq, cq = sincos_near(n * y2, q0, s0, c0)
         sl, _ = sincos_near(y4, x4, sl0, cl0)
         b0, b1, b2, b3, b4, b5 = physical_derivative_sc(
             pp, u, x0 + 0.5 * h * a0, x1 + 0.5 * h * a1, y2,
-            x3 + 0.5 * h * a3, y4, x5 + 0.5 * h * a5, sq, cq, sl)
+            x3 + 0.5 * h * a3, y4, x5 + 0.5 * h * a5, sq, cq, sl, acc)
         y2, y4 = x2 + 0.5 * h * b2, x4 + 0.5 * h * b4
         sq, cq = sincos_near(n * y2, q0, s0, c0)
         sl, _ = sincos_near(y4, x4, sl0, cl0)
         c0_, c1_, c2_, c3_, c4_, c5_ = physical_derivative_sc(
             pp, u, x0 + 0.5 * h * b0, x1 + 0.5 * h * b1, y2,
-            x3 + 0.5 * h * b3, y4, x5 + 0.5 * h * b5, sq, cq, sl)
+            x3 + 0.5 * h * b3, y4, x5 + 0.5 * h * b5, sq, cq, sl, acc)
         y2, y4 = x2 + h * c2_, x4 + h * c4_
         sq, cq = sincos_near(n * y2, q0, s0, c0)
         sl, _ = sincos_near(y4, x4, sl0, cl0)
         d0, d1, d2, d3, d4, d5 = physical_derivative_sc(
-            pp, u, x0 + h * c0_, x1 + h * c1_, y2, x3 + h * c3_, y4, x5 + h * c5_, sq, cq, sl)
+            pp, u, x0 + h * c0_, x1 + h * c1_, y2, x3 + h * c3_, y4, x5 + h * c5_, sq, cq, sl, acc)
         s = h / 6.0
         x[0] = x0 + s * (a0 + 2 * b0 + 2 * c0_ + d0)
         x[1] = x1 + s * (a1 + 2 * b1 + 2 * c1_ + d1)

@@ -66,6 +66,9 @@ class PlantProgram:
         Sample period, s.
     initial_speed : float
         Initial motor speed, rad/s (signed).
+    slowest_speed : float, optional
+        Lowest |motor speed| of the run, rad/s, when the speed is imposed to
+        change (a dynamometer's speed steps); sizes a run of N revolutions.
     """
 
     io: np.ndarray
@@ -74,6 +77,7 @@ class PlantProgram:
     x0: np.ndarray
     dt: float
     initial_speed: float
+    slowest_speed: float | None = None
 
     @property
     def kind(self) -> int:

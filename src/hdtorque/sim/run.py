@@ -146,8 +146,10 @@ def simulate(plant, controller, reference: Reference | None = None, *,
             raise ParameterError("revolutions needs a non-zero speed, got speed 0 rev/s")
         stop[ST_MODE] = STOP_REVOLUTIONS
         stop[ST_REVS] = revolutions
-        n_max = int(math.ceil(20 * (revolutions + 1) * 2 * math.pi / speed0 / dt)) + 10
-        n_trace = check_samples(buffer_samples(revolutions, speed0, dt),
+        # a run whose speed is imposed to change (speed steps) is sized at its slowest speed
+        slow = min(speed0, abs(getattr(pprog, "slowest_speed", None) or speed0))
+        n_max = int(math.ceil(20 * (revolutions + 1) * 2 * math.pi / slow / dt)) + 10
+        n_trace = check_samples(buffer_samples(revolutions, slow, dt),
                                 f"revolutions = {revolutions:g} at dt = {dt:g} s")
         n_revs = int(revolutions) + 4
     elif variable_speed_stop is not None:

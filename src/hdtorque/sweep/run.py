@@ -65,7 +65,7 @@ def run_sweep(scenario: str, *, controllers=("dob-rlc",), vary=None, sample=None
     Parameters
     ----------
     scenario : str
-        ``quasi-constant``, ``variable-speed`` or ``constant-speed``.
+        ``quasi-constant``, ``variable-speed``, ``constant-speed`` or ``speed-steps``.
     controllers : sequence of str or str
         Learning controllers (``"dob-rlc,dob-rlc-pc"`` or a list); IMC always
         runs too, first, as the reference of each case.

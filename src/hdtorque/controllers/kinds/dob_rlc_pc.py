@@ -98,7 +98,7 @@ def program(design):
                            map_bins=s.pc_map_bins,
                            map_range=(2 * math.pi * s.pc_speed_min_rps,
                                       2 * math.pi * s.pc_speed_max_rps),
-                           schedule=schedule)
+                           schedule=schedule, speed_filter_s=s.pc_speed_filter_ms * 1e-3)
 
 
 KIND = ControllerKind(

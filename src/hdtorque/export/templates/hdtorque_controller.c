@@ -682,11 +682,19 @@ static void hdt__fourier_update(hdt_controller *c, hdt_real speed)
 }
 #endif
 
+#if HDT_SCHED || HDT_NMAP > 0
+/* schedule_kernel.py: speed_track */
+static void hdt__speed_track(hdt_controller *c, hdt_real signed_dq)
+{
+    S[HDT_S_SPEED_EST] += PF[HDT_P_SPEED_ALPHA] * (signed_dq / PF[HDT_P_DT] - S[HDT_S_SPEED_EST]);
+}
+#endif
+
 #if HDT_SCHED
 /* schedule_kernel.py */
 static void hdt__schedule_track(hdt_controller *c, hdt_real r, hdt_real dq, hdt_real signed_dq)
 {
-    S[HDT_S_SPEED_EST] += PF[HDT_P_SPEED_ALPHA] * (signed_dq / PF[HDT_P_DT] - S[HDT_S_SPEED_EST]);
+    hdt__speed_track(c, signed_dq);
     S[HDT_S_ACC_V] += HDT__FABS(S[HDT_S_SPEED_EST]) * dq;
     S[HDT_S_ACC_R] += r * dq;
 }
@@ -877,31 +885,63 @@ static int hdt__map_lookup(hdt_controller *c, hdt_real speed)
     return 1;
 }
 
+/* kernels.py: _map_read */
+static int hdt__map_read(hdt_controller *c, hdt_real speed)
+{
+    int j;
+    if (!hdt__map_lookup(c, speed)) {
+        return 0;
+    }
+    for (j = 0; j < HDT_NORD; ++j) {
+        hdt__bound_pair(S, HDT_OFF_WEIGHTS + 2 * j);
+    }
+#if HDT_SCHED
+    S[HDT_S_ANCHOR_X] = R(0.0);
+    S[HDT_S_ANCHOR_V] = hdt__speed_feature(speed);
+#endif
+    S[HDT_S_MAP_SPEED] = HDT__FABS(speed);
+    return 1;
+}
+
+/* kernels.py: _map_follow */
+static void hdt__map_follow(hdt_controller *c)
+{
+    hdt_real v = S[HDT_S_SPEED_EST];
+    if (HDT__FABS(HDT__FABS(v) - S[HDT_S_MAP_SPEED]) > hdt__map_bin_width()) {
+        if (hdt__map_read(c, v)) {
+            S[HDT_S_MAP_JUMP] = R(2.0);
+        } else if (S[HDT_S_MAP_JUMP] < R(0.5)) {
+            S[HDT_S_MAP_JUMP] = R(1.0);
+        }
+    }
+}
+
+/* kernels.py: _map_jumped */
+static void hdt__map_jumped(hdt_controller *c)
+{
+    S[HDT_S_MAP_JUMP] = R(0.0);
+    (void)hdt__map_read(c, S[HDT_S_SPEED_EST]);
+#if HDT_SCHED
+    S[HDT_S_SCHED_HAVE] = R(0.0);
+#endif
+}
+
 /* kernels.py: _map_step */
 static void hdt__map_step(hdt_controller *c, hdt_real speed)
 {
     hdt_real prev = S[HDT_S_PREV_SPEED];
-    hdt_real predicted = prev * speed > R(0.0) ? speed + (speed - prev) : speed;
-    int jump, j;
+    if (S[HDT_S_MAP_JUMP] < R(0.5) && prev * speed > R(0.0)
+        && HDT__FABS(HDT__FABS(speed) - HDT__FABS(prev)) <= hdt__map_bin_width()) {
 #if HDT_SCHED
-    hdt__schedule_shift_torque(c, R(-1.0));
+        hdt__schedule_shift_torque(c, R(-1.0));
 #endif
-    hdt__map_store(c, speed);
-    jump = HDT__FABS(HDT__FABS(predicted) - HDT__FABS(speed)) > hdt__map_bin_width();
-    if (jump && hdt__map_lookup(c, predicted)) {
-        for (j = 0; j < HDT_NORD; ++j) {
-            hdt__bound_pair(S, HDT_OFF_WEIGHTS + 2 * j);
-        }
+        hdt__map_store(c, speed);
 #if HDT_SCHED
-        S[HDT_S_ANCHOR_X] = R(0.0);
-        S[HDT_S_ANCHOR_V] = hdt__speed_feature(predicted);
-#endif
-    }
-#if HDT_SCHED
-    else {
         hdt__schedule_shift_torque(c, R(1.0));
-    }
 #endif
+    }
+    S[HDT_S_MAP_SPEED] = HDT__FABS(speed);
+    S[HDT_S_MAP_JUMP] = R(0.0);
 }
 #endif
 
@@ -1085,6 +1125,11 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #endif
 #if HDT_SCHED
     hdt__schedule_track(c, r, dq, signed_dq / (gap + R(1.0))); /* per sample since the last valid */
+#elif HDT_NMAP > 0
+    hdt__speed_track(c, signed_dq / (gap + R(1.0)));
+#endif
+#if HDT_NMAP > 0 && HDT__FOURIER && HDT__PER_REVOLUTION
+    hdt__map_follow(c);
 #endif
 #if HDT__FOURIER && !HDT__PER_REVOLUTION
     {
@@ -1144,13 +1189,20 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
         S[HDT_S_PREV_SPEED] = S[HDT_S_LAST_SPEED];
         S[HDT_S_LAST_SPEED] = speed;
 #if HDT__FOURIER && HDT__PER_REVOLUTION
-        hdt__fourier_update(c, speed);
+#if HDT_NMAP > 0
+        if (S[HDT_S_MAP_JUMP] > R(1.5)) {
+            hdt__map_jumped(c);
+        } else
+#endif
+        {
+            hdt__fourier_update(c, speed);
 #if HDT_SCHED
-        hdt__schedule_update(c, speed);
+            hdt__schedule_update(c, speed);
 #endif
 #if HDT_NMAP > 0
-        hdt__map_step(c, speed);
+            hdt__map_step(c, speed);
 #endif
+        }
 #elif HDT__TABLE
         /* the lead looks ahead along the direction of rotation */
         hdt__table_update(c, PF[HDT_P_GAIN], speed > R(0.0) ? HDT_LEAD : -HDT_LEAD);
