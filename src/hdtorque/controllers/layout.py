@@ -115,6 +115,8 @@ __all__ = [
     "S_EST_SPEED",
     "S_HOLD_D",
     "S_VALID_DQ",
+    "S_MAP_SPEED",
+    "S_MAP_JUMP",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -407,6 +409,10 @@ S_EST_SPEED = 46
 S_HOLD_D = 47
 #: guard: q_m change per sample at the last valid sample, rad (invalid samples use the angle predicted from it)
 S_VALID_DQ = 48
+#: speed map: |motor speed| the live weights hold for, rad/s (the last revolution's, or where the map was last read)
+S_MAP_SPEED = 49
+#: speed map: 1 when the speed left the live weights' bin in this revolution (a jump: nothing stored), 2 when the weights were then read from the map (nothing updated, the schedule's slopes held)
+S_MAP_JUMP = 50
 #: length of the fixed part of state
 N_FIXED_STATES = 56
 

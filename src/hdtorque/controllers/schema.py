@@ -176,6 +176,11 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 56, (
     ("HOLD_D", "guard: disturbance estimate y - y_model of the last valid sample, Nm"),
     ("VALID_DQ", "guard: q_m change per sample at the last valid sample, rad (invalid samples "
                  "use the angle predicted from it)"),
+    ("MAP_SPEED", "speed map: |motor speed| the live weights hold for, rad/s (the last "
+                  "revolution's, or where the map was last read)"),
+    ("MAP_JUMP", "speed map: 1 when the speed left the live weights' bin in this revolution "
+                 "(a jump: nothing stored), 2 when the weights were then read from the map "
+                 "(nothing updated, the schedule's slopes held)"),
 ))
 
 WORK = FixedArray("work", "W_", "N_WORK", 16, (

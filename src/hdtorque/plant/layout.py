@@ -16,8 +16,8 @@ __all__ = [
     "PP_GEAR", "PP_JM", "PP_JL", "PP_BM", "PP_TC", "PP_WS", "PP_C", "PP_WE", "PP_ZE",
     "PP_G", "PP_K1", "PP_K2", "PP_K3", "PP_D1", "PP_D2", "PP_T1", "PP_T2", "PP_NSUB",
     "PP_CLAMP", "PP_NKE", "PP_KE_INTEGER", "PP_KE_TRIG", "PP_INV_JM", "PP_INV_JL", "PP_WE2",
-    "PP_2ZW", "PP_INV_WS", "PP_KE_MMAX", "N_PP_FIXED", "MAX_KE", "KE_DENSE_MAX",
-    "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X",
+    "PP_2ZW", "PP_INV_WS", "PP_KE_MMAX", "PP_NSEG", "PP_SEG", "N_PP_FIXED", "MAX_KE",
+    "KE_DENSE_MAX", "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X", "X_SAMPLE",
 ]
 
 PLANT_LINEAR = 0
@@ -72,7 +72,10 @@ PP_INV_WS = 57      # 1 / coulomb_speed
 PP_KE_MMAX = 58     # integer orders <= KE_DENSE_MAX: the highest (its dense table follows the
                     # harmonics: a cos(phi), a sin(phi), a m cos(phi), a m sin(phi) for m = 0..);
                     # -1: no table
-N_PP_FIXED = 59     # (order, amplitude rad, phase rad) per harmonic follow
+PP_NSEG = 59        # segments of the dynamometer's speed schedule (0: constant speed)
+PP_SEG = 60         # offset of the schedule's (end sample, mean load acceleration rad/s^2,
+#                     shape) per segment, after the harmonics and their dense table
+N_PP_FIXED = 61     # (order, amplitude rad, phase rad) per harmonic follow
 MAX_KE = 16
 KE_DENSE_MAX = 32   # highest integer order of the dense table
 
@@ -92,4 +95,5 @@ X_DGEAR = 11  # by the first RK4 stage (the same numbers it would compute)
 X_MEASURED = 12  # 1 from the sensor read to the next step: X_TS, X_DGEAR hold for the state
 X_QA = 13     # anchor of q_m's sin / cos: (q_m, sin, cos) at 13..15, exact libm values that
 X_LA = 16     # later angles are rotated from; (theta_L, sin, cos) of the load at 16..18
-N_XS = 19     # length of a plant program's state x
+X_SAMPLE = 19  # samples advanced so far (the clock of the dynamometer's speed schedule)
+N_XS = 20     # length of a plant program's state x

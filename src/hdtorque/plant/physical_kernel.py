@@ -9,12 +9,16 @@ theta_m = q_m / N. Equations::
     J_m omega_m' = tau_m - (1 + d theta_ke/d theta_m) tau_s
                    - b_m omega_m - tau_c sigma(omega_m / w_s)
     J_L omega_L' = tau_s + G sin(theta_L)                              pendulum
+    omega_L' = a(k)                                  clamped or driven by the dynamometer
 
 sigma(v) = v / sqrt(1 + v^2) smooths Coulomb friction through zero (as tanh
 does, at a fraction of the cost). f is the piecewise-linear stiffening of the
 gear in series with the sensor; theta_ke(q_m) = sum_i a_i sin(m_i q_m + phi_i)
 is the kinematic error. The pendulum's angle is measured from its upper
 position, so that a sensed torque r = -G sin(q_m/N) holds the load at constant speed (section 3.3).
+The dynamometer's acceleration a(k) is 0 (a constant speed) unless the
+parameters carry a speed schedule (:mod:`hdtorque.plant.speed_steps`): then it
+is the schedule's acceleration at sample k, constant within the sample.
 """
 
 import math
@@ -44,7 +48,9 @@ from .layout import (
     PP_KE_MMAX,
     PP_KE_TRIG,
     PP_NKE,
+    PP_NSEG,
     PP_NSUB,
+    PP_SEG,
     PP_T1,
     PP_T2,
     PP_TC,
@@ -55,6 +61,7 @@ from .layout import (
     X_MEASURED,
     X_QA,
     X_QSC,
+    X_SAMPLE,
     X_SQ,
     X_THL,
     X_THM,
@@ -65,7 +72,7 @@ from .layout import (
 )
 
 __all__ = ["sincos_near", "sincos_anchored", "spring_torque", "kinematic_error",
-           "kinematic_error_sc",
+           "kinematic_error_sc", "load_acceleration",
            "transmitted_torque_sc", "physical_derivative_sc", "transmitted_torque",
            "physical_measure", "physical_measure_cached", "physical_motion", "physical_advance",
            "physical_derivative"]
@@ -237,30 +244,60 @@ def physical_derivative(pp, u, tm, dtm, thm, wm, thl, wl):
     """Right-hand side of the actuator's equations (see the module notes)."""
     q = pp[PP_GEAR] * thm
     return physical_derivative_sc(pp, u, tm, dtm, thm, wm, thl, wl, math.sin(q), math.cos(q),
-                                  math.sin(thl))
+                                  math.sin(thl), 0.0)
 
 
 @nb.njit(**HOT)
-def physical_derivative_sc(pp, u, tm, dtm, thm, wm, thl, wl, sq, cq, sl):
-    """:func:`physical_derivative` given sin(q_m), cos(q_m) and sin(theta_L)."""
+def physical_derivative_sc(pp, u, tm, dtm, thm, wm, thl, wl, sq, cq, sl, acc):
+    """:func:`physical_derivative` given sin(q_m), cos(q_m), sin(theta_L) and the
+    dynamometer's load acceleration ``acc`` (rad/s^2; used when the load is imposed)."""
     ts, dgear = transmitted_torque_sc(pp, wm, thl, wl, thm, sq, cq)
-    return _derivative_ts(pp, u, tm, dtm, wm, wl, ts, dgear, sl)
+    return _derivative_ts(pp, u, tm, dtm, wm, wl, ts, dgear, sl, acc)
 
 
 @nb.njit(**HOT)
-def _derivative_ts(pp, u, tm, dtm, wm, wl, ts, dgear, sl):
+def _derivative_ts(pp, u, tm, dtm, wm, wl, ts, dgear, sl, acc):
     """:func:`physical_derivative` given the transmitted torque and reaction factor."""
     ddtm = pp[PP_WE2] * (u - tm) - pp[PP_2ZW] * dtm
     v = wm * pp[PP_INV_WS]
     fric = pp[PP_BM] * wm + pp[PP_TC] * v / math.sqrt(1.0 + v * v)
     dwm = (tm - dgear * ts - fric) * pp[PP_INV_JM]
-    if pp[PP_CLAMP] > 0.5:  # load held (clamped) or driven at a constant speed
-        dwl = 0.0
+    if pp[PP_CLAMP] > 0.5:  # load held (clamped) or driven by the dynamometer
+        dwl = acc
         dthl = wl
     else:
         dwl = (ts + pp[PP_G] * sl) * pp[PP_INV_JL]
         dthl = wl
     return dtm, ddtm, wm, dwm, dthl, dwl
+
+
+@nb.njit(cache=True, inline="always")
+def load_acceleration(pp, x):
+    """The dynamometer's load acceleration over this sample, rad/s^2 (0 without a schedule).
+
+    ``PP_NSEG`` triples (end sample, mean acceleration, shape) from ``PP_SEG``,
+    each segment starting where the one before ended; shape 0 holds the
+    acceleration constant, shape 1 makes it the raised cosine
+    ``2 a sin^2(pi (k - start + 1/2) / n)`` over the segment's n samples (same
+    mean, no step in it); after the last segment, 0. The sample count is
+    ``x[X_SAMPLE]``.
+    """
+    n = int(pp[PP_NSEG])
+    if n == 0 or x.shape[0] <= X_SAMPLE:
+        return 0.0
+    o = int(pp[PP_SEG])
+    k = x[X_SAMPLE]
+    start = 0.0
+    for i in range(n):
+        end = pp[o + 3 * i]
+        if k < end:
+            a = pp[o + 3 * i + 1]
+            if pp[o + 3 * i + 2] > 0.5:
+                sn = math.sin(math.pi * (k - start + 0.5) / (end - start))
+                return 2.0 * a * sn * sn
+            return a
+        start = end
+    return 0.0
 
 
 @nb.njit(cache=True, inline="always")
@@ -291,6 +328,9 @@ def physical_advance(pp, x, u, r, dt, ideal):
     n = pp[PP_GEAR]
     program = x.shape[0] >= N_XS  # a program state: caches and anchors (else a bare state)
     measured = program and x[X_MEASURED] == 1.0 and x[X_QSC] == x[X_THM]
+    acc = load_acceleration(pp, x)
+    if program:
+        x[X_SAMPLE] += 1.0
     for sub in range(nsub):
         x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
         q0 = n * x2
@@ -307,7 +347,7 @@ def physical_advance(pp, x, u, r, dt, ideal):
             ts, dgear = x[X_TS], x[X_DGEAR]
         else:
             ts, dgear = transmitted_torque_sc(pp, x3, x4, x5, x2, s0, c0)
-        k0, k1, k2, k3, k4, k5 = _derivative_ts(pp, u, x0, x1, x3, x5, ts, dgear, sl0)
+        k0, k1, k2, k3, k4, k5 = _derivative_ts(pp, u, x0, x1, x3, x5, ts, dgear, sl0, acc)
         # stages 2-4 in one loop (one copy of the right-hand side to compile): the stage
         # input x + f k and the sum k1 + 2 k2 + 2 k3 + k4 in the order written out by hand
         t0, t1, t2, t3, t4, t5 = k0, k1, k2, k3, k4, k5
@@ -317,7 +357,8 @@ def physical_advance(pp, x, u, r, dt, ideal):
             sq, cq = sincos_near(n * y2, q0, s0, c0)
             sl, _ = sincos_near(y4, x4, sl0, cl0)
             k0, k1, k2, k3, k4, k5 = physical_derivative_sc(
-                pp, u, x0 + f * k0, x1 + f * k1, y2, x3 + f * k3, y4, x5 + f * k5, sq, cq, sl)
+                pp, u, x0 + f * k0, x1 + f * k1, y2, x3 + f * k3, y4, x5 + f * k5, sq, cq, sl,
+                acc)
             if stage < 2:
                 t0, t1, t2, t3, t4, t5 = (t0 + 2 * k0, t1 + 2 * k1, t2 + 2 * k2, t3 + 2 * k3,
                                           t4 + 2 * k4, t5 + 2 * k5)

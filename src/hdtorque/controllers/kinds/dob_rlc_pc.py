@@ -132,7 +132,8 @@ def program(design):
                            map_bins=s.pc_map_bins,
                            map_range=(2 * math.pi * s.pc_speed_min_rps,
                                       2 * math.pi * s.pc_speed_max_rps),
-                           schedule=schedule, online=online_gain(design))
+                           schedule=schedule, speed_filter_s=s.pc_speed_filter_ms * 1e-3,
+                           online=online_gain(design))
 
 
 #: Estimator bins when the speed map is off.
