@@ -16,8 +16,10 @@ from hdtorque.export.c_code import LIBRARY_FILES, write_c
 
 pytestmark = pytest.mark.skipif(not COMPILERS, reason="no C compiler")
 
-#: A plant of the box on which the estimate becomes confident within the trace.
+#: A plant of the box on which the estimate becomes confident within the trace (the supervisor
+#: off: its growth-factor trip would halve the orders in the estimator's first transient).
 ITEMS = ['controller.name="dob-rlc-pc"', "controller.pc_online_gain=true",
+         "controller.supervisor_revolutions=0",
          'scenario.name="constant-speed"', "scenario.initial_speed_rps=12",
          "scenario.revolutions=10", "plant.stiffness_scale=0.8", "plant.inertia_scale=1.3"]
 

@@ -10,8 +10,10 @@ nothing per sample, while inlining them into every loop cost compile time.
 
 __all__ = ["FASTMATH", "COLD", "HOT"]
 
-#: LLVM fast-math flags of the hot loops: no nnan/ninf, so divergence (NaN, inf) stays visible.
-FASTMATH = {"contract", "arcp", "reassoc", "nsz"}
+#: LLVM fast-math flags of the loops: none. With contraction or reassociation LLVM may round
+#: the same inlined stage differently in ``step()``'s loop and in the simulator's, and the
+#: two must give the same commands bit for bit (the conformance suite checks it).
+FASTMATH: set[str] = set()
 #: Flags of a per-revolution stage: cached, no reference counting (it allocates nothing), the
 #: loops' fast-math flags, and a call (not inherited ``forceinline`` from a hot caller).
 COLD = {"cache": True, "_nrt": False, "fastmath": FASTMATH, "forceinline": False}
