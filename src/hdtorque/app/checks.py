@@ -2,28 +2,17 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..analysis.stability import condition_warnings
 from ..config import Config
 from ..controllers import registry
 from ..errors import HdtorqueError
+from .preflight import scenario_speeds
 from .scenario import Scenario, build_scenario, scenario_speed_rps
 
 __all__ = ["CHECKED_KINDS", "scenario_speeds", "scenario_warnings"]
 
 #: Controllers whose real-time loop is IMC: conditions (8), (9) and (15) describe them.
 CHECKED_KINDS = registry.imc_loop_kinds()
-
-
-def scenario_speeds(config: Config) -> np.ndarray:
-    """Speeds the learning meets, rev/s: the initial one, 11 up to twice it (variable-speed),
-    or the steps' (speed-steps)."""
-    if config.scenario.name == "speed-steps":
-        return np.unique(np.asarray(config.scenario.step_speeds_rps, float))
-    v0 = config.scenario.initial_speed_rps
-    return (np.linspace(v0, 2 * v0, 11) if config.scenario.name == "variable-speed"
-            else np.array([v0]))
 
 
 def scenario_warnings(scenario: Scenario | Config) -> list[str]:

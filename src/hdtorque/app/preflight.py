@@ -13,21 +13,29 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..controllers import registry
 from ..sim.limits import buffer_samples, check_samples
 
-__all__ = ["check_scenario_size", "nyquist_warnings", "scenario_speeds_rps"]
+__all__ = ["check_scenario_size", "nyquist_warnings", "scenario_speeds", "scenario_speeds_rps"]
 
+
+
+def scenario_speeds(cfg) -> np.ndarray:
+    """Speeds the learning meets, rev/s: the initial one, 11 up to twice it (variable-speed),
+    or the steps' (speed-steps). The one source of the scenario's speed range."""
+    if cfg.scenario.name == "speed-steps":
+        return np.unique(np.asarray(cfg.scenario.step_speeds_rps, float))
+    v0 = float(cfg.scenario.initial_speed_rps)
+    return (np.linspace(v0, 2 * v0, 11) if cfg.scenario.name == "variable-speed"
+            else np.array([v0]))
 
 
 def scenario_speeds_rps(cfg) -> tuple[float, float]:
-    """Lowest and highest |motor speed| of the scenario, rev/s (variable-speed: up to twice
-    the initial speed, as :func:`hdtorque.analysis.stability.scenario_warnings`; speed-steps:
-    its slowest and fastest step)."""
-    if cfg.scenario.name == "speed-steps":
-        return min(cfg.scenario.step_speeds_rps), max(cfg.scenario.step_speeds_rps)
-    v = float(cfg.scenario.initial_speed_rps)
-    return (v, 2 * v) if cfg.scenario.name == "variable-speed" else (v, v)
+    """Lowest and highest |motor speed| of the scenario, rev/s (of :func:`scenario_speeds`)."""
+    v = scenario_speeds(cfg)
+    return float(v.min()), float(v.max())
 
 
 def check_scenario_size(cfg) -> int:
@@ -96,7 +104,7 @@ def nyquist_warnings(cfg) -> list[str]:
     nyquist = 0.5 / dt
     _, v = scenario_speeds_rps(cfg)
     out = []
-    if c.name in ("dob-rlc", "dob-afc", "dob-rlc-pc"):
+    if c.name in registry.fourier_learners():
         orders = c.pc_orders if c.name == "dob-rlc-pc" else c.orders
         for m in orders:
             f = float(m) * v
