@@ -15,13 +15,14 @@ import math
 from ..errors import ParameterError
 from .layout import N_CH
 
-__all__ = ["MAX_SAMPLES", "MAX_TRACE_SAMPLES", "buffer_samples", "check_samples"]
+__all__ = ["MAX_SAMPLES", "MAX_TRACE_SAMPLES", "buffer_samples", "check_samples", "step_bound"]
 
 #: Most samples one simulation runs (about two minutes of the compiled loop).
 MAX_SAMPLES = 250_000_000
 #: Longest recorded trace, samples (N_CH float64 channels each, 2 GB).
 MAX_TRACE_SAMPLES = 25_000_000
 _MARGIN = 1.3  # the speed may drop during the run
+_STALL_MARGIN = 20  # a pendulum may nearly stall before its revolutions are done
 
 
 def buffer_samples(revolutions: float, speed_rad_s: float, dt: float) -> float:
@@ -29,6 +30,13 @@ def buffer_samples(revolutions: float, speed_rad_s: float, dt: float) -> float:
     float: it may be astronomically large, it is checked before it is used)."""
     x = _MARGIN * (revolutions + 2) * 2 * math.pi / abs(speed_rad_s) / dt
     return math.ceil(x) + 64 if math.isfinite(x) else x
+
+
+def step_bound(revolutions: float, speed_rad_s: float, dt: float) -> int:
+    """The compiled loop's hard stop for ``revolutions`` started at about ``speed_rad_s``:
+    20 times their samples at that speed (a run that stalls ends there, not never)."""
+    x = _STALL_MARGIN * (revolutions + 1) * 2 * math.pi / abs(speed_rad_s) / dt
+    return int(min(math.ceil(x) + 10, 2**62))
 
 
 def check_samples(n: float, what: str, *, trace: bool = False) -> int:

@@ -50,7 +50,7 @@ from .layout import (
     STOP_STEPS,
     STOP_VARIABLE_SPEED,
 )
-from .limits import buffer_samples, check_samples
+from .limits import buffer_samples, check_samples, step_bound
 from .reference import Reference
 from .result import SimulationResult
 from .revolutions import N_ROW_FIXED, metrics_state, rows_to_metrics
@@ -169,7 +169,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         stop[ST_REVS] = revolutions
         # a run whose speed is imposed to change (speed steps) is sized at its slowest speed
         slow = min(speed0, abs(getattr(pprog, "slowest_speed", None) or speed0))
-        n_max = int(math.ceil(20 * (revolutions + 1) * 2 * math.pi / slow / dt)) + 10
+        n_max = step_bound(revolutions, slow, dt)
         n_trace = check_samples(buffer_samples(revolutions, slow, dt),
                                 f"revolutions = {revolutions:g} at dt = {dt:g} s")
         n_revs = int(revolutions) + 4
@@ -177,8 +177,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         stop[ST_MODE] = STOP_VARIABLE_SPEED
         stop[ST_SPEED0], stop[ST_Q_SWITCH] = variable_speed_stop
         stop[ST_MAX_REVS] = max_revolutions
-        n_max = int(min(math.ceil(20 * (max_revolutions + 1) * 2 * math.pi / max(speed0, 1e-3)
-                                  / dt) + 10, 2**62))
+        n_max = step_bound(max_revolutions, max(speed0, 1e-3), dt)
         check_samples(buffer_samples(max_revolutions, max(speed0, 1e-3), dt),
                       f"max_revolutions = {max_revolutions:g} at dt = {dt:g} s")
         n_trace = _TRACE_CHUNK
