@@ -32,8 +32,7 @@ def _order2(name, ks, js, speed, revs, *extra):
     return [m.order_amplitude_nm[2] for m in run.revolutions], run
 
 
-#: The estimator alone: the supervisor's growth-factor trip (issue 12) halves and resets the
-#: orders during the estimator's first transient (test below).
+#: The estimator alone (the supervisor is on in the test below).
 NO_SUPERVISOR = "controller.supervisor_revolutions=0"
 
 
@@ -51,10 +50,6 @@ def test_a_wrong_gain_diverges_without_the_estimate_and_converges_with_it():
     assert order2["confident"]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "measured: with the supervisor on, orders 1, 4 and 2 are halved and reset in revolutions "
-    "2-13 while the estimate converges; order 2 over revolutions 13-16 5.1 Nm against IMC's "
-    "8.3 (-4.2 dB, not -12)"))
 def test_the_estimate_converges_with_the_supervisor_on():
     imc, _ = _order2("imc", 0.8, 1.3, 12, 16)
     on, run_on = _order2("dob-rlc-pc", 0.8, 1.3, 12, 16, "controller.pc_online_gain=true")

@@ -21,14 +21,7 @@ def _reduction(scenario, name, *extra, first=4):
             for m in (1, 2, 4)}
 
 
-_TRIPPED_AT_50 = pytest.mark.xfail(strict=True, reason=(
-    "measured: the supervisor's growth-factor trip (1.5x in one revolution, issue 12) halves "
-    "order 2 in revolution 4 and resets it in revolution 5, in the learner's first transient "
-    "(3.7, 4.3, 9.65 Nm); order 2 then stays at 1.7-1.9 Nm (0.0 dB vs IMC); without that rule "
-    "the same run converges to 0.05 Nm"))
-
-
-@pytest.mark.parametrize("speed", [5, 10, 20, 30, 40, pytest.param(50, marks=_TRIPPED_AT_50), 60])
+@pytest.mark.parametrize("speed", [5, 10, 20, 30, 40, 50, 60])
 def test_constant_speed_sweep_pc_reduces_order_2_by_20db(speed):
     revs = int(max(16, 1.2 * speed))
     extra = [f"scenario.initial_speed_rps={speed}", f"scenario.revolutions={revs}"]

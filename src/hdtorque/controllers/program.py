@@ -87,10 +87,11 @@ SUPERVISOR_GROWTH = 0.05
 #: (orders of a Fourier learner; the whole signal of a table learner, which carries every order).
 SUPERVISOR_FLOOR = 0.02
 SUPERVISOR_FLOOR_TABLE = 0.1
-#: Supervisor: growth of the error in one revolution that trips at once (0: off). An
-#: over-inverting learner grows 2-10x per revolution and diverges before three bad
-#: revolutions (dob-rlc-pc at pc_gamma 2.2 and 3, or with the inertias x0.7); the demo's
-#: errors above the floor never grow more than 1.04x in a revolution.
+#: Supervisor: a growth of the error in one revolution that trips at once, where one is wanted
+#: (``controller.supervisor_jump``; off by default). An over-inverting learner grows 2-10x per
+#: revolution and diverges before three bad revolutions (dob-rlc-pc at pc_gamma 2.2 and 3, or
+#: with the inertias x0.7): 1.5 stops it; but converging learners' first transients grow as much
+#: (dob-rlc-pc at constant speed 50 rev/s: 3.7, 4.3, 9.65 Nm, then 0.05 Nm without a trip).
 SUPERVISOR_JUMP = 1.5
 #: Duration of the learned feedforward's ramp back in after a fault, s.
 RAMP_IN_S = 0.040
@@ -329,6 +330,8 @@ class Safety:
         Invalid time that makes a fault; bit-identical y time that is invalid, ms.
     supervisor_revolutions : int
         Bad revolutions that trip the supervisor (0: off).
+    supervisor_jump : float
+        Growth of the error in one revolution that trips it at once (0: off).
     """
 
     max_command_nm: float = 60.0
@@ -337,6 +340,7 @@ class Safety:
     fault_ms: float = 10.0
     stuck_ms: float = 20.0
     supervisor_revolutions: int = 3
+    supervisor_jump: float = 0.0
 
     @classmethod
     def from_settings(cls, settings) -> Safety:
@@ -357,7 +361,7 @@ class Safety:
         fixed[P_SUP_REVS] = self.supervisor_revolutions
         fixed[P_SUP_GROWTH] = SUPERVISOR_GROWTH
         fixed[P_SUP_FLOOR] = SUPERVISOR_FLOOR * bound
-        fixed[P_SUP_JUMP] = SUPERVISOR_JUMP
+        fixed[P_SUP_JUMP] = self.supervisor_jump
         fixed[P_RAMP_IN_STEP] = min(dt / RAMP_IN_S, 1.0)
 
 

@@ -19,7 +19,17 @@ import numpy as np
 from ... import paper
 from ...lti.realize import METHODS
 from ..imc import DEFAULT_WC, DT_RULES, WC_RULES
-from ..params import BelowNyquist, Integer, Interval, OneOf, Orders, Positive, param, validate
+from ..params import (
+    BelowNyquist,
+    Integer,
+    Interval,
+    NonNegative,
+    OneOf,
+    Orders,
+    Positive,
+    param,
+    validate,
+)
 from ..stages import Stages
 
 __all__ = ["ControllerKind", "SafetyParams", "ImcLoopParams", "DobParams", "LearnerParams",
@@ -53,6 +63,12 @@ class SafetyParams:
     supervisor_revolutions: int = param(3, "-", "consecutive revolutions of a growing error (or "
                                         "of weights at their bound) that trip the supervisor "
                                         "(0: off)", Integer(0, 1000), kind="learning kinds")
+    supervisor_jump: float = param(0.0, "-", "growth of the error in one revolution that trips "
+                                   "the supervisor at once (0: off; 1.5 stops an over-inverting "
+                                   "learner within a revolution, but also trips on some "
+                                   "learners' first transient, e.g. dob-rlc-pc at constant "
+                                   "speed 50 rev/s or on the pendulum at 45-59 rev/s)",
+                                   NonNegative(), kind="learning kinds")
 
     __post_init__ = validate
 
