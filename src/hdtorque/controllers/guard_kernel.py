@@ -46,8 +46,8 @@ import math
 
 import numba as nb
 
+from .._jit import HOT
 from .bound_kernel import clamp
-from .jit import HOT
 from .layout import (
     P_FAULT_N,
     P_MAX_DQ,

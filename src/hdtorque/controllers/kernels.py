@@ -31,6 +31,7 @@ import math
 
 import numba as nb
 
+from .._jit import COLD, FASTMATH, HOT
 from ..lti.kernels import bank_output, bank_update
 from .bound_kernel import bound_pair, clamp
 from .gain_est_kernel import (
@@ -42,7 +43,6 @@ from .gain_est_kernel import (
     est_observe,
 )
 from .guard_kernel import guard_command, guard_inputs, guard_update
-from .jit import COLD, FASTMATH, HOT
 from .layout import (
     F_K,
     F_MODEL,

@@ -33,8 +33,8 @@ Layout: the ``sched_*`` blocks of :mod:`hdtorque.controllers.schema`.
 
 import numba as nb
 
+from .._jit import COLD
 from .bound_kernel import bound_pair
-from .jit import COLD
 from .layout import (
     I_NORD,
     P_DT,

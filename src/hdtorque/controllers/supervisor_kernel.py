@@ -19,7 +19,7 @@ revolution is the 1-based index of the learning update.
 
 import numba as nb
 
-from .jit import COLD
+from .._jit import COLD
 from .layout import (
     I_NMAP,
     I_NORD,

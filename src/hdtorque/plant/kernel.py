@@ -23,8 +23,8 @@ import math
 import numba as nb
 import numpy as np
 
+from .._jit import FASTMATH
 from ..lti.kernels import bank_output, bank_update
-from .jit import FASTMATH
 from .layout import (
     IO_DAC_BITS,
     IO_DAC_RANGE,

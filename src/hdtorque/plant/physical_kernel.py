@@ -25,7 +25,7 @@ import math
 
 import numba as nb
 
-from .jit import HOT
+from .._jit import HOT
 from .layout import (
     N_PP_FIXED,
     N_XS,

@@ -11,7 +11,8 @@ import math
 
 import numba as nb
 
-from ..controllers.kernels import FASTMATH, controller_output, controller_update
+from .._jit import FASTMATH
+from ..controllers.kernels import controller_output, controller_update
 from ..controllers.layout import N_FIXED_STATES, W_DHAT, W_EVENT, W_UFF, W_URAW
 from ..plant.kernel import (
     dac_write,
