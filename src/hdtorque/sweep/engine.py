@@ -74,8 +74,10 @@ def connect(*, workers: int | None = None, scheduler: str | None = None):
     n = default_workers() if workers is None else workers
     if isinstance(n, bool) or int(n) != n or n < 1:
         raise ConfigError(f"--workers must be an integer >= 1, got {workers!r}")
+    # ":0": the dashboard on a free port (None does not disable it: dask/distributed#8136,
+    # and the default 8787 warns when another cluster on the machine holds it)
     cluster = LocalCluster(n_workers=int(n), threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+                           dashboard_address=":0", silence_logs=logging.ERROR)
     try:
         client = Client(cluster)
         try:
