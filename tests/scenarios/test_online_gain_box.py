@@ -63,29 +63,46 @@ def _box(n_random=20, seed=14):
                       for _ in range(n_random)]
 
 
-#: Measured (session 4) to miss the must-show: (stiffness, inertia, speed) -> outcome.
-MISSES = {(0.8, 1.3, 30): "-7.3 dB, one supervisor trip",
-          (1.2, 0.7, 30): "diverges in revolution 6 before a pair is confident",
-          (0.862, 1.223, 12): "-3.7 dB, one supervisor trip"}
+#: The box as the design knows it: the robust-box gain of ``pc_robust_*`` (precedence of the
+#: issue: the confident online estimate, then this gain, then the nominal one).
+ROBUST = ["controller.pc_robust_stiffness=0.2", "controller.pc_robust_inertia=0.3"]
+
+#: The box's minimax gain learns no order 1 at 30-41 rps, no order 2 at 15-20 and no order 4
+#: at 8-10 rps (no gain contracts on every plant there): the design says so, as it should.
+ROBUST_WARNS = pytest.mark.filterwarnings(
+    "ignore:dob-rlc-pc. order:hdtorque.errors.LearningWarning")
+
+
+@ROBUST_WARNS
+def test_the_robust_box_gain_holds_the_corner_the_nominal_prior_diverges_on():
+    """30 rps, stiffness x1.2 / inertias x0.7: the nominal gain's order-2 loop gain is 2.7x
+    the design's (phase +3 deg: |1 - L| = 1.7 per revolution), the online estimate is not
+    confident before the run diverges; the robust-box gain contracts there."""
+    imc, _ = _order2("imc", 1.2, 0.7, 30, 30)
+    nominal, run_nom = _order2("dob-rlc-pc", 1.2, 0.7, 30, 30, "controller.pc_online_gain=true")
+    assert run_nom.result.diverged
+    for online in ("false", "true"):
+        pc, run = _order2("dob-rlc-pc", 1.2, 0.7, 30, 30, f"controller.pc_online_gain={online}",
+                          *ROBUST)
+        assert not run.result.diverged and len(pc) == 30
+        assert 20 * math.log10(np.mean(pc[20:30]) / np.mean(imc[20:30])) <= -15.0
 
 
 def _cases():
-    out = []
-    for speed in (12, 30):
-        for ks, js in _box():
-            miss = MISSES.get((round(ks, 3), round(js, 3), speed))
-            marks = [pytest.mark.xfail(reason=miss, strict=True)] if miss else []
-            out.append(pytest.param((ks, js), speed, marks=marks,
-                                    id=f"k{ks:.3f}-j{js:.3f}-{speed}rps"))
-    return out
+    return [pytest.param((ks, js), speed, online, id=f"k{ks:.3f}-j{js:.3f}-{speed}rps-{online}")
+            for speed in (12, 30) for ks, js in _box() for online in ("true", "false")]
 
 
+@ROBUST_WARNS
 @pytest.mark.check_long
-@pytest.mark.parametrize("plant,speed", _cases())
-def test_box_converges_15db_below_imc(plant, speed):
-    """The issue's must-show: order 2 over revolutions 21-30 >= 15 dB below IMC's."""
+@pytest.mark.parametrize("plant,speed,online", _cases())
+def test_box_converges_15db_below_imc(plant, speed, online):
+    """The issue's must-show: order 2 over revolutions 21-30 >= 15 dB below IMC's, with the
+    robust-box gain (measured, session 5: worst -16.1 dB at the 12 rps corner 1.2/0.7 with the
+    estimate on or off; with the nominal gain 3 of 48 cases missed with the estimate on)."""
     ks, js = plant
     imc, _ = _order2("imc", ks, js, speed, 30)
-    pc, run = _order2("dob-rlc-pc", ks, js, speed, 30, "controller.pc_online_gain=true")
+    pc, run = _order2("dob-rlc-pc", ks, js, speed, 30, f"controller.pc_online_gain={online}",
+                      *ROBUST)
     assert not run.result.diverged and len(pc) == 30
     assert 20 * math.log10(np.mean(pc[20:30]) / np.mean(imc[20:30])) <= -15.0

@@ -62,10 +62,34 @@ def test_first_revolution_back_at_10_rps_has_at_most_half_of_imcs_order_2(runs):
     assert _order2(pc, [first]) <= 0.5 * _order2(imc, [first])
 
 
+def _order2_coefficient(run, m):
+    """Complex order-2 Fourier coefficient of the transmitted torque over revolution m."""
+    res, rev = run.result, run.revolutions[m]
+    q = res.q_m[rev.start:rev.stop + 1]
+    dq = np.abs(np.diff(q))
+    return 2 * np.sum(res.y_true[rev.start:rev.stop] * np.exp(-2j * q[:-1]) * dq) / np.sum(dq)
+
+
+def test_the_loops_own_transient_back_at_10_rps_is_above_the_6_db_band(runs):
+    """Why the next test fails: IMC's order-2 coefficient in revolutions 2-5 back differs from
+    its steady value (the last 6 revolutions) by more than twice dob-rlc-pc's level before the
+    jump. That difference is the loop's response to the dynamometer's ramp, which a learned
+    feedforward does not change (measured, session 5: 0.176, 0.063, 0.012, 0.0045 Nm, mean
+    0.064 Nm, against 2 x 0.0053 Nm; with the S-curve ramp of ``SpeedSteps(smooth=True)``
+    0.166, 0.028, 0.011, 0.001 Nm, mean 0.052 Nm)."""
+    imc_run, imc = runs["imc"]
+    _, pc = runs["dob-rlc-pc"]
+    before, _, later = _windows(pc)
+    steady = np.mean([_order2_coefficient(imc_run, m) for m in range(len(imc) - 6, len(imc))])
+    floor = np.mean([abs(_order2_coefficient(imc_run, m) - steady) for m in later])
+    assert floor > 2.0 * _order2(pc, before)
+
+
 @pytest.mark.xfail(strict=True, reason="measured +23.7 dB (0.081 Nm over revolutions 46-49 "
-                   "against 0.0053 Nm over 17-20): the linear ramp's end rings the 33 Hz mode, "
-                   "which IMC leaves undamped, into revolutions 45-47; the update of revolution "
-                   "45 fits that transient (0.24 Nm in 46, 0.06 in 47, 0.002 from 49 on)")
+                   "against 0.0053 Nm over 17-20): below the loop's own transient after the "
+                   "ramp (IMC: 0.064 Nm mean over 46-49 about its steady order 2, the test "
+                   "above); holding the learning after a jump did not help (session 5: +24.8 "
+                   "to +39 dB, the ramp's feedforward transient rings as long)")
 def test_revolutions_2_to_5_back_within_6_db_of_the_last_before_the_jump(runs):
     _, pc = runs["dob-rlc-pc"]
     before, _, later = _windows(pc)
