@@ -27,6 +27,7 @@ __all__ = ["ScenarioSettings", "NominalSettings", "Config", "load_config", "pars
            "SCENARIOS", "default_config_toml"]
 
 SCENARIOS = ("quasi-constant", "variable-speed", "constant-speed", "speed-steps")
+RAMP_SHAPES = ("linear", "s-curve")
 
 
 
@@ -52,6 +53,11 @@ class ScenarioSettings(Documented):
                                           "included (the run is the sum of the steps)")
     step_ramp_s: float = _f(0.2, "s", "speed-steps: duration of the dynamometer's ramp into "
                                       "each step after the first")
+    step_ramp_shape: str = _f("linear", "-", "speed-steps: the ramp's speed profile, linear (a "
+                                            "constant acceleration, whose steps hit the drive "
+                                            "as torque steps J_m a) or s-curve (a raised-cosine "
+                                            "acceleration, zero at both ends: a jerk-limited "
+                                            "dynamometer)")
 
     def __post_init__(self):
         if self.name not in SCENARIOS:
@@ -70,6 +76,9 @@ class ScenarioSettings(Documented):
                                  f"got {list(v) if isinstance(v, tuple) else v!r}")
         object.__setattr__(self, "step_speeds_rps", tuple(float(x) for x in v))
         positive("step_ramp_s", self.step_ramp_s, "s")
+        if self.step_ramp_shape not in RAMP_SHAPES:
+            raise ParameterError(f"step_ramp_shape must be one of {', '.join(RAMP_SHAPES)}, "
+                                 f"got {self.step_ramp_shape!r}")
         try:
             self.speed_steps()
         except ParameterError as exc:
@@ -81,7 +90,8 @@ class ScenarioSettings(Documented):
         from .plant.speed_steps import SpeedSteps
 
         return SpeedSteps(speeds_rps=tuple(-v for v in self.step_speeds_rps),
-                          revolutions=self.step_revolutions, ramp_s=self.step_ramp_s)
+                          revolutions=self.step_revolutions, ramp_s=self.step_ramp_s,
+                          smooth=self.step_ramp_shape == "s-curve")
 
 
 

@@ -17,6 +17,7 @@ from hdtorque.errors import ConfigError
     ("scenario.step_revolutions=2.5", "integer"),
     ("scenario.step_ramp_s=0", "step_ramp_s must be > 0"),
     ("scenario.step_ramp_s=1.0", "scenario.step_ramp_s = 1 s from 10 to 30 rps turns 20"),
+    ('scenario.step_ramp_shape="cubic"', "step_ramp_shape must be one of linear, s-curve"),
 ])
 def test_bad_step_keys_are_one_clear_error(item, match):
     with pytest.raises(ConfigError, match=match):
@@ -29,8 +30,15 @@ def test_the_steps_become_the_dynamometer_in_the_scenarios_direction():
     act = build_actuator(cfg)
     assert act.load == "constant-speed" and act.initial_speed_rps == -5.0
     assert act.speed_steps.speeds_rps == (-5.0, -8.0) and act.speed_steps.revolutions == 7
+    assert not act.speed_steps.smooth
     assert scenario_revolutions(cfg) == 14
     assert scenario_speeds_rps(cfg) == (5.0, 8.0)
     ops = scenario_load(cfg)
     assert ops.load == "clamped" and ops.speed_range_rps == (5.0, 8.0)
     assert check_scenario_size(cfg) > 7 / 5 / cfg.controller.dt
+
+
+def test_the_s_curve_ramp_reaches_the_dynamometer():
+    cfg = load_config(overrides=['scenario.name="speed-steps"',
+                                 'scenario.step_ramp_shape="s-curve"'])
+    assert build_actuator(cfg).speed_steps.smooth

@@ -70,6 +70,31 @@ def test_lookup_interpolates_between_learned_bins_and_refuses_elsewhere():
     assert not map_lookup(pf, pi, s, -mid, w)                      # the other direction
 
 
+def test_across_a_gap_the_lookup_interpolates_the_weights_over_the_speed_squared():
+    """Between learned bins more than one empty bin apart the map gives w(v) = v^2 x the
+    linear interpolation of w / c^2 (c the bins' centres): the clamped drive's feedforward
+    against a kinematic error of fixed angle grows with the speed squared."""
+    p = _program(bins=8)
+    pf, pi, s = p.floats, p.ints, p.state0.copy()
+    w, mw, mf = off_weights(pi), off_map_weights(pi), off_map_flags(pi)
+    s[S_MAP_SIGN] = 1.0
+    for b, wb in ((2, [1.0, 2.0]), (5, [9.0, -4.0])):  # bins 2 and 5 learned, 3-4 empty
+        s[mw + 2 * b:mw + 2 * b + 2] = wb
+        s[mf + b] = 1.0
+    c2, c5 = _centre(pf, pi, 2), _centre(pf, pi, 5)
+    v = 0.75 * c2 + 0.25 * c5
+    assert map_lookup(pf, pi, s, v, w)
+    expect = v ** 2 * (0.75 * np.array([1.0, 2.0]) / c2 ** 2
+                       + 0.25 * np.array([9.0, -4.0]) / c5 ** 2)
+    assert np.allclose(s[w:w + 2], expect, rtol=1e-12)
+    s[mf + 4] = 1.0  # a learned bin next to bin 5: the plain linear interpolation there
+    s[mw + 8:mw + 10] = [5.0, 0.0]
+    v = 0.5 * (_centre(pf, pi, 4) + c5)
+    assert map_lookup(pf, pi, s, v, w)
+    assert np.allclose(s[w:w + 2], [7.0, -2.0], rtol=1e-12)
+    assert not map_lookup(pf, pi, s, _centre(pf, pi, 6) + 1.0, w)  # nothing above bin 5
+
+
 def test_a_reversal_clears_the_map():
     p = _program()
     pf, pi, s = p.floats, p.ints, p.state0.copy()
@@ -140,7 +165,9 @@ def test_back_at_a_learned_speed_the_map_is_read_from_the_first_sample_after_the
     assert map_lookup(pf, pi, expect, st[k, S_SPEED_EST], w)
     assert np.allclose(st[k, w:w + 2], expect[w:w + 2], rtol=1e-12)
     assert st[k, S_MAP_SPEED] == pytest.approx(abs(st[k, S_SPEED_EST]))
-    assert abs(st[k, S_SPEED_EST]) < 2 * math.pi * 2.25  # the map knows only from there down
+    # the first read is across the gap between the learned bins (2.25-3.75 rps), at once
+    assert 2 * math.pi * 2.25 < abs(st[k, S_SPEED_EST]) < 2 * math.pi * 3.75
+    assert k - back < 20
     # that revolution updates nothing: at its end the weights are read again, no K theta added
     end = k + int(np.argmax(st[k:, S_MAP_JUMP] != 2.0))
     again = st[end - 1].copy()

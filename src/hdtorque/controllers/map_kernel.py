@@ -8,7 +8,13 @@ takes them as they are). An exact fit through successive nearby speeds would
 amplify their differences into the bins and diverge; the weighted average
 cannot. Weights are read at a speed by interpolating between the two nearest
 learned bins around it; where the map has not learned both sides of that
-speed it gives no value. The map belongs to one direction of rotation; a
+speed it gives no value. Across a gap of more than one empty bin between
+the two (a speed the drive only ramps through), the interpolated quantity
+is the weights over the speed squared: the feedforward that cancels a
+kinematic error of a fixed angle amplitude grows as the drive's motor-side
+impedance N J_m s^2 (clamped load: the ratio of the error's path to the
+command's), so its magnitude follows the speed squared and its phase moves
+linearly between the two learned speeds. The map belongs to one direction of rotation; a
 reversal clears it.
 
 Layout in the state array: the blocks ``map_weights`` and ``map_flags`` of
@@ -108,11 +114,25 @@ def map_lookup(pf, pi, s, speed, w_off):
         if s[flags + b] != 0.0:
             bu = b
             break
-    if bl < 0 or bu < 0 or bu - bl > 2:
+    if bl < 0 or bu < 0:
         return False
     t = (x - bl) / (bu - bl)
+    if bu - bl <= 2:
+        for k in range(nw):
+            va = s[off + bl * nw + k]
+            vc = s[off + bu * nw + k]
+            s[w_off + k] = va + t * (vc - va)
+        return True
+    # a gap between learned bins: interpolate the weights over the speed squared (the
+    # feedforward that cancels a kinematic error of fixed angle grows as the motor-side
+    # impedance N J_m s^2 of the clamped drive), scaled back at this speed
+    width = map_bin_width(pf, pi)
+    cl = pf[P_MAP_LO] + (bl + 0.5) * width
+    cu = pf[P_MAP_LO] + (bu + 0.5) * width
+    cv = pf[P_MAP_LO] + (x + 0.5) * width
+    v2 = cv * cv
     for k in range(nw):
-        va = s[off + bl * nw + k]
-        vc = s[off + bu * nw + k]
-        s[w_off + k] = va + t * (vc - va)
+        va = s[off + bl * nw + k] / (cl * cl)
+        vc = s[off + bu * nw + k] / (cu * cu)
+        s[w_off + k] = v2 * (va + t * (vc - va))
     return True

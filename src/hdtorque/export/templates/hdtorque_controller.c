@@ -1079,14 +1079,28 @@ static int hdt__map_lookup(hdt_controller *c, hdt_real speed)
             break;
         }
     }
-    if (bl < 0 || bu < 0 || bu - bl > 2) {
+    if (bl < 0 || bu < 0) {
         return 0;
     }
     t = (x - R(bl)) / R(bu - bl);
-    for (k = 0; k < nw; ++k) {
-        hdt_real va = S[off + bl * nw + k];
-        hdt_real vc = S[off + bu * nw + k];
-        S[HDT_OFF_WEIGHTS + k] = va + t * (vc - va);
+    if (bu - bl <= 2) {
+        for (k = 0; k < nw; ++k) {
+            hdt_real va = S[off + bl * nw + k];
+            hdt_real vc = S[off + bu * nw + k];
+            S[HDT_OFF_WEIGHTS + k] = va + t * (vc - va);
+        }
+    } else {
+        /* a gap: the weights over the speed squared are interpolated (map_kernel.py) */
+        hdt_real width = hdt__map_bin_width();
+        hdt_real cl = PF[HDT_P_MAP_LO] + (R(bl) + R(0.5)) * width;
+        hdt_real cu = PF[HDT_P_MAP_LO] + (R(bu) + R(0.5)) * width;
+        hdt_real cv = PF[HDT_P_MAP_LO] + (x + R(0.5)) * width;
+        hdt_real v2 = cv * cv;
+        for (k = 0; k < nw; ++k) {
+            hdt_real va = S[off + bl * nw + k] / (cl * cl);
+            hdt_real vc = S[off + bu * nw + k] / (cu * cu);
+            S[HDT_OFF_WEIGHTS + k] = v2 * (va + t * (vc - va));
+        }
     }
     return 1;
 }
