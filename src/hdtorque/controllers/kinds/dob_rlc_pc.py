@@ -78,9 +78,9 @@ class PcParams(LearnerParams):
     pc_online_gain: bool = param(False, "-", "estimate the learning-loop gain per (speed bin, "
                                  "order) online from the learner's own weight changes and use "
                                  "its phase-compensated inverse once confident (issue 14; "
-                                 "off by default: it costs 2.1 dB on the variable-speed "
-                                 "pendulum run, where revolutions at nearly one speed also "
-                                 "differ in load angle and torque)", Flag(), kind=_K)
+                                 "off by default: it costs 3.0 / 2.7 dB on the quasi-constant / "
+                                 "variable-speed pendulum runs, where revolutions at nearly one "
+                                 "speed also differ in load angle and torque)", Flag(), kind=_K)
     pc_online_forgetting: float = param(0.8, "-", "forgetting factor of the online estimate's "
                                         "RLS per informative revolution",
                                         Interval(0.0, 1.0, lo_open=True), kind=_K)
