@@ -93,3 +93,24 @@ def test_simulation_imc_settles_at_the_robust_wc_and_grows_above_the_bound_of_8(
     bound = robust_imc_bandwidth(BOX, actuator=DYNO, points=32, rtol=1e-3, margin=0.0)
     assert bound.plant.varied == robust.plant.varied and bound.wc > 1.2 * robust.wc
     assert _growth(bound.plant.sys, 1.2 * bound.wc) > 10.0
+
+
+def test_the_binding_pole_is_the_worst_plants_own_resonance_not_the_internal_models(robust):
+    """Which pole the margin binds (measured, session 5, 5 x 5 box: at wc = 162.5 rad/s the
+    loop's slowest pair is -9.77 +- 150.9j rad/s, the 0.8/1.3 plant's clamped resonance moved
+    from its open-loop -10.68 +- 160.1j; the internal model's P_n pair -13.88 +- 204.1j stays in
+    the loop at radius 0.99858 whatever wc). That plant's mode decays at 10.7 1/s, the margin
+    0.001 asks 9.8 1/s: a small shift binds it, so wc x 1.2 is still stable (instability near
+    1.45x, the margin-0 bound 236 rad/s)."""
+    z = np.asarray(robust.at_wc.discrete_poles, complex)
+    slow = np.log(z[np.argmax(np.abs(z))]) / paper.TS
+    own = PhysicalActuator(DYNO.params.scaled(0.8, 1.3), load="pendulum").linearize(
+        load="clamped")
+    p = np.asarray(own.poles(), complex)
+    res = p[np.argmin(-p.real / np.abs(p))]  # its lightly damped pair
+    assert abs(abs(slow.imag) - abs(res.imag)) / abs(res.imag) < 0.1
+    assert -slow.real < -res.real  # moved toward the margin by the loop
+    assert np.max(np.abs(z)) == pytest.approx(1 - robust.margin, abs=2e-6)
+    pn = np.asarray(design_imc(ImcParams(wc=robust.wc)).nominal[1], complex)
+    pn_res = pn[np.argmin(-pn.real / np.abs(pn))]
+    assert abs(np.exp(pn_res * paper.TS)) < 1 - robust.margin  # not binding

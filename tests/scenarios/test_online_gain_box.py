@@ -64,8 +64,11 @@ def _box(n_random=20, seed=14):
 
 
 #: The box as the design knows it: the robust-box gain of ``pc_robust_*`` (precedence of the
-#: issue: the confident online estimate, then this gain, then the nominal one).
-ROBUST = ["controller.pc_robust_stiffness=0.2", "controller.pc_robust_inertia=0.3"]
+#: issue: the confident online estimate, then this gain, then the nominal one), at 1.5x (the
+#: minimax is over the clamped and the free load's linearizations of 9 plants, slower than
+#: the bench needs; measured, session 5, gamma 1 / 1.5: worst of the 48 cases -16.1 / -22.3 dB).
+ROBUST = ["controller.pc_robust_stiffness=0.2", "controller.pc_robust_inertia=0.3",
+          "controller.pc_gamma=1.5"]
 
 #: The box's minimax gain learns no order 1 at 30-41 rps, no order 2 at 15-20 and no order 4
 #: at 8-10 rps (no gain contracts on every plant there): the design says so, as it should.
@@ -98,11 +101,37 @@ def _cases():
 @pytest.mark.parametrize("plant,speed,online", _cases())
 def test_box_converges_15db_below_imc(plant, speed, online):
     """The issue's must-show: order 2 over revolutions 21-30 >= 15 dB below IMC's, with the
-    robust-box gain (measured, session 5: worst -16.1 dB at the 12 rps corner 1.2/0.7 with the
-    estimate on or off; with the nominal gain 3 of 48 cases missed with the estimate on)."""
+    robust-box gain (measured, session 5: corners worst -23.7 dB with the estimate on, -25.4
+    off, the random plants -22.3 / -24.0 dB; with the nominal gain and the estimate on 3 of 48
+    missed, 2 diverged). At the robust wc of ``hdtorque design imc`` (162.5 rad/s) instead of
+    ``WC`` the 30 rps corners hold (-21.2 dB worst) but at 12 rps only 2 of 4 do (-9.5 dB at
+    1.2/0.7): its binding pole decays at 9.8 1/s, slower than a revolution at 12 rps."""
     ks, js = plant
     imc, _ = _order2("imc", ks, js, speed, 30)
     pc, run = _order2("dob-rlc-pc", ks, js, speed, 30, f"controller.pc_online_gain={online}",
                       *ROBUST)
     assert not run.result.diverged and len(pc) == 30
     assert 20 * math.log10(np.mean(pc[20:30]) / np.mean(imc[20:30])) <= -15.0
+
+
+#: The issue's three plants at 11.4 rps with the paper's wc (stiffness, inertia scales).
+THREE = [(1.0, 0.7), (1.0, 1.3), (1.2, 0.7)]
+
+
+@ROBUST_WARNS
+@pytest.mark.parametrize("plant", THREE, ids=[f"k{k}-j{j}" for k, j in THREE])
+def test_the_robust_learner_is_at_least_as_good_as_dob_rlc_on_the_three_plants(plant):
+    """Order 2 over the last 5 of 30 revolutions at 11.4 rps, the paper's wc (measured, session
+    5, dob-rlc / dob-rlc-pc: 0.0655 / 0.0241, 3.99 / 0.0340, 0.168 / 0.123 Nm; with the nominal
+    gain dob-rlc-pc diverges on the first and the last)."""
+    ks, js = plant
+
+    def last5(name, *extra):
+        items = ['scenario.name="constant-speed"', "scenario.initial_speed_rps=11.4",
+                 "scenario.revolutions=30", f'controller.name="{name}"',
+                 f"plant.stiffness_scale={ks}", f"plant.inertia_scale={js}", *extra]
+        run = run_scenario(load_config(overrides=items), trace=False)
+        assert not run.result.diverged and len(run.revolutions) == 30
+        return np.mean([m.order_amplitude_nm[2] for m in run.revolutions[25:30]])
+
+    assert last5("dob-rlc-pc", *ROBUST) <= last5("dob-rlc")
