@@ -54,15 +54,10 @@ from ..controllers.loops import zpk_response
 from ..controllers.pc_loop_gain import LoadOperatingPoints, loop_plants
 from ..errors import DesignError, ParameterError
 from .formatting import order_key
-from .loop_models import (
-    FOURIER_KINDS,
-    discrete_parts,
-    discrete_plant,
-    fourier_gain,
-    g_discrete,
-    imc_of,
-)
-from .ripple_model import ripple_response, ripple_work_per_revolution
+from .gear_stiffness import equivalent_stiffness
+from .learning_factor import learning_factor
+from .loop_models import FOURIER_KINDS, discrete_parts, discrete_plant, imc_of
+from .ripple_model import ripple_response
 from .speeds import check_speeds
 
 __all__ = ["RunConvergence", "ScenarioConvergence", "run_convergence", "scenario_convergence",
@@ -209,88 +204,78 @@ def velocity_error_constant(design) -> float:
     return float(np.real((1.0 - q) / (1j * w)))
 
 
-class _Revolutions:
-    """Operating points of revolutions 0, 1, ... and the loop's responses on a speed grid.
+class _LoopGrid:
+    """The loop's responses on a grid of (series stiffness, speed), per order.
 
-    Revolution i spans q_m from ``q0 - 2 pi i`` to ``q0 - 2 pi (i + 1)`` (the
-    scenarios' negative motion); its operating point is the reference torque
-    and the load angle at the middle. One linearization serves every
-    revolution (see :func:`run_convergence`): at the gear's first stiffness
-    segment and the load angle half-way through the run; the transmitted
-    torque enters the ripple through the gear factor's reaction, affinely, and
-    per revolution. The responses are computed once per order on ``grid_rps``
-    and interpolated.
+    One linearization per stiffness of the gear segments the run meets (a
+    linear gear of that series stiffness, at the load angle half-way through
+    the run and the first speed's friction), computed once and shared by the
+    speeds and revolutions; looked up bilinearly. Per order: the ripple's
+    input-equivalent ``w*`` at zero torque and per Nm of transmitted torque
+    (the gear factor's reaction enters affinely), ``S p`` (y per unit input
+    disturbance) and, for the learned orders, the learner's per-revolution
+    factor with the loop's transients (:func:`~hdtorque.analysis.learning_factor.
+    learning_factor`, on a 4x coarser speed grid).
     """
 
-    def __init__(self, design, params, reference, load, speed_rps, q0, orders, amps, grid_rps,
-                 revolutions):
-        self.design, self.params, self.reference, self.load = design, params, reference, load
-        self.speed_rps, self.q0, self.revolutions = speed_rps, q0, revolutions
-        self.orders, self.amps, self.grid = orders, amps, np.asarray(grid_rps, float)
-        self.items = []
-        self._responses = None
+    def __init__(self, design, params, load, angle, speed_rps, orders, amps, learned, stiffness,
+                 grid_rps):
+        self.stiffness = np.asarray(stiffness, float)
+        self.v = np.asarray(grid_rps, float)
+        self.step = float(self.v[1] - self.v[0]) if self.v.size > 1 else 1.0
+        nk, nv, no = self.stiffness.size, self.v.size, len(orders)
+        w0, w1, sp = (np.empty((nk, nv, no), complex) for _ in range(3))
+        zeta = np.empty((nk, nv, max(1, len(learned))), complex)
+        om = _TWO_PI * self.v[:, None] * np.asarray(orders, float)[None, :]
+        mot = -_TWO_PI * self.v / params.gear_ratio
+        coarse = self.v[::4] if nv > 8 else self.v
+        if coarse[-1] != self.v[-1]:
+            coarse = np.append(coarse, self.v[-1])
+        ops = LoadOperatingPoints(load, (0.0,), (angle,), speed_rps, (speed_rps, speed_rps))
+        for i, k in enumerate(self.stiffness):
+            plant = loop_plants(_linear_gear(params, k), ops)[0]
+            pd = discrete_plant(plant, design.dt, "zoh")
+            for j in range(no):
+                y0 = ripple_response(plant, om[:, j], operating_torque=0.0, motor_speed=mot,
+                                     params=params)
+                y1 = ripple_response(plant, om[:, j], operating_torque=1.0, motor_speed=mot,
+                                     params=params) - y0
+                kk, m, _, _, pp = discrete_parts(design, pd, om[:, j])
+                one_km = 1.0 - kk * m
+                sp[i, :, j] = pp * one_km / (one_km + pp * kk)
+                w0[i, :, j] = -y0 * amps[j] / pp
+                w1[i, :, j] = -y1 * amps[j] / pp
+            for j in range(len(learned)):
+                z = learning_factor(design, pd, coarse, order_index=j)
+                zeta[i, :, j] = np.interp(self.v, coarse, z.real) + 1j * np.interp(
+                    self.v, coarse, z.imag)
+        if not learned:
+            zeta[:] = 1.0
+        self.tables = (w0, w1, sp, zeta)
 
-    def __getitem__(self, i):
-        while len(self.items) <= i:
-            self._add(len(self.items))
-        return self.items[i]
-
-    def _point(self, i):
-        q_mid = self.q0 - _TWO_PI * (i + 0.5)
-        angle = q_mid / self.params.gear_ratio if self.load == "pendulum" else 0.0
-        return q_mid, float(self.reference.value(0.0, q_mid)), angle
-
-    def _add(self, i):
-        p = self.params
-        q_mid, tau, angle = self._point(i)
-        dq = 1e-3
-        slope = float(self.reference.value(0.0, q_mid + dq)
-                      - self.reference.value(0.0, q_mid - dq)) / (2 * dq)
-        k, d1, _ = p.stiffness_segments()
-        a = abs(tau)
-        twist = math.copysign(a / k[0] if a <= p.gear_t1 else d1 + (a - p.gear_t1) / k[1], tau)
-        self.items.append(dict(tau=tau, slope=slope, angle=angle, twist=twist))
-
-    def responses(self):
-        """Per order on the grid: w* at zero torque and per Nm, S p and G_d."""
-        if self._responses is not None:
-            return self._responses
-        p = self.params
-        _, tau, angle = self._point(self.revolutions // 2)
-        tau_lin = math.copysign(min(abs(tau), p.gear_t1 * (1 - 1e-6)), tau)
-        ops = LoadOperatingPoints(self.load, (tau_lin,), (angle,), self.speed_rps,
-                                  (self.speed_rps, self.speed_rps))
-        plant = loop_plants(p, ops)[0]
-        pd = discrete_plant(plant, self.design.dt, "zoh")
-        v = self.grid
-        om = _TWO_PI * v[:, None] * np.asarray(self.orders, float)[None, :]
-        w0 = -_TWO_PI * v / p.gear_ratio
-        y0 = np.empty(om.shape, complex)
-        y1 = np.empty(om.shape, complex)
-        for j in range(om.shape[1]):
-            y0[:, j] = ripple_response(plant, om[:, j], operating_torque=0.0, motor_speed=w0,
-                                       params=p)
-            y1[:, j] = ripple_response(plant, om[:, j], operating_torque=1.0, motor_speed=w0,
-                                       params=p) - y0[:, j]
-        parts = discrete_parts(self.design, pd, om.ravel())
-        kk, m, qu, qy, pp = (x.reshape(om.shape) for x in parts)
-        one_km = 1.0 - kk * m
-        sp = pp * one_km / (one_km + pp * kk)          # y per unit input disturbance
-        g = g_discrete(kk, m, qu, qy, pp)
-        amps = self.amps[None, :]
-        self._responses = (-y0 * amps / pp, -y1 * amps / pp, sp, g)
-        return self._responses
-
-    def at(self, i, v):
-        """w*, S p and G_d per order at speed v (rev/s) on revolution i."""
-        tau = self[i]["tau"]
+    def at(self, k, v, tau):
+        """w*, S p and the learned orders' factors at stiffnesses ``k``, speeds ``v``."""
+        nk, nv = self.stiffness.size, self.v.size
+        fk = (np.interp(k, self.stiffness, np.arange(nk, dtype=float)) if nk > 1
+              else np.zeros(np.shape(v)))
+        fv = np.clip((np.asarray(v, float) - self.v[0]) / self.step, 0.0, nv - 1.0)
+        i0 = np.minimum(fk.astype(int), max(nk - 2, 0))
+        j0 = np.minimum(fv.astype(int), max(nv - 2, 0))
+        i1, j1 = np.minimum(i0 + 1, nk - 1), np.minimum(j0 + 1, nv - 1)
+        a, b = (fk - i0)[:, None], (fv - j0)[:, None]
         out = []
-        for x in self.responses():
-            out.append(np.array([np.interp(v, self.grid, x[:, j].real)
-                                 + 1j * np.interp(v, self.grid, x[:, j].imag)
-                                 for j in range(x.shape[1])]))
-        w0, w1, sp, g = out
-        return w0 + tau * w1, sp, g
+        for x in self.tables:
+            out.append((1 - a) * ((1 - b) * x[i0, j0] + b * x[i0, j1])
+                       + a * ((1 - b) * x[i1, j0] + b * x[i1, j1]))
+        w0, w1, sp, zeta = out
+        return w0 + np.asarray(tau, float)[..., None] * w1, sp, zeta
+
+
+def _linear_gear(params, k):
+    """``params`` (resolved) with a linear gear whose series stiffness with the sensor is ``k``."""
+    p = params.resolved()
+    kg = 1.0 / (1.0 / k - 1.0 / p.sensor_stiffness)
+    return dataclasses.replace(p, gear_k1=kg, gear_k2=kg, gear_k3=kg)
 
 
 def _grid(speeds, step=0.05):
@@ -299,9 +284,119 @@ def _grid(speeds, step=0.05):
     return np.arange(lo, hi + step, step)
 
 
+class _Points:
+    """Operating point (reference torque, its slope, load angle, twist) of revolutions 0, 1, ...
+
+    Revolution i spans q_m from ``q0 - 2 pi i`` to ``q0 - 2 pi (i + 1)`` (the
+    scenarios' negative motion); its operating point is at the middle.
+    """
+
+    def __init__(self, params, reference, load, q0, horizon):
+        i = np.arange(horizon)
+        q_mid = q0 - _TWO_PI * (i + 0.5)
+        dq = 1e-3
+        self.tau = np.asarray(reference.value(0.0, q_mid), float) * np.ones(horizon)
+        self.slope = (np.asarray(reference.value(0.0, q_mid + dq), float)
+                      - np.asarray(reference.value(0.0, q_mid - dq), float)) / (2 * dq)
+        self.slope = self.slope * np.ones(horizon)
+        self.angle = q_mid / params.gear_ratio if load == "pendulum" else np.zeros(horizon)
+        self.twist = _twist_of(params, self.tau)
+
+
+def _twist_of(params, tau):
+    k, d1, d2 = params.stiffness_segments()
+    a = np.abs(tau)
+    d = np.where(a <= params.gear_t1, a / k[0],
+                 np.where(a <= params.gear_t2, d1 + (a - params.gear_t1) / k[1],
+                          d2 + (a - params.gear_t2) / k[2]))
+    return np.copysign(d, tau)
+
+
+def _stiffness_grid(params, tau, points=7):
+    """Series stiffnesses of the segments the torques ``tau`` meet (one point for one segment)."""
+    k, _, _ = params.stiffness_segments()
+    a = np.abs(tau)
+    seg = np.where(a <= params.gear_t1, 0, np.where(a <= params.gear_t2, 1, 2))
+    lo, hi = min(k[s] for s in set(seg.tolist())), max(k[s] for s in set(seg.tolist()))
+    return np.array([lo]) if hi - lo < 1e-9 * lo else np.linspace(lo, hi, points)
+
+
+def _follow(ctx, v0, learn):
+    """The predicted runs from the initial speeds ``v0`` at once (see the module)."""
+    grid, pts, params, load = ctx["grid"], ctx["points"], ctx["params"], ctx["load"]
+    orders, amps, li, report = ctx["orders"], ctx["amps"], ctx["li"], ctx["report"]
+    beta, bound, horizon = ctx["beta"], ctx["bound"], ctx["horizon"]
+    n_ratio, jl = params.gear_ratio, params.load_inertia
+    grav = params.gravity_torque if load == "pendulum" else 0.0
+    m_amp = math.pi * np.asarray(orders, float) * amps
+    ns = v0.size
+    v = v0.astype(float).copy()
+    e_kin = 0.5 * jl * (_TWO_PI * v / n_ratio) ** 2
+    alive = np.ones(ns, bool)
+    w = np.zeros((ns, len(orders)), complex)          # learned feedforward phasors
+    amp_prev = np.zeros(ns)
+    speeds, amp, rho, floor = (np.full((horizon, ns), np.nan) for _ in range(4))
+    prev = None
+    for i in range(horizon):
+        tau = np.full(ns, pts.tau[i])
+        a_guess = amp_prev
+        for _ in range(2):                            # the ripple's amplitude sets its stiffness
+            k = equivalent_stiffness(params, tau, a_guess) if ctx["describing"] else \
+                equivalent_stiffness(params, tau, 0.0)
+            w_star, sp, zeta = grid.at(k, v, tau)
+            t = -sp * (w_star - w)                     # transmitted ripple phasor per order
+            a_guess = np.sqrt(np.sum(np.abs(t) ** 2, axis=1))
+        amp_prev = a_guess
+        speeds[i] = np.where(alive, v, np.nan)
+        amp[i] = np.where(alive, np.abs(t[:, report]), np.nan)
+        if learn and li:
+            z = zeta[:, 0]
+            rho[i] = np.where(alive, np.abs(z), np.nan)
+            if prev is not None:
+                ws0, z0 = prev
+                drift = np.abs(w_star[:, report] - beta * ws0)
+                floor[i - 1] = np.where(alive, drift / np.maximum(np.abs(1.0 - z0), 1e-12)
+                                        / np.abs(ws0), np.nan)
+            prev = (w_star[:, report], z)
+        work = np.sum(m_amp[None, :] * np.imag(t), axis=1)
+        if load == "pendulum":
+            # the reference's mismatch with gravity and IMC's lag e = tau_v dr/dt
+            lag = ctx["tau_v"] * pts.slope[i] * (-_TWO_PI * v)
+            work = work + (pts.tau[i] - lag + grav * math.sin(pts.angle[i] - pts.twist[i])) * (
+                -_TWO_PI / n_ratio)
+        e_kin = e_kin + work
+        alive &= e_kin > 0                             # the pendulum stalls: the run ends
+        if load == "pendulum":
+            v = np.where(alive, n_ratio * np.sqrt(np.maximum(2 * e_kin / jl, 0.0)) / _TWO_PI, v)
+        if learn and li:
+            eps = w_star[:, li] - w[:, li]
+            new = beta * w[:, li] + (beta - zeta[:, :len(li)]) * eps
+            w[:, li] = np.clip(new.real, -bound, bound) + 1j * np.clip(new.imag, -bound, bound)
+        if not alive.any():
+            break
+    return speeds, amp, rho, floor
+
+
+def _prepare(design, params, reference, *, speeds, revolutions, load, horizon, q0,
+             describing=True):
+    learned = (tuple(float(m) for m in design.orders)
+               if design.settings.name in FOURIER_KINDS else ())
+    orders, amps = _orders(params, learned)
+    pts = _Points(params, reference, load, q0, horizon)
+    mid = min(revolutions // 2, horizon - 1)
+    li = [orders.index(m) for m in learned]
+    grid = _LoopGrid(design, params, load, float(pts.angle[mid]), float(speeds[0]), orders,
+                     amps, learned, _stiffness_grid(params, pts.tau), _grid(speeds))
+    return dict(grid=grid, points=pts, params=params, load=load, orders=orders, amps=amps,
+                li=li, report=li[0] if li else orders.index(2.0), learned=learned,
+                beta=1.0 - design.settings.leak, horizon=horizon, describing=describing,
+                bound=float(getattr(design.settings, "max_feedforward_nm", math.inf)),
+                tau_v=velocity_error_constant(design))
+
+
 def run_convergence(design, params, reference, *, speed_rps: float, revolutions: int,
                     load: str = "pendulum", window: int = 4, target_ratio: float = 0.3,
-                    horizon: int | None = None, q0: float = 0.0, _revs=None) -> RunConvergence:
+                    horizon: int | None = None, q0: float = 0.0) -> RunConvergence:
     """Predict one run of ``design`` on the scenario's load from ``speed_rps`` (see the module).
 
     Parameters
@@ -323,7 +418,7 @@ def run_convergence(design, params, reference, *, speed_rps: float, revolutions:
     target_ratio : float
         Ratio to IMC at or below which the learner has converged.
     horizon : int, optional
-        Revolutions followed for ``revolutions_needed`` (default 4 x the run, >= run + 50).
+        Revolutions followed for ``revolutions_needed`` (default 2 x the run).
     q0 : float
         Initial motor angle, rad.
 
@@ -341,89 +436,9 @@ def run_convergence(design, params, reference, *, speed_rps: float, revolutions:
     >>> r.verdict, r.converges
     ('converges', True)
     """
-    if not (isinstance(revolutions, int | np.integer) and revolutions >= 1):
-        raise ParameterError(f"revolutions must be an integer >= 1, got {revolutions!r}")
-    if not (isinstance(window, int | np.integer) and 1 <= window <= revolutions):
-        raise ParameterError(f"window must be an integer in 1..revolutions, got {window!r}")
-    if not target_ratio > 0:
-        raise ParameterError(f"target_ratio must be > 0, got {target_ratio!r}")
-    name = design.settings.name
-    if name in registry.learning_kinds() and name not in FOURIER_KINDS:
-        raise DesignError(f"design must be IMC or a Fourier-form learner "
-                          f"({', '.join(FOURIER_KINDS)}), got {name!r}")
-    v0 = float(check_speeds([speed_rps])[0])
-    horizon = 2 * revolutions if horizon is None else int(horizon)
-    learned = tuple(float(m) for m in design.orders) if name in FOURIER_KINDS else ()
-    orders, amps = _orders(params, learned)
-    revs = _revs or _Revolutions(design, params, reference, load, v0, q0, orders, amps,
-                                 _grid([v0]), revolutions)
-    li = [orders.index(m) for m in learned]
-    report = li[0] if li else orders.index(2.0)
-    beta = 1.0 - design.settings.leak
-    n_ratio = params.gear_ratio
-    jl = params.load_inertia
-    grav = params.gravity_torque if load == "pendulum" else 0.0
-    tau_v = velocity_error_constant(design)
-    bound = float(getattr(design.settings, "max_feedforward_nm", math.inf))
-
-    def energy(v):
-        return 0.5 * jl * (_TWO_PI * v / n_ratio) ** 2
-
-    def follow(learn: bool):
-        v = v0
-        e_kin = energy(v)
-        eps = None
-        speeds, amp, rho, floor = [], [], [], []
-        for i in range(horizon):
-            rev = revs[i]
-            w_star, sp, g = revs.at(i, v)
-            if eps is None:
-                eps = w_star.copy()                  # the first revolution learns from zero
-            resid = eps if learn else w_star
-            t = -sp * resid                           # transmitted ripple phasor per order
-            speeds.append(v)
-            amp.append(abs(t[report]))
-            work = sum(ripple_work_per_revolution(m, a, x / a) for m, a, x
-                       in zip(orders, amps, t, strict=True) if a > 0)
-            if load == "pendulum":
-                # the reference's mismatch with gravity and IMC's lag e = tau_v dr/dt
-                lag = tau_v * rev["slope"] * (-_TWO_PI * v)
-                work += (rev["tau"] - lag + grav * math.sin(rev["angle"] - rev["twist"])) * (
-                    -_TWO_PI / n_ratio)
-            e_kin += work
-            if e_kin <= 0:                            # the pendulum stalls: the run ends
-                break
-            v_next = n_ratio * math.sqrt(2 * e_kin / jl) / _TWO_PI if load == "pendulum" else v
-            if learn and li:
-                w_next, _, _ = revs.at(i + 1, v_next)
-                kk = np.array([fourier_gain(design, _TWO_PI * v, j) for j in range(len(li))])
-                kg = kk * g[li]
-                rho.append(abs(beta - kg[0]))
-                denom = abs(1.0 - beta + kg[0])
-                drift = abs(w_next[report] - beta * w_star[report])
-                floor.append(drift / denom / abs(w_star[report]) if denom > 0 else math.inf)
-                new = w_next.copy()
-                new[li] = (beta - kg) * eps[li] + (w_next[li] - beta * w_star[li])
-                w = w_next[li] - new[li]                 # the weights, each bounded (anti-windup)
-                w = np.clip(w.real, -bound, bound) + 1j * np.clip(w.imag, -bound, bound)
-                new[li] = w_next[li] - w
-                eps = new
-            else:
-                eps = None
-            v = v_next
-        return np.array(speeds), np.array(amp), np.array(rho), np.array(floor)
-
-    imc_v, imc_a, _, _ = follow(False)
-    if not li:
-        return _result(v0, revolutions, None, imc_v, imc_v, imc_a, imc_a, np.zeros(0),
-                       np.zeros(0), 0.0, window, target_ratio, "no learning")
-    v, a, rho, floor = follow(True)
-    h = 0.1
-    wp, _, _ = revs.at(0, v0 + h)
-    wm, _, _ = revs.at(0, v0 - h)
-    sens = float(abs(wp[report] - wm[report]) / (2 * h))
-    return _result(v0, revolutions, learned[0], v, imc_v, a, imc_a, rho, floor, sens, window,
-                   target_ratio, None)
+    return scenario_convergence(design, params, reference, speeds_rps=[speed_rps],
+                                revolutions=revolutions, load=load, window=window,
+                                target_ratio=target_ratio, horizon=horizon, q0=q0).runs[0]
 
 
 def _orders(params, learned):
@@ -452,7 +467,7 @@ def _result(v0, n, order, v, imc_v, a, imc_a, rho, floor, sens, window, target, 
             verdict = "converges"
         elif rho.size and np.mean(rho[last]) >= 1.0:
             verdict = "diverges"
-        elif floor.size and np.mean(floor[last]) > target:
+        elif floor.size and np.nanmean(floor[last]) > target:
             verdict = "drift-limited"
         else:
             verdict = "too slow"
@@ -460,18 +475,57 @@ def _result(v0, n, order, v, imc_v, a, imc_a, rho, floor, sens, window, target, 
                           converges, verdict, window, target)
 
 
+def _alive(x):
+    ok = np.isfinite(x)
+    return x[: int(np.argmin(ok)) if not ok.all() else x.size]
+
+
 def scenario_convergence(design, params, reference, *, speeds_rps, revolutions: int,
                          load: str = "pendulum", window: int = 4, target_ratio: float = 0.3,
-                         q0: float = 0.0) -> ScenarioConvergence:
-    """:func:`run_convergence` at every initial speed of ``speeds_rps`` (one linearization
-    per revolution, shared by the speeds)."""
-    v = check_speeds(speeds_rps)
-    learned = (tuple(float(m) for m in design.orders)
-               if design.settings.name in FOURIER_KINDS else ())
-    orders, amps = _orders(params, learned)
-    revs = _Revolutions(design, params, reference, load, float(v[0]), q0, orders, amps, _grid(v),
-                        revolutions)
-    runs = tuple(run_convergence(design, params, reference, speed_rps=float(x),
-                                 revolutions=revolutions, load=load, window=window,
-                                 target_ratio=target_ratio, q0=q0, _revs=revs) for x in v)
-    return ScenarioConvergence(design.settings.name, load, runs)
+                         horizon: int | None = None, q0: float = 0.0,
+                         describing: bool = True) -> ScenarioConvergence:
+    """:func:`run_convergence` at every initial speed of ``speeds_rps``, followed at once.
+
+    The loop's responses are computed once on a (stiffness, speed) grid and
+    shared by the speeds and revolutions. ``describing=False`` takes the
+    gear's local slope at the mean torque instead of the describing function
+    of the predicted ripple.
+    """
+    if not (isinstance(revolutions, int | np.integer) and revolutions >= 1):
+        raise ParameterError(f"revolutions must be an integer >= 1, got {revolutions!r}")
+    if not (isinstance(window, int | np.integer) and 1 <= window <= revolutions):
+        raise ParameterError(f"window must be an integer in 1..revolutions, got {window!r}")
+    if not target_ratio > 0:
+        raise ParameterError(f"target_ratio must be > 0, got {target_ratio!r}")
+    name = design.settings.name
+    if name in registry.learning_kinds() and name not in FOURIER_KINDS:
+        raise DesignError(f"design must be IMC or a Fourier-form learner "
+                          f"({', '.join(FOURIER_KINDS)}), got {name!r}")
+    v0 = np.asarray(check_speeds(speeds_rps), float)
+    horizon = 2 * revolutions if horizon is None else int(horizon)
+    if horizon < revolutions:
+        raise ParameterError(f"horizon must be >= revolutions = {revolutions}, got {horizon}")
+    ctx = _prepare(design, params, reference, speeds=v0, revolutions=revolutions, load=load,
+                   horizon=horizon, q0=q0, describing=describing)
+    imc_v, imc_a, _, _ = _follow(ctx, v0, False)
+    runs = []
+    if not ctx["li"]:
+        for s in range(v0.size):
+            iv, ia = _alive(imc_v[:, s]), _alive(imc_a[:, s])
+            runs.append(_result(float(v0[s]), revolutions, None, iv, iv, ia, ia, np.zeros(0),
+                                np.zeros(0), 0.0, window, target_ratio, "no learning"))
+        return ScenarioConvergence(name, load, tuple(runs))
+    v, a, rho, floor = _follow(ctx, v0, True)
+    h = 0.1
+    pts, report = ctx["points"], ctx["report"]
+    k0 = equivalent_stiffness(params, np.full(v0.size, pts.tau[0]), 0.0)
+    wp, _, _ = ctx["grid"].at(k0, v0 + h, np.full(v0.size, pts.tau[0]))
+    wm, _, _ = ctx["grid"].at(k0, v0 - h, np.full(v0.size, pts.tau[0]))
+    sens = np.abs(wp[:, report] - wm[:, report]) / (2 * h)
+    for s in range(v0.size):
+        n_ok = _alive(a[:, s]).size
+        runs.append(_result(float(v0[s]), revolutions, ctx["learned"][0], v[:n_ok, s],
+                            _alive(imc_v[:, s]), a[:n_ok, s], _alive(imc_a[:, s]),
+                            rho[:n_ok, s], floor[:n_ok, s], float(sens[s]), window,
+                            target_ratio, None))
+    return ScenarioConvergence(name, load, tuple(runs))
