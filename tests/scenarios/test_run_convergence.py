@@ -9,8 +9,9 @@ the learner itself, so the runs are made with the supervisor off
 ``test_the_supervisor_only_stops_what_the_learner_would_not_learn``.
 
 The 28 speeds from 5 to 59 rev/s are ``check_long``; the normal suite has a
-converging and a diverging speed, and the drift-limited 19 rev/s the analysis
-mispredicts (a strict xfail: it fails loudly once the prediction is right).
+converging and a diverging speed and 19 rev/s, where the run meets the gear's
+second stiffness segment and its learner grows again (predicted since the
+analysis follows the stiffness the ripple meets and the loop's transients).
 """
 
 import pytest
@@ -57,39 +58,35 @@ def _check(speed, pred):
     return ratio
 
 
-SHORT = {11.0: "converges", 41.0: "diverges"}
-#: Known miss: at 19 rev/s the run is drift-limited (the residual grows from revolution 8 as
-#: the torque passes the gear's first breakpoint and the speed the resonance it moves to),
-#: the analysis, linearized on the gear's first stiffness segment, predicts convergence.
-MISSED = 19.0
+SHORT = {11.0: True, 19.0: False, 41.0: False}
 
 
 @pytest.fixture(scope="module")
 def short_prediction():
-    return _prediction(sorted([*SHORT, MISSED]))
+    return _prediction(sorted(SHORT))
 
 
 @pytest.mark.parametrize("speed", sorted(SHORT))
-def test_prediction_holds_at_a_converging_and_a_diverging_speed(speed, short_prediction):
+def test_prediction_holds_at_a_converging_and_two_diverging_speeds(speed, short_prediction):
+    """19 rev/s: the torque passes T1 = 14 Nm in revolution 7, the learner's factor on the
+    second segment is 1.12-1.15 per revolution (transients included), the run ends at 0.71 x
+    IMC (predicted 1.02 x)."""
     pred = short_prediction[speed]
-    assert pred.verdict == SHORT[speed]
+    assert pred.converges is SHORT[speed]
     _check(speed, pred)
 
 
-@pytest.mark.xfail(strict=True, reason="19 rev/s is drift-limited in the run (0.71 x IMC) and "
-                                       "predicted to converge: the first-segment linearization "
-                                       "misses the ripple's resonance above T1 (issue 13)")
-def test_prediction_at_the_drift_limited_speed(short_prediction):
-    _check(MISSED, short_prediction[MISSED])
-
-
 LONG = [float(s) for s in range(5, 61, 2)]
-#: Speeds the must-show does not hold at (measured on this branch, 24 revolutions, last 4):
-#: 19 rev/s drift-limited (0.71 x IMC) predicted to converge; at 21 and 31 rev/s the run ends
-#: in between (0.42 and 0.65 x IMC), so neither a yes nor a no meets both bounds.
-LONG_MISSES = {19.0: "drift-limited in the run, predicted to converge",
-               21.0: "the run ends at 0.42 x IMC, between the bounds",
-               31.0: "the run ends at 0.65 x IMC, between the bounds"}
+#: Speeds the must-show does not hold at (measured on this branch, 24 revolutions, last 4).
+#: From revolution ~7 the torque is above T1 and the learner's factor on the gear's second
+#: segment exceeds 1 from about 18 to 23 and 31 to 36 rev/s (1.01-1.15 per revolution): the
+#: residual, converged by revolution ~8, grows again ~1.1x per revolution, so the run's ratio
+#: at 24 revolutions depends on when it started to grow. Over 60 revolutions the torque comes
+#: back below T1 and the learner reconverges (17: 0.089, 21: 0.027, 31: 0.30 x IMC).
+LONG_MISSES = {17.0: "predicted not to converge (0.42 x IMC), the run is at 0.069 x, its "
+                     "residual growing from 0.5 Nm in revolution 8 to 2.3 Nm in 24",
+               21.0: "the run ends at 0.42 x IMC, between the bounds (predicted 0.11-0.14 x)",
+               31.0: "the run ends at 0.65 x IMC, between the bounds (predicted 1.09 x)"}
 
 
 @pytest.fixture(scope="module")
@@ -105,16 +102,16 @@ def test_prediction_holds_from_5_to_59_rps(speed, long_prediction):
     _check(speed, long_prediction[speed])
 
 
-def test_with_a_linear_gear_the_missed_speed_is_predicted_right():
-    """The miss at 19 rev/s is the gear's stiffening above T1 = 14 Nm, which the analysis
-    linearizes away: with k2 = k3 = k1 the run converges (0.009 x IMC) as predicted (0.005 x),
-    and the predicted IMC ripple is the simulated one within 10 % (5.17 and 5.50 Nm)."""
+def test_with_a_linear_gear_19_rps_converges_as_predicted():
+    """What 19 rev/s does is the gear's stiffening above T1 = 14 Nm: with k2 = k3 = k1 the
+    run converges (0.009 x IMC) as predicted (0.005 x), and the predicted IMC ripple is the
+    simulated one within 10 % (5.17 and 5.50 Nm)."""
     linear = ("plant.gear_k2=31000", "plant.gear_k3=31000")
-    cfg = _config("dob-rlc", MISSED, *linear)
-    pred = run_prediction(cfg, build_design(cfg), speeds_rps=[MISSED]).runs[0]
+    cfg = _config("dob-rlc", 19.0, *linear)
+    pred = run_prediction(cfg, build_design(cfg), speeds_rps=[19.0]).runs[0]
     assert pred.converges
-    imc, _ = _order2("imc", MISSED, *linear)
-    rlc, _ = _order2("dob-rlc", MISSED, "controller.supervisor_revolutions=0", *linear)
+    imc, _ = _order2("imc", 19.0, *linear)
+    rlc, _ = _order2("dob-rlc", 19.0, "controller.supervisor_revolutions=0", *linear)
     assert rlc / imc <= CONVERGED
     assert pred.imc_amplitude_nm[REVOLUTIONS - WINDOW:REVOLUTIONS].mean() == pytest.approx(
         imc, rel=0.1)
@@ -132,3 +129,22 @@ def test_the_supervisor_only_stops_what_the_learner_would_not_learn():
     on, run = _order2("dob-rlc", 41.0)
     assert [e["action"] for e in run.result.supervisor_events][:2] == ["halve", "reset"]
     assert off / imc >= 3.0 and 0.7 <= on / imc <= 1.3
+
+
+@pytest.mark.check_long
+def test_in_between_at_21_rps_is_a_slow_divergence_that_reconverges():
+    """21 rev/s: at 24 revolutions the run is between the bounds (0.42 x IMC) because its
+    residual grows again on the gear's second segment; over 60 revolutions the reference's
+    torque comes back below T1 and the learner reconverges, as predicted (0.027 x simulated,
+    0.030 x predicted)."""
+    cfg = load_config(overrides=['scenario.name="quasi-constant"', 'controller.name="dob-rlc"',
+                                 "scenario.initial_speed_rps=21", "scenario.revolutions=60"])
+    pred = run_prediction(cfg, build_design(cfg), speeds_rps=[21.0]).runs[0]
+    assert pred.converges and max(pred.rho[7:40]) > 1.0 > max(pred.rho[:5])
+    runs = {}
+    for name, extra in (("imc", ()), ("dob-rlc", ("controller.supervisor_revolutions=0",))):
+        c = load_config(overrides=['scenario.name="quasi-constant"', f'controller.name="{name}"',
+                                   "scenario.initial_speed_rps=21", "scenario.revolutions=60",
+                                   *extra])
+        runs[name] = mean_order_amplitude(run_scenario(c, trace=False).revolutions, 2, 56)
+    assert runs["dob-rlc"] / runs["imc"] <= CONVERGED

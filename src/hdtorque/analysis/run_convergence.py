@@ -215,7 +215,7 @@ class _LoopGrid:
     (the gear factor's reaction enters affinely), ``S p`` (y per unit input
     disturbance) and, for the learned orders, the learner's per-revolution
     factor with the loop's transients (:func:`~hdtorque.analysis.learning_factor.
-    learning_factor`, on a 4x coarser speed grid).
+    learning_factor`, on a 3x coarser speed grid).
     """
 
     def __init__(self, design, params, load, angle, speed_rps, orders, amps, learned, stiffness,
@@ -228,7 +228,7 @@ class _LoopGrid:
         zeta = np.empty((nk, nv, max(1, len(learned))), complex)
         om = _TWO_PI * self.v[:, None] * np.asarray(orders, float)[None, :]
         mot = -_TWO_PI * self.v / params.gear_ratio
-        coarse = self.v[::4] if nv > 8 else self.v
+        coarse = self.v[::3] if nv > 8 else self.v
         if coarse[-1] != self.v[-1]:
             coarse = np.append(coarse, self.v[-1])
         ops = LoadOperatingPoints(load, (0.0,), (angle,), speed_rps, (speed_rps, speed_rps))
@@ -278,7 +278,7 @@ def _linear_gear(params, k):
     return dataclasses.replace(p, gear_k1=kg, gear_k2=kg, gear_k3=kg)
 
 
-def _grid(speeds, step=0.05):
+def _grid(speeds, step=0.1):
     lo = max(0.05, 0.8 * float(np.min(speeds)) - 1.0)
     hi = 1.2 * float(np.max(speeds)) + 10.0
     return np.arange(lo, hi + step, step)
@@ -312,7 +312,7 @@ def _twist_of(params, tau):
     return np.copysign(d, tau)
 
 
-def _stiffness_grid(params, tau, points=7):
+def _stiffness_grid(params, tau, points=5):
     """Series stiffnesses of the segments the torques ``tau`` meet (one point for one segment)."""
     k, _, _ = params.stiffness_segments()
     a = np.abs(tau)
@@ -336,7 +336,6 @@ def _follow(ctx, v0, learn):
     w = np.zeros((ns, len(orders)), complex)          # learned feedforward phasors
     amp_prev = np.zeros(ns)
     speeds, amp, rho, floor = (np.full((horizon, ns), np.nan) for _ in range(4))
-    prev = None
     for i in range(horizon):
         tau = np.full(ns, pts.tau[i])
         a_guess = amp_prev
@@ -350,14 +349,7 @@ def _follow(ctx, v0, learn):
         speeds[i] = np.where(alive, v, np.nan)
         amp[i] = np.where(alive, np.abs(t[:, report]), np.nan)
         if learn and li:
-            z = zeta[:, 0]
-            rho[i] = np.where(alive, np.abs(z), np.nan)
-            if prev is not None:
-                ws0, z0 = prev
-                drift = np.abs(w_star[:, report] - beta * ws0)
-                floor[i - 1] = np.where(alive, drift / np.maximum(np.abs(1.0 - z0), 1e-12)
-                                        / np.abs(ws0), np.nan)
-            prev = (w_star[:, report], z)
+            rho[i] = np.where(alive, np.abs(zeta[:, 0]), np.nan)
         work = np.sum(m_amp[None, :] * np.imag(t), axis=1)
         if load == "pendulum":
             # the reference's mismatch with gravity and IMC's lag e = tau_v dr/dt
@@ -369,6 +361,11 @@ def _follow(ctx, v0, learn):
         if load == "pendulum":
             v = np.where(alive, n_ratio * np.sqrt(np.maximum(2 * e_kin / jl, 0.0)) / _TWO_PI, v)
         if learn and li:
+            # the target's drift to the next revolution (its speed and torque, this stiffness)
+            w_next, _, _ = grid.at(k, v, np.full(ns, pts.tau[i + 1]))
+            drift = np.abs(w_next[:, report] - beta * w_star[:, report])
+            floor[i] = np.where(alive, drift / np.maximum(np.abs(1.0 - zeta[:, 0]), 1e-12)
+                                / np.abs(w_star[:, report]), np.nan)
             eps = w_star[:, li] - w[:, li]
             new = beta * w[:, li] + (beta - zeta[:, :len(li)]) * eps
             w[:, li] = np.clip(new.real, -bound, bound) + 1j * np.clip(new.imag, -bound, bound)
@@ -382,7 +379,7 @@ def _prepare(design, params, reference, *, speeds, revolutions, load, horizon, q
     learned = (tuple(float(m) for m in design.orders)
                if design.settings.name in FOURIER_KINDS else ())
     orders, amps = _orders(params, learned)
-    pts = _Points(params, reference, load, q0, horizon)
+    pts = _Points(params, reference, load, q0, horizon + 1)
     mid = min(revolutions // 2, horizon - 1)
     li = [orders.index(m) for m in learned]
     grid = _LoopGrid(design, params, load, float(pts.angle[mid]), float(speeds[0]), orders,
