@@ -55,7 +55,7 @@ def _loop_ss(design, plant_d):
 
 
 def learning_factor(design, plant_d, speeds_rps, *, order_index: int = 0,
-                    min_participation: float = 0.1) -> np.ndarray:
+                    min_participation: float = 0.01) -> np.ndarray:
     """Per-revolution factor of one learned order, transients included (see the module).
 
     Parameters

@@ -324,11 +324,10 @@ def _stiffness_grid(params, tau, points=5):
 def _follow(ctx, v0, learn):
     """The predicted runs from the initial speeds ``v0`` at once (see the module)."""
     grid, pts, params, load = ctx["grid"], ctx["points"], ctx["params"], ctx["load"]
-    orders, amps, li, report = ctx["orders"], ctx["amps"], ctx["li"], ctx["report"]
+    orders, li, report = ctx["orders"], ctx["li"], ctx["report"]
     beta, bound, horizon = ctx["beta"], ctx["bound"], ctx["horizon"]
     n_ratio, jl = params.gear_ratio, params.load_inertia
     grav = params.gravity_torque if load == "pendulum" else 0.0
-    m_amp = math.pi * np.asarray(orders, float) * amps
     ns = v0.size
     v = v0.astype(float).copy()
     e_kin = 0.5 * jl * (_TWO_PI * v / n_ratio) ** 2
@@ -350,7 +349,9 @@ def _follow(ctx, v0, learn):
         amp[i] = np.where(alive, np.abs(t[:, report]), np.nan)
         if learn and li:
             rho[i] = np.where(alive, np.abs(zeta[:, 0]), np.nan)
-        work = np.sum(m_amp[None, :] * np.imag(t), axis=1)
+        # the ripple does no mean work on the load: the loop holds the transmitted torque's
+        # mean at r, and on the load's inertia the ripple's torque and speed are in quadrature
+        work = np.zeros(ns)
         if load == "pendulum":
             # the reference's mismatch with gravity and IMC's lag e = tau_v dr/dt
             lag = ctx["tau_v"] * pts.slope[i] * (-_TWO_PI * v)
