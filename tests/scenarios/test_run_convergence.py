@@ -70,7 +70,7 @@ def short_prediction():
 def test_prediction_holds_at_a_converging_and_two_diverging_speeds(speed, short_prediction):
     """19 rev/s: the torque passes T1 = 14 Nm in revolution 7, the learner's factor on the
     second segment is 1.12-1.15 per revolution (transients included), the run ends at 0.71 x
-    IMC (predicted 1.02 x)."""
+    IMC (predicted 0.95 x)."""
     pred = short_prediction[speed]
     assert pred.converges is SHORT[speed]
     _check(speed, pred)
@@ -79,14 +79,17 @@ def test_prediction_holds_at_a_converging_and_two_diverging_speeds(speed, short_
 LONG = [float(s) for s in range(5, 61, 2)]
 #: Speeds the must-show does not hold at (measured on this branch, 24 revolutions, last 4).
 #: From revolution ~7 the torque is above T1 and the learner's factor on the gear's second
-#: segment exceeds 1 from about 18 to 23 and 31 to 36 rev/s (1.01-1.15 per revolution): the
-#: residual, converged by revolution ~8, grows again ~1.1x per revolution, so the run's ratio
-#: at 24 revolutions depends on when it started to grow. Over 60 revolutions the torque comes
-#: back below T1 and the learner reconverges (17: 0.089, 21: 0.027, 31: 0.30 x IMC).
-LONG_MISSES = {17.0: "predicted not to converge (0.42 x IMC), the run is at 0.069 x, its "
-                     "residual growing from 0.5 Nm in revolution 8 to 2.3 Nm in 24",
-               21.0: "the run ends at 0.42 x IMC, between the bounds (predicted 0.11-0.14 x)",
-               31.0: "the run ends at 0.65 x IMC, between the bounds (predicted 1.09 x)"}
+#: segment exceeds 1 from about 18 to 24 and 31 to 36 rev/s (1.01-1.15 per revolution): the
+#: residual, converged by revolution ~8, grows again ~1.1x per revolution (as predicted), so
+#: the ratio at 24 revolutions depends on the level it grows from. 21 and 31 rev/s end between
+#: the bounds (no verdict can meet both); 17 rev/s is predicted just above the bound (its
+#: residual predicted 2.6x the run's in revolution 8). Over 60 revolutions the torque comes back
+#: below T1 and the learner reconverges (simulated/predicted: 17: 0.089/0.068, 21: 0.027/0.071,
+#: 31: 0.30/2.2 x IMC).
+LONG_MISSES = {17.0: "predicted 0.31 x IMC (not converging), the run is at 0.069 x, its "
+                     "residual growing ~1.1x per revolution from revolution 8 as predicted",
+               21.0: "the run ends at 0.42 x IMC, between the bounds (predicted 0.41 x)",
+               31.0: "the run ends at 0.65 x IMC, between the bounds (predicted 1.07 x)"}
 
 
 @pytest.fixture(scope="module")
@@ -136,7 +139,7 @@ def test_in_between_at_21_rps_is_a_slow_divergence_that_reconverges():
     """21 rev/s: at 24 revolutions the run is between the bounds (0.42 x IMC) because its
     residual grows again on the gear's second segment; over 60 revolutions the reference's
     torque comes back below T1 and the learner reconverges, as predicted (0.027 x simulated,
-    0.030 x predicted)."""
+    0.071 x predicted)."""
     cfg = load_config(overrides=['scenario.name="quasi-constant"', 'controller.name="dob-rlc"',
                                  "scenario.initial_speed_rps=21", "scenario.revolutions=60"])
     pred = run_prediction(cfg, build_design(cfg), speeds_rps=[21.0]).runs[0]

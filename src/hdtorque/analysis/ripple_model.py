@@ -24,12 +24,14 @@ ripple of y per unit kinematic-error phasor is
 Its input-equivalent ``d_eq = Y / P`` is what a learned feedforward cancels
 (the ``d`` of eqs. (2), (28)).
 
-The ripple does work on the load: the load's power ``tau_s omega_L`` with
-``omega_L = theta_m' + theta_ke' - delta'`` has, per motor revolution and
-per order, the mean part ``pi m Im(T conj(E))`` (T the phasor of the
-transmitted ripple), which speeds up or slows down the pendulum by a sign
-that flips across the resonance (the structural damping's loss, a percent
-of it, is left out).
+``ripple_work_per_revolution`` is the mean of ``tau_s omega_L`` per motor
+revolution and order with the motor speed held (``omega_L = theta_m' +
+theta_ke' - delta'``): ``pi m Im(T conj(E))``. On a free load whose mean
+transmitted torque the loop holds at r, the load's own equation makes the
+ripple's torque and speed ripple quadrature, and the mean work is zero to
+second order: :mod:`hdtorque.analysis.run_convergence` does not use it (with
+it, IMC's predicted speed on the pendulum ran 1.2 rev/s ahead of the run's in
+24 revolutions from 17 rev/s).
 """
 
 from __future__ import annotations

@@ -3,25 +3,34 @@
 Condition (15) assumes the disturbance repeats every revolution (eq. (35)
 with a constant ``lambda_m``). On the paper's pendulum it does not: the
 transmitted torque follows r = -35.4 sin(q_m/N) from 0 to 35 Nm over a
-25-revolution run (the local stiffness, and with it the resonance, steps at
-the gear's breakpoints), and the ripple does work on the load through the
-kinematic error, so the speed drifts revolution after revolution (by a sign
-that flips across the resonance). This module follows the run revolution by
-revolution on the nominal actuator model on the scenario's load:
+25-revolution run (the gear stiffens at T1 = 14 Nm, and the resonance moves
+from 34 to 37 Hz), and IMC's lag lets the reference's work run ahead of
+gravity, so the speed drifts revolution after revolution. This module
+follows the run revolution by revolution on the nominal actuator model on
+the scenario's load, for all initial speeds at once:
 
-* revolution i has its operating point (load angle, reference torque) and
-  its linearization (:func:`hdtorque.controllers.pc_loop_gain.loop_plants`);
-* the ripple's input-equivalent ``w*_i`` (the feedforward that cancels it,
-  :mod:`hdtorque.analysis.ripple_model`) at the revolution's speed ``v_i``;
-* the learned order's error ``eps_i = w*_i - w_i`` evolves by eq. (35) with
-  the runtime's gain and leak, plus the drift of the target:
-  ``eps_{i+1} = (beta - K G_d,i) eps_i + (w*_{i+1} - beta w*_i)``;
-  each weight within ``max_feedforward_nm``; with a constant drift ``Delta``
-  per revolution it settles at
-  ``|Delta| / |1 - beta + K G_d|``, the residual a per-revolution learner
-  leaves (``Delta ~ dw*/dv dv/drev + dw*/dtau dtau/drev``);
-* the load's energy changes by the ripple's work and the reference's
-  mismatch with gravity, which gives ``v_{i+1}``.
+* revolution i has its operating point (reference torque, load angle);
+* the stiffness the ripple meets there is the gear's describing function
+  over the predicted ripple's amplitude about that torque
+  (:func:`~hdtorque.analysis.gear_stiffness.equivalent_stiffness`): the local
+  slope for a small ripple, a blend across a breakpoint;
+* at that stiffness (linearizations of a linear gear on a grid of the
+  stiffnesses the run meets, :class:`_LoopGrid`): the ripple's input-equivalent
+  ``w*_i`` (the feedforward that cancels it, :mod:`hdtorque.analysis.ripple_model`)
+  at the revolution's speed ``v_i``, and the learner's factor per revolution
+  ``zeta_i`` with the loop's transients (:func:`~hdtorque.analysis.learning_factor.
+  learning_factor`; condition (15)'s ``beta - K G_d`` is its steady-state limit,
+  far off near the resonance: 2.5 against 1.07 at 19 rev/s above T1);
+* the learned order's error ``eps_i = w*_i - w_i`` evolves as
+  ``eps_{i+1} = zeta_i eps_i + (w*_{i+1} - beta w*_i)`` (the weights
+  ``w_{i+1} = beta w_i + (beta - zeta_i) eps_i``, each within
+  ``max_feedforward_nm``); with a constant drift ``Delta`` per revolution it
+  settles at ``|Delta| / |1 - zeta|``, the residual a per-revolution learner
+  leaves (``Delta ~ dw*/dv dv/drev + dw*/dtau dtau/drev``, ``drift_floor``);
+* the load's energy changes by the reference's mismatch with gravity and
+  IMC's lag (the ripple does no mean work on it: the loop holds the mean
+  transmitted torque at r, and on the load's inertia the ripple's torque and
+  speed are in quadrature), which gives ``v_{i+1}``.
 
 The same recursion without learning is IMC's run; the prediction is the
 ratio of the learned order's amplitude over the last ``window`` revolutions
@@ -32,14 +41,14 @@ revolution from which the ratio over a window is at most ``target_ratio``
 predicted, without the runtime's supervisor (which halves or resets a
 learned order that grows, ``controller.supervisor_revolutions``).
 
-Limitation (measured, tests/scenarios/test_run_convergence.py): one
-linearization on the gear's first stiffness segment serves the run. With a
-linear gear it predicts the paper's dob-rlc on quasi-constant right (19 rev/s:
-0.005 x IMC predicted, 0.009 x simulated; IMC's ripple 5.2 vs 5.5 Nm). With the
-gear's stiffening above T1 = 14 Nm, reached after ~7 revolutions, the run at
-19 rev/s is drift-limited (0.71 x IMC) while predicted to converge; the local
-stiffness's linearization does not help (it predicts divergence at 23-29 rev/s,
-where the runs converge).
+Measured (tests/scenarios/test_run_convergence.py; the paper's dob-rlc on
+quasi-constant, 24 revolutions, 5-59 rev/s): the verdict is right at 25 of 28
+speeds and at 27-28 of 28 on plants with stiffness x0.9, x1.1 or inertia x0.9,
+x1.1. Above T1 the learner's factor exceeds 1 at about 18-24 and 31-36 rev/s
+(1.01-1.15): the residual converges, then grows again ~1.1x per revolution,
+as simulated. 21 and 31 rev/s end between the bounds in the run (0.42 and
+0.65 x IMC; predicted 0.41 and 1.07 x); 17 rev/s is predicted at 0.31 x
+(simulated 0.069 x), its residual over-predicted 2.6x in revolution 8.
 """
 
 from __future__ import annotations
@@ -247,8 +256,7 @@ class _LoopGrid:
                 w1[i, :, j] = -y1 * amps[j] / pp
             for j in range(len(learned)):
                 z = learning_factor(design, pd, coarse, order_index=j)
-                zeta[i, :, j] = np.interp(self.v, coarse, z.real) + 1j * np.interp(
-                    self.v, coarse, z.imag)
+                zeta[i, :, j] = _polar_interp(self.v, coarse, z)
         if not learned:
             zeta[:] = 1.0
         self.tables = (w0, w1, sp, zeta)
@@ -263,12 +271,25 @@ class _LoopGrid:
         j0 = np.minimum(fv.astype(int), max(nv - 2, 0))
         i1, j1 = np.minimum(i0 + 1, nk - 1), np.minimum(j0 + 1, nv - 1)
         a, b = (fk - i0)[:, None], (fv - j0)[:, None]
-        out = []
-        for x in self.tables:
-            out.append((1 - a) * ((1 - b) * x[i0, j0] + b * x[i0, j1])
-                       + a * ((1 - b) * x[i1, j0] + b * x[i1, j1]))
-        w0, w1, sp, zeta = out
+        def lerp(x):
+            return ((1 - a) * ((1 - b) * x[i0, j0] + b * x[i0, j1])
+                    + a * ((1 - b) * x[i1, j0] + b * x[i1, j1]))
+
+        w0, w1, sp, zeta = self.tables
+        # the factor is the largest of the learner's eigenvalues: where the one picked changes
+        # between grid points, its magnitude is continuous and its phase is not
+        mag = np.abs(zeta)
+        zeta = lerp(mag) * np.exp(1j * np.angle(lerp(zeta / np.maximum(mag, 1e-300))))
+        w0, w1, sp = lerp(w0), lerp(w1), lerp(sp)
         return w0 + np.asarray(tau, float)[..., None] * w1, sp, zeta
+
+
+def _polar_interp(x, xp, z):
+    """Interpolate complex ``z`` in magnitude and (unit phasor) phase."""
+    mag = np.abs(z)
+    u = z / np.maximum(mag, 1e-300)
+    ph = np.interp(x, xp, u.real) + 1j * np.interp(x, xp, u.imag)
+    return np.interp(x, xp, mag) * np.exp(1j * np.angle(ph))
 
 
 def _linear_gear(params, k):
