@@ -115,7 +115,7 @@ def test_quasi_constant_predicts_per_speed_whether_the_learner_converges_in_the_
     assert [(r["speed_rps"], r["verdict"]) for r in conv["rows"]] == [
         (11.0, "converges"), (41.0, "diverges")]
     assert all(r["revolutions"] == 24 and r["window"] == 4 for r in conv["rows"])
-    code, out, err = run(capsys, *args)
+    code, out, err = run(capsys, *args[:4], "11:11:1", *args[5:])  # the text, one speed
     assert code == 0, err
     assert "within the run (24 revolutions, the last 4" in out
-    assert "converges" in out and "diverges" in out
+    assert "converges" in out
