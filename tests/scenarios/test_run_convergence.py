@@ -151,3 +151,25 @@ def test_in_between_at_21_rps_is_a_slow_divergence_that_reconverges():
                                    *extra])
         runs[name] = mean_order_amplitude(run_scenario(c, trace=False).revolutions, 2, 56)
     assert runs["dob-rlc"] / runs["imc"] <= CONVERGED
+
+
+#: Off the nominal actuator (the model and the run on the same varied actuator): the speeds
+#: whose run ends between the bounds (stiffness x0.9: 31 rev/s at 0.37 x IMC, predicted 0.51 x);
+#: every other speed predicted right.
+VARIANTS = {"plant.stiffness_scale=0.9": {31.0}, "plant.stiffness_scale=1.1": set()}
+
+
+@pytest.mark.check_long
+@pytest.mark.parametrize("variant", sorted(VARIANTS))
+def test_prediction_on_a_varied_actuator(variant):
+    cfg = _config("dob-rlc", LONG[0], variant)
+    conv = run_prediction(cfg, build_design(cfg), speeds_rps=LONG)
+    wrong = set()
+    for pred in conv.runs:
+        imc, _ = _order2("imc", pred.speed_rps, variant)
+        rlc, _ = _order2("dob-rlc", pred.speed_rps, "controller.supervisor_revolutions=0",
+                         variant)
+        ok = rlc / imc <= CONVERGED if pred.converges else rlc / imc >= NOT_CONVERGED
+        if not ok:
+            wrong.add(pred.speed_rps)
+    assert wrong == VARIANTS[variant]
