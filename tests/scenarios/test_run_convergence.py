@@ -70,7 +70,7 @@ def short_prediction():
 def test_prediction_holds_at_a_converging_and_two_diverging_speeds(speed, short_prediction):
     """19 rev/s: the torque passes T1 = 14 Nm in revolution 7, the learner's factor on the
     second segment is 1.12-1.15 per revolution (transients included), the run ends at 0.71 x
-    IMC (predicted 0.95 x)."""
+    IMC (predicted 0.96 x)."""
     pred = short_prediction[speed]
     assert pred.converges is SHORT[speed]
     _check(speed, pred)
@@ -82,14 +82,12 @@ LONG = [float(s) for s in range(5, 61, 2)]
 #: segment exceeds 1 from about 18 to 24 and 31 to 36 rev/s (1.01-1.15 per revolution): the
 #: residual, converged by revolution ~8, grows again ~1.1x per revolution (as predicted), so
 #: the ratio at 24 revolutions depends on the level it grows from. 21 and 31 rev/s end between
-#: the bounds (no verdict can meet both); 17 rev/s is predicted just above the bound (its
-#: residual predicted 2.6x the run's in revolution 8). Over 60 revolutions the torque comes back
-#: below T1 and the learner reconverges (simulated/predicted: 17: 0.089/0.068, 21: 0.027/0.071,
-#: 31: 0.30/2.2 x IMC).
-LONG_MISSES = {17.0: "predicted 0.31 x IMC (not converging), the run is at 0.069 x, its "
-                     "residual growing ~1.1x per revolution from revolution 8 as predicted",
-               21.0: "the run ends at 0.42 x IMC, between the bounds (predicted 0.41 x)",
-               31.0: "the run ends at 0.65 x IMC, between the bounds (predicted 1.07 x)"}
+#: the bounds (no verdict can meet both). 17 rev/s is predicted right but at the bound (0.30 x
+#: IMC, run 0.069 x: the residual is over-predicted 2.6x in revolution 8). Over 60 revolutions
+#: the torque comes back below T1 and the learner reconverges (simulated/predicted: 17:
+#: 0.089/0.068, 21: 0.027/0.071, 31: 0.30/2.2 x IMC).
+LONG_MISSES = {21.0: "the run ends at 0.42 x IMC, between the bounds (predicted 0.36 x)",
+               31.0: "the run ends at 0.65 x IMC, between the bounds (predicted 1.04 x)"}
 
 
 @pytest.fixture(scope="module")

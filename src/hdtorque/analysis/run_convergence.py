@@ -42,13 +42,13 @@ predicted, without the runtime's supervisor (which halves or resets a
 learned order that grows, ``controller.supervisor_revolutions``).
 
 Measured (tests/scenarios/test_run_convergence.py; the paper's dob-rlc on
-quasi-constant, 24 revolutions, 5-59 rev/s): the verdict is right at 25 of 28
+quasi-constant, 24 revolutions, 5-59 rev/s): the verdict is right at 26 of 28
 speeds and at 27-28 of 28 on plants with stiffness x0.9, x1.1 or inertia x0.9,
 x1.1. Above T1 the learner's factor exceeds 1 at about 18-24 and 31-36 rev/s
 (1.01-1.15): the residual converges, then grows again ~1.1x per revolution,
 as simulated. 21 and 31 rev/s end between the bounds in the run (0.42 and
-0.65 x IMC; predicted 0.41 and 1.07 x); 17 rev/s is predicted at 0.31 x
-(simulated 0.069 x), its residual over-predicted 2.6x in revolution 8.
+0.65 x IMC; predicted 0.36 and 1.04 x); 17 rev/s is predicted at the bound
+(0.30 x, simulated 0.069 x: its residual over-predicted 2.6x in revolution 8).
 """
 
 from __future__ import annotations
@@ -224,7 +224,7 @@ class _LoopGrid:
     (the gear factor's reaction enters affinely), ``S p`` (y per unit input
     disturbance) and, for the learned orders, the learner's per-revolution
     factor with the loop's transients (:func:`~hdtorque.analysis.learning_factor.
-    learning_factor`, on a 3x coarser speed grid).
+    learning_factor`, on a 4x coarser speed grid).
     """
 
     def __init__(self, design, params, load, angle, speed_rps, orders, amps, learned, stiffness,
@@ -237,7 +237,7 @@ class _LoopGrid:
         zeta = np.empty((nk, nv, max(1, len(learned))), complex)
         om = _TWO_PI * self.v[:, None] * np.asarray(orders, float)[None, :]
         mot = -_TWO_PI * self.v / params.gear_ratio
-        coarse = self.v[::3] if nv > 8 else self.v
+        coarse = self.v[::4] if nv > 8 else self.v
         if coarse[-1] != self.v[-1]:
             coarse = np.append(coarse, self.v[-1])
         ops = LoadOperatingPoints(load, (0.0,), (angle,), speed_rps, (speed_rps, speed_rps))
@@ -333,7 +333,7 @@ def _twist_of(params, tau):
     return np.copysign(d, tau)
 
 
-def _stiffness_grid(params, tau, points=5):
+def _stiffness_grid(params, tau, points=4):
     """Series stiffnesses of the segments the torques ``tau`` meet (one point for one segment)."""
     k, _, _ = params.stiffness_segments()
     a = np.abs(tau)
