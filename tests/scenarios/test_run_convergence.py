@@ -85,7 +85,7 @@ LONG = [float(s) for s in range(5, 61, 2)]
 #: the bounds (no verdict can meet both). 17 rev/s is predicted right but at the bound (0.30 x
 #: IMC, run 0.069 x: the residual is over-predicted 2.6x in revolution 8). Over 60 revolutions
 #: the torque comes back below T1 and the learner reconverges (simulated/predicted: 17:
-#: 0.089/0.068, 21: 0.027/0.071, 31: 0.30/2.2 x IMC).
+#: 0.089/0.066, 21: 0.027/0.070, 31: 0.30/2.2 x IMC).
 LONG_MISSES = {21.0: "the run ends at 0.42 x IMC, between the bounds (predicted 0.36 x)",
                31.0: "the run ends at 0.65 x IMC, between the bounds (predicted 1.04 x)"}
 
@@ -137,7 +137,7 @@ def test_in_between_at_21_rps_is_a_slow_divergence_that_reconverges():
     """21 rev/s: at 24 revolutions the run is between the bounds (0.42 x IMC) because its
     residual grows again on the gear's second segment; over 60 revolutions the reference's
     torque comes back below T1 and the learner reconverges, as predicted (0.027 x simulated,
-    0.071 x predicted)."""
+    0.070 x predicted)."""
     cfg = load_config(overrides=['scenario.name="quasi-constant"', 'controller.name="dob-rlc"',
                                  "scenario.initial_speed_rps=21", "scenario.revolutions=60"])
     pred = run_prediction(cfg, build_design(cfg), speeds_rps=[21.0]).runs[0]
