@@ -97,9 +97,11 @@ class RunConvergence:
     amplitude_nm, imc_amplitude_nm : ndarray
         Predicted amplitude of ``order`` (IMC: order 2) per revolution, Nm.
     rho : ndarray
-        ``|beta - K G_d|`` per revolution (condition (15) at the revolution's point).
+        ``|zeta_i|`` per revolution: the learner's factor at the revolution's speed and
+        stiffness, the loop's transients included (condition (15)'s ``|beta - K G_d|`` is
+        its steady-state limit).
     drift_floor : ndarray
-        ``|w*_{i+1} - beta w*_i| / |1 - beta + K G_d| / |w*_i|`` per revolution: the
+        ``|w*_{i+1} - beta w*_i| / |1 - zeta_i| / |w*_i|`` per revolution: the
         residual the target's drift leaves, as a fraction of the ripple.
     ripple_sensitivity_nm_per_rps : float
         ``|d w*/d v|`` at the first revolution, Nm per rev/s (input-equivalent).
