@@ -243,15 +243,20 @@ class _LoopGrid:
         if coarse[-1] != self.v[-1]:
             coarse = np.append(coarse, self.v[-1])
         ops = LoadOperatingPoints(load, (0.0,), (angle,), speed_rps, (speed_rps, speed_rps))
+        zz = np.exp(1j * om * design.dt)
+        parts = None                                   # K and M: one evaluation for the grid
         for i, k in enumerate(self.stiffness):
             plant = loop_plants(_linear_gear(params, k), ops)[0]
             pd = discrete_plant(plant, design.dt, "zoh")
+            if parts is None:
+                parts = [discrete_parts(design, pd, om[:, j])[:2] for j in range(no)]
             for j in range(no):
                 y0 = ripple_response(plant, om[:, j], operating_torque=0.0, motor_speed=mot,
                                      params=params)
                 y1 = ripple_response(plant, om[:, j], operating_torque=1.0, motor_speed=mot,
                                      params=params) - y0
-                kk, m, _, _, pp = discrete_parts(design, pd, om[:, j])
+                kk, m = parts[j]
+                pp = pd.frequency_response_z(zz[:, j])
                 one_km = 1.0 - kk * m
                 sp[i, :, j] = pp * one_km / (one_km + pp * kk)
                 w0[i, :, j] = -y0 * amps[j] / pp
