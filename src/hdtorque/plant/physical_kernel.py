@@ -91,6 +91,26 @@ def spring_torque(pp, delta):
     return f if delta >= 0.0 else -f
 
 
+# 1 / n! of the series of sin and cos (multiplications: without fast-math a division by a
+# constant stays a division, 14 cycles on the divider where a product takes one)
+_S3 = 1.0 / 6.0
+_S5 = 1.0 / 120.0
+_S7 = 1.0 / 5040.0
+_C4 = 1.0 / 24.0
+_C6 = 1.0 / 720.0
+_C8 = 1.0 / 40320.0
+
+
+@nb.njit(cache=True, inline="always")
+def _rotation(d):
+    """sin(d), cos(d) for |d| < 0.05 rad by their series to d^7 and d^8 (the first term
+    left out is below 5e-18: exact to rounding)."""
+    d2 = d * d
+    sd = d * (1.0 - d2 * (_S3 - d2 * (_S5 - d2 * _S7)))
+    cd = 1.0 - d2 * (0.5 - d2 * (_C4 - d2 * (_C6 - d2 * _C8)))
+    return sd, cd
+
+
 @nb.njit(cache=True, inline="always")
 def sincos_near(x, x0, s0, c0):
     """sin(x), cos(x) from sin(x0), cos(x0) by rotation when x is near x0.
@@ -100,9 +120,7 @@ def sincos_near(x, x0, s0, c0):
     """
     d = x - x0
     if abs(d) < 0.05:
-        d2 = d * d
-        sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)))
-        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)))
+        sd, cd = _rotation(d)
         return s0 * cd + c0 * sd, c0 * cd - s0 * sd
     return math.sin(x), math.cos(x)
 
@@ -120,9 +138,7 @@ def sincos_anchored(x, a, i):
     d = x - a[i]
     c0 = a[i + 2]
     if abs(d) < 0.05 and c0 != 0.0:  # cos of a double is never 0: a zeroed anchor is none
-        d2 = d * d
-        sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)))
-        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)))
+        sd, cd = _rotation(d)
         s0 = a[i + 1]
         return s0 * cd + c0 * sd, c0 * cd - s0 * sd
     s = math.sin(x)
@@ -153,8 +169,12 @@ def kinematic_error_sc(pp, q, s1, c1):
     mmax = int(pp[PP_KE_MMAX])
     if mmax >= 0 and n > 0:  # (no harmonic: no kinematic error, whatever the table holds)
         o = N_PP_FIXED + 3 * n
-        sk, ck = 0.0, 1.0  # sin(m q), cos(m q) from m = 0
-        for _ in range(mmax + 1):
+        # order 0 (sin 0 = 0, cos 0 = 1: its terms without the products), then from m = 1
+        e = pp[o + 1]
+        de = pp[o + 2]
+        o += 4
+        sk, ck = s1, c1  # sin(m q), cos(m q)
+        for _ in range(mmax):
             # a sin(m q + phi) = sin(mq) a cos(phi) + cos(mq) a sin(phi), and its m-fold derivative
             e += sk * pp[o] + ck * pp[o + 1]
             de += ck * pp[o + 2] - sk * pp[o + 3]
