@@ -5,7 +5,10 @@
    minus that of the same at 12 revolutions) / (wall time of the first minus
    wall time of the second); medians over ``--repeats`` alternating runs.
    The same ratio on CPU time (user + sys of the process) is printed beside:
-   it depends less on what else the machine runs.
+   it depends less on what else the machine runs. The 240-revolution loop
+   takes a fraction of a second against several seconds of startup, so the
+   same ratio at ``--long-revolutions`` (2400) and the loop's own factor
+   (``simulate --json``) are reported with it.
 2. ``make bench``'s loop (IMC on the physical actuator without noise or
    quantization, ``benchmarks/run.py``'s setup): real-time factor of the
    compiled loop over 2 s (with a trace) and 20 s (without), best of
@@ -26,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -70,20 +74,40 @@ def _run(args, env=None) -> dict:
             "stdout": out, "stderr": err}
 
 
-def marginal(repeats: int) -> dict:
-    """Marginal real-time factor of 240 against 12 revolutions (medians of alternating runs)."""
-    sim = {n: json.loads(_run(SIMULATE + [f"scenario.revolutions={n}", "--json"])["stdout"])
-           ["sim_time_s"] for n in (12, 240)}
-    runs = {12: [], 240: []}
+def marginal(repeats: int, long: int = 2400) -> dict:
+    """Marginal real-time factor of 240 (and ``long``) against 12 revolutions.
+
+    Medians of alternating runs (12, 240, ``long``, ...), wall and CPU. The
+    240-revolution difference is a fraction of a second against a startup of
+    several seconds, so it is reported beside the ``long``-revolution one (whose
+    difference is ten times larger: the startup's noise weighs ten times less)
+    and beside the loop's own factor, which ``simulate --json`` reports
+    (``real_time_factor``: the compiled loop's wall time, no startup).
+    """
+    lengths = (12, 240, long)
+    sim = {}
+    loop_rtf = {n: [] for n in lengths}
+    runs = {n: [] for n in lengths}
     for _ in range(repeats):
-        for n in (12, 240):
-            runs[n].append(_run(SIMULATE + [f"scenario.revolutions={n}"]))
+        for n in lengths:
+            r = _run(SIMULATE + [f"scenario.revolutions={n}", "--json"])
+            data = json.loads(r["stdout"])
+            sim[n] = data["sim_time_s"]
+            loop_rtf[n].append(data["real_time_factor"])
+            runs[n].append(r)
     med = {n: {k: statistics.median(r[k] for r in runs[n]) for k in ("wall_s", "cpu_s")}
            for n in runs}
-    dsim = sim[240] - sim[12]
-    return {"sim_time_s": sim, "median": med, "repeats": repeats,
-            "rtf_wall": dsim / (med[240]["wall_s"] - med[12]["wall_s"]),
-            "rtf_cpu": dsim / (med[240]["cpu_s"] - med[12]["cpu_s"])}
+    spread = {n: {k: [min(r[k] for r in runs[n]), max(r[k] for r in runs[n])]
+                  for k in ("wall_s", "cpu_s")} for n in runs}
+
+    def factor(n, key):
+        d = med[n][key] - med[12][key]
+        return (sim[n] - sim[12]) / d if d > 0 else math.inf
+
+    return {"sim_time_s": sim, "median": med, "min_max": spread, "repeats": repeats,
+            "long": long, "rtf_wall": factor(240, "wall_s"), "rtf_cpu": factor(240, "cpu_s"),
+            "rtf_wall_long": factor(long, "wall_s"), "rtf_cpu_long": factor(long, "cpu_s"),
+            "loop_rtf_median": {n: statistics.median(v) for n, v in loop_rtf.items()}}
 
 
 def bench(repeats: int) -> dict:
@@ -113,6 +137,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5,
                     help="alternating command-line runs per length (default 5)")
+    ap.add_argument("--long-revolutions", type=int, default=2400,
+                    help="the long run of the marginal factor, revolutions (default 2400)")
     ap.add_argument("--bench-repeats", type=int, default=5,
                     help="best-of repeats of the bench loop (default 5)")
     ap.add_argument("--skip-cold", action="store_true",
@@ -125,7 +151,7 @@ def main(argv=None) -> int:
     if not args.skip_cold:
         res["cold"] = cold()  # first: the other measurements then find the cache warm
     _run(SIMULATE + ["scenario.revolutions=1"])  # warm this tree's own cache
-    res["marginal"] = marginal(args.repeats)
+    res["marginal"] = marginal(args.repeats, args.long_revolutions)
     res["bench"] = bench(args.bench_repeats)
     res["rss_1000_revolutions"] = rss()
     res["loadavg_after"] = os.getloadavg()
@@ -142,6 +168,10 @@ def main(argv=None) -> int:
           f"{m['rtf_wall']:.0f}x wall, {m['rtf_cpu']:.0f}x CPU "
           f"(target >= {TARGETS['marginal_rtf']:.0f}: {met(m['rtf_wall'] >= 250)}); walls "
           f"{m['median'][12]['wall_s']:.2f} s and {m['median'][240]['wall_s']:.2f} s")
+    print(f"  {m['long']} - 12 revolutions: {m['rtf_wall_long']:.0f}x wall, "
+          f"{m['rtf_cpu_long']:.0f}x CPU (walls {m['median'][m['long']]['wall_s']:.2f} s); "
+          f"the loop alone (simulate --json real_time_factor, medians): "
+          + ", ".join(f"{n} rev {v:.0f}x" for n, v in m["loop_rtf_median"].items()))
     for dur, b in res["bench"].items():
         print(f"bench loop {dur} s simulated: {b['rtf']:.0f}x real time, "
               f"{b['ns_per_sample']:.0f} ns/sample "
