@@ -16,7 +16,11 @@ __all__ = ["bank_step", "bank_output", "bank_update", "filter_run", "make_bank"]
 def bank_output(A, B, C, D, order, X, f, u):
     """Output y = C x + D u of filter ``f`` without advancing its state."""
     y = D[f] * u
-    for i in range(order[f]):
+    n = order[f]
+    if n == 4:  # every controller filter today: written out, the sums in the loop's order
+        return (((y + C[f, 0] * X[f, 0]) + C[f, 1] * X[f, 1]) + C[f, 2] * X[f, 2]
+                + C[f, 3] * X[f, 3])
+    for i in range(n):
         y += C[f, i] * X[f, i]
     return y
 
