@@ -14,7 +14,8 @@ import numpy as np
 from .._validate import in_range, nonnegative, positive
 from ..errors import ParameterError
 from ..lti.kernels import make_bank
-from . import kind_table, layout, schema
+from . import kind_table, schema
+from . import layout as _compiled_layout
 from .kernels import controller_step
 from .layout import (
     I_KIND,
@@ -70,10 +71,22 @@ from .layout import (
     W_DHAT,
     W_UFB,
     W_UFF,
-    floats_size,
-    state_size,
 )
 from .stages import STORE_TABLE
+
+
+class _PythonLayout:
+    """The layout's offset functions as Python: this module calls them on arrays from
+    Python, where each compiled one would compile on a cold cache (about 0.3 s apiece)."""
+
+    def __getattr__(self, name):
+        f = getattr(_compiled_layout, name)
+        return getattr(f, "py_func", f)
+
+
+layout = _PythonLayout()
+floats_size = layout.floats_size
+state_size = layout.state_size
 
 __all__ = ["ControllerProgram", "Controller", "Schedule", "Safety", "OnlineGain",
            "build_program", "runtime_status", "fault_counters", "online_gain_status",
