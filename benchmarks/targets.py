@@ -102,7 +102,7 @@ def marginal(repeats: int, long: int = 2400) -> dict:
 
     def factor(n, key):
         d = med[n][key] - med[12][key]
-        return (sim[n] - sim[12]) / d if d > 0 else math.inf
+        return (sim[n] - sim[12]) / d if d > 0 else math.nan  # below the noise: no factor
 
     return {"sim_time_s": sim, "median": med, "min_max": spread, "repeats": repeats,
             "long": long, "rtf_wall": factor(240, "wall_s"), "rtf_cpu": factor(240, "cpu_s"),
@@ -166,7 +166,8 @@ def main(argv=None) -> int:
           f"{res['loadavg_after'][0]:.1f} on {os.cpu_count()} cores")
     print(f"marginal real-time factor (240 - 12 revolutions, medians of {m['repeats']}): "
           f"{m['rtf_wall']:.0f}x wall, {m['rtf_cpu']:.0f}x CPU "
-          f"(target >= {TARGETS['marginal_rtf']:.0f}: {met(m['rtf_wall'] >= 250)}); walls "
+          f"(target >= {TARGETS['marginal_rtf']:.0f}: {met(m['rtf_wall'] >= 250)}; nan: the "
+          f"longer run was not slower, the difference is below the startup's noise); walls "
           f"{m['median'][12]['wall_s']:.2f} s and {m['median'][240]['wall_s']:.2f} s")
     print(f"  {m['long']} - 12 revolutions: {m['rtf_wall_long']:.0f}x wall, "
           f"{m['rtf_cpu_long']:.0f}x CPU (walls {m['median'][m['long']]['wall_s']:.2f} s); "
