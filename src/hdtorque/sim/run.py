@@ -64,9 +64,10 @@ _TRACE_CHUNK = 1 << 16
 #: Samples per call of the compiled loop when the run has a wall-clock limit (the clock is
 #: read between two calls: about 10 ms of simulation).
 _TIMED_CHUNK = 1 << 15
-#: Cold compilation of the first simulate on an empty cache, s: 75.6 s CPU measured on a loaded
-#: 2-core machine where the previous kernels took 153.9 s (77.6 s when quiet): about 40 s.
-COMPILE_SECONDS = 40
+#: Cold compilation of the first simulate on an empty cache, s of CPU: 65.5 s measured on the
+#: 2-core machine (124 s wall at load 4.4, benchmarks/targets.py; 69-88 s CPU in other cold runs
+#: the same day): the message says what a quiet machine takes.
+COMPILE_SECONDS = 70
 
 
 def controller_arrays(program: ControllerProgram) -> tuple:
