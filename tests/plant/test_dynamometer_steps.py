@@ -69,3 +69,26 @@ def test_the_load_follows_the_steps_and_the_run_is_the_sum_of_the_steps():
     assert speeds[2] == pytest.approx(10.0, rel=5e-3) and speeds[10] == pytest.approx(20.0,
                                                                                      rel=5e-3)
     assert speeds[17] == pytest.approx(5.0, rel=5e-3)
+
+
+def test_the_s_curve_ramp_stays_in_its_samples_without_an_acceleration_step():
+    """``smooth``: the acceleration rises from about 0 to twice its mean and back inside the
+    ramp's samples (no step at either end, as the linear ramp's), the speed reaches the next
+    step at the ramp's end and the ramp turns the same revolutions as the linear one."""
+    st = SpeedSteps(speeds_rps=(-10.0, -20.0), revolutions=6, ramp_s=0.05, smooth=True)
+    act = PhysicalActuator(initial_speed_rps=-10.0, load="constant-speed", speed_steps=st)
+    design = design_controller(ControllerSettings(name="imc"))
+    res = simulate(act, design, Reference(), revolutions=st.total_revolutions)
+    sch = st.schedule(design.dt, 100.0)
+    a, b = int(sch.ramp_start[1]), int(sch.ramp_end[1])
+    w = res.load_speed * 100 / (2 * math.pi)  # motor rev/s
+    acc = np.diff(w) / design.dt
+    mean = (w[b] - w[a]) / ((b - a) * design.dt)
+    assert w[a] == pytest.approx(-10.0) and w[b] == pytest.approx(-20.0)
+    assert np.allclose(w[b:sch.step_end[1]], -20.0, rtol=1e-9)
+    assert np.all(acc[a - 5:a] == 0.0) and np.all(acc[b:b + 5] == 0.0)
+    assert abs(acc[a]) < 1e-3 * abs(mean) and abs(acc[b - 1]) < 1e-3 * abs(mean)
+    assert np.max(np.abs(np.diff(acc[a - 1:b + 1]))) < 0.02 * abs(mean)  # no step anywhere
+    assert np.max(np.abs(acc[a:b])) == pytest.approx(2 * abs(mean), rel=1e-3)
+    turned = 0.5 * np.sum(w[a:b] + w[a + 1:b + 1]) * design.dt
+    assert turned == pytest.approx(-0.5 * (10.0 + 20.0) * (b - a) * design.dt, rel=1e-9)
