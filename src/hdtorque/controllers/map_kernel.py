@@ -13,9 +13,10 @@ the two (a speed the drive only ramps through), the interpolated quantity
 is the weights over the speed squared: the feedforward that cancels a
 kinematic error of a fixed angle amplitude grows as the drive's motor-side
 impedance N J_m s^2 (clamped load: the ratio of the error's path to the
-command's), so its magnitude follows the speed squared and its phase moves
-linearly between the two learned speeds. The map belongs to one direction of rotation; a
-reversal clears it.
+command's), so a feedforward of one angle amplitude and phase at both learned
+speeds is read exactly in between (the cos/sin weights over the speed squared
+are interpolated on a line, so magnitude and phase follow that chord, not a
+linear law). The map belongs to one direction of rotation; a reversal clears it.
 
 Layout in the state array: the blocks ``map_weights`` and ``map_flags`` of
 :mod:`hdtorque.controllers.schema`.
@@ -97,7 +98,12 @@ def map_store(pf, pi, s, speed, w_off):
 
 @nb.njit(cache=True, inline="always")
 def map_lookup(pf, pi, s, speed, w_off):
-    """Write the map's prediction at ``speed`` into the live weights; False if empty."""
+    """Write the map's prediction at ``speed`` into the live weights; False if empty.
+
+    Linear between the nearest learned bins below and above ``speed`` when at most one
+    empty bin lies between them, else linear in the weights over the squared bin centres,
+    scaled back by ``speed`` squared (the module's notes); False where either side is empty.
+    """
     nbins, nw, off, flags = _map_layout(pi)
     sign = 1.0 if speed >= 0.0 else -1.0
     if s[S_MAP_SIGN] != sign:
