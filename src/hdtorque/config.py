@@ -24,7 +24,7 @@ from .errors import ConfigError, HdtorqueError, ParameterError
 from .plant.physical import ActuatorParams
 
 __all__ = ["ScenarioSettings", "NominalSettings", "Config", "load_config", "parse_override",
-           "SCENARIOS", "default_config_toml"]
+           "SCENARIOS", "RAMP_SHAPES", "default_config_toml"]
 
 SCENARIOS = ("quasi-constant", "variable-speed", "constant-speed", "speed-steps")
 RAMP_SHAPES = ("linear", "s-curve")
