@@ -104,8 +104,9 @@ def test_the_binding_pole_is_the_worst_plants_own_resonance_not_the_internal_mod
     1.45x, the margin-0 bound 236 rad/s)."""
     z = np.asarray(robust.at_wc.discrete_poles, complex)
     slow = np.log(z[np.argmax(np.abs(z))]) / paper.TS
-    own = PhysicalActuator(DYNO.params.scaled(0.8, 1.3), load="pendulum").linearize(
-        load="clamped")
+    worst = robust.plant.varied  # the binding plant (0.8 / 1.3, the first test)
+    own = PhysicalActuator(DYNO.params.scaled(worst["stiffness_scale"], worst["inertia_scale"]),
+                           load="pendulum").linearize(load="clamped")
     p = np.asarray(own.poles(), complex)
     res = p[np.argmin(-p.real / np.abs(p))]  # its lightly damped pair
     assert abs(abs(slow.imag) - abs(res.imag)) / abs(res.imag) < 0.1
