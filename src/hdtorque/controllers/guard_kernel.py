@@ -28,8 +28,15 @@ the fault, bumplessly: the IMC controller's state is scaled by the command's
 scale reached, so u_fb continues from the command applied and returns to the
 full command through K's own step response (which cancels the actuator's
 resonance instead of exciting it, as a ramp would); the learned feedforward
-ramps back in over 40 ms (``RAMP_IN_S``: four times the fault ramp, so that
-it hardly excites the actuator's 33 Hz resonance); the learned weights are kept.
+ramps back in along a raised cosine over ``RAMP_IN_S`` (two periods of P_n's
+32.6 Hz pair, where the ramp's spectrum has a zero); the learned weights are
+kept, and no revolution is learned from until the ramp is done and
+``SETTLE_S`` more have passed (``P_SETTLE_N``). Throughout the fault and the
+ramp back in, the internal model is driven by the applied command less the
+learned feedforward at full scale (:func:`guard_command`): the feedforward
+missing is then the IMC's own command, not a disturbance it answers through
+the plant's lightly damped poles (measured: the second revolution after a fault
+of a converged dob-rlc-memory, 4.2-6.8x its pre-fault rms before, 2.3-2.6x).
 
 A q_m offset that lasts (``P_REHOME_N`` samples moving consistently among
 themselves, e.g. an encoder re-homed by a whole number of turns) is taken as
@@ -56,6 +63,7 @@ from .layout import (
     P_RAMP_IN_STEP,
     P_RAMP_STEP,
     P_REHOME_N,
+    P_SETTLE_N,
     P_STUCK_DU,
     P_STUCK_N,
     S_ENTRY_VALID,
@@ -85,6 +93,7 @@ from .layout import (
     W_Q,
     W_R,
     W_U,
+    W_UFF,
     W_UIN,
     W_URAW,
     W_VALID,
@@ -92,7 +101,7 @@ from .layout import (
     W_YM,
 )
 
-__all__ = ["guard_inputs", "guard_command", "guard_update", "Q_LIMIT", "VALID", "REHOMED"]
+__all__ = ["guard_inputs", "guard_command", "guard_update", "resume_shape", "Q_LIMIT", "VALID", "REHOMED"]
 
 #: |q_m| at and beyond which an angle is refused, rad.
 Q_LIMIT = 1e12
@@ -137,16 +146,31 @@ def guard_inputs(pf, s, work, r, y, q):
     return rr, yy, qq
 
 
+@nb.njit(cache=True, inline="always")
+def resume_shape(phase):
+    """Scale of the learned feedforward at ``phase`` in [0, 1] of its resume: a raised cosine."""
+    return 0.5 - 0.5 * math.cos(math.pi * phase)
+
+
 @nb.njit(**HOT)
 def guard_command(pf, s, work, u_raw, u_fb):
-    """Limit and ramp the command; ``W_UIN`` is its feedback part (no state change)."""
+    """Limit and ramp the command; ``W_UIN`` drives the internal model (no state change).
+
+    ``W_UIN`` is the applied command less the learned feedforward ``W_UFF`` at full scale
+    and less the in-loop DOB's share (``dob-feedback``) at the scale applied: in a fault and
+    while the feedforward ramps back in, the internal model sees the missing feedforward as
+    its own command, so the IMC's disturbance estimate does not follow the ramps (it would
+    answer them through the plant's poles, which the IMC keeps: the 33 Hz ringing).
+    """
     work[W_URAW] = u_raw
+    ff = work[W_UFF]
     ramp = s[S_RAMP]
     if ramp < 1.0 and s[S_FAULT] == 0.0:
-        # resuming: the feedback continues from its (scaled) state, the rest ramps back in
-        v = u_fb + ramp * (u_raw - u_fb)
+        # resuming: the feedback continues from its (scaled) state, the feedforward ramps in
+        sc = resume_shape(ramp)
+        v = u_fb + sc * (u_raw - u_fb)
         u = clamp(v, pf[P_MAX_U])
-        work[W_UIN] = u_fb if u == v else u - ramp * clamp(u_raw - u_fb, pf[P_MAX_U])
+        work[W_UIN] = u - clamp(ff + sc * (u_raw - u_fb - ff), pf[P_MAX_U])
         work[W_U] = u
         return u
     u = clamp(u_raw, pf[P_MAX_U])
@@ -154,7 +178,7 @@ def guard_command(pf, s, work, u_raw, u_fb):
         work[W_UIN] = u_fb
     else:
         u *= ramp
-        work[W_UIN] = u - ramp * clamp(u_raw - u_fb, pf[P_MAX_U])
+        work[W_UIN] = u - clamp(ff + ramp * (u_raw - u_fb - ff), pf[P_MAX_U])
     work[W_U] = u
     return u
 
@@ -203,6 +227,8 @@ def guard_update(pf, s, work, y, q):
         if s[S_FAULT] == 0.0 and s[S_GAP] >= pf[P_FAULT_N]:
             s[S_FAULT] = 1.0
             s[S_N_FAULTS] += 1.0
+            if s[S_RAMP] < 1.0:  # a fault within a resume: from the resume's phase to its scale
+                s[S_RAMP] = resume_shape(s[S_RAMP])
         if s[S_FAULT] != 0.0:
             s[S_RAMP] = max(s[S_RAMP] - pf[P_RAMP_STEP], 0.0)
         return False, False, 0.0
@@ -214,7 +240,10 @@ def guard_update(pf, s, work, y, q):
     if s[S_FAULT] != 0.0:
         s[S_FAULT] = 0.0
         resumed = True
-    if s[S_RAMP] < 1.0:  # the learned feedforward ramps back in (u_fb continues, see above)
+        # from the command's scale reached to the phase of the resume's raised cosine there
+        s[S_RAMP] = math.acos(1.0 - 2.0 * s[S_RAMP]) / math.pi
+        s[S_SETTLE] = max(s[S_SETTLE], (1.0 - s[S_RAMP]) / pf[P_RAMP_IN_STEP] + pf[P_SETTLE_N])
+    if s[S_RAMP] < 1.0:  # the resume's ramp (K's input and the learned feedforward)
         s[S_RAMP] = min(s[S_RAMP] + pf[P_RAMP_IN_STEP], 1.0)
     if s[S_SETTLE] > 0.0:
         s[S_SETTLE] -= 1.0

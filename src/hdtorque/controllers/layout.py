@@ -65,6 +65,7 @@ __all__ = [
     "P_EST_DSPEED",
     "P_SUP_JUMP",
     "P_RAMP_IN_STEP",
+    "P_SETTLE_N",
     "N_FIXED_FLOATS",
     "S_ENTRY",
     "S_ENTRY_VALID",
@@ -305,8 +306,10 @@ P_EST_DITHER = 29
 P_EST_DSPEED = 30
 #: supervisor: growth factor in one revolution that trips at once (0: off)
 P_SUP_JUMP = 31
-#: guard: scale change per sample of the learned feedforward's ramp back in after a fault (dt / 40 ms)
+#: guard: phase change per sample of the resume's raised-cosine ramp (K's input and the learned feedforward) after a fault (dt / ramp time)
 P_RAMP_IN_STEP = 32
+#: guard: samples after the resume's ramp before the learning trusts the filters again
+P_SETTLE_N = 33
 #: length of the fixed part of floats
 N_FIXED_FLOATS = 40
 
@@ -369,7 +372,7 @@ S_VALID_Q = 26
 S_GAP = 27
 #: guard: 1 while in fault (command ramped to zero, learning frozen)
 S_FAULT = 28
-#: guard: scale of the command in [0, 1] (1 outside a fault and its ramps)
+#: guard: scale of the command in [0, 1] in a fault; the phase in [0, 1] of the resume's raised cosine after it (1 outside a fault and its ramps)
 S_RAMP = 29
 #: guard: y of the previous sample as received
 S_Y_RAW = 30

@@ -51,6 +51,7 @@ from .layout import (
     P_MAX_U,
     P_MAX_Y,
     P_RAMP_IN_STEP,
+    P_SETTLE_N,
     P_RAMP_STEP,
     P_REHOME_N,
     P_SCHED_FORGET,
@@ -78,7 +79,7 @@ from .stages import STORE_TABLE
 __all__ = ["ControllerProgram", "Controller", "Schedule", "Safety", "OnlineGain",
            "build_program", "runtime_status", "fault_counters", "online_gain_status",
            "SUPERVISOR_GROWTH", "SUPERVISOR_FLOOR", "SUPERVISOR_FLOOR_TABLE",
-           "SUPERVISOR_JUMP", "RAMP_S", "RAMP_IN_S"]
+           "SUPERVISOR_JUMP", "RAMP_S", "RAMP_IN_S", "SETTLE_S"]
 
 #: Supervisor: relative growth of a revolution's compensation error over the last one's that
 #: makes the revolution bad.
@@ -93,8 +94,14 @@ SUPERVISOR_FLOOR_TABLE = 0.1
 #: with the inertias x0.7): 1.5 stops it; but converging learners' first transients grow as much
 #: (dob-rlc-pc at constant speed 50 rev/s: 3.7, 4.3, 9.65 Nm, then 0.05 Nm without a trip).
 SUPERVISOR_JUMP = 1.5
-#: Duration of the learned feedforward's ramp back in after a fault, s.
-RAMP_IN_S = 0.040
+#: Duration of the learned feedforward's raised-cosine ramp back in after a fault, s: two
+#: periods of P_n's lightly damped 32.6 Hz pair (paper.py), where the ramp's spectrum has a zero,
+#: so that it leaves little of the actuator's resonance ringing (measured in
+#: tests/controllers/test_fault_injection.py: 40 ms linear left 4.2-6.8x the pre-fault rms of a
+#: converged dob-rlc-memory in the second revolution after a fault).
+RAMP_IN_S = 2.0 / 32.6
+#: Learning held after the resume's ramp, s (the filters' transient).
+SETTLE_S = 0.040
 #: Duration of the command's ramp to zero in a fault, s.
 RAMP_S = 0.010
 
@@ -363,6 +370,7 @@ class Safety:
         fixed[P_SUP_FLOOR] = SUPERVISOR_FLOOR * bound
         fixed[P_SUP_JUMP] = self.supervisor_jump
         fixed[P_RAMP_IN_STEP] = min(dt / RAMP_IN_S, 1.0)
+        fixed[P_SETTLE_N] = round(SETTLE_S / dt)
 
 
 @dataclasses.dataclass(frozen=True)

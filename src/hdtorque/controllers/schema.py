@@ -121,8 +121,10 @@ FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 40, (
     ("EST_DITHER", "online gain: probing kick added to a converged order's weights, Nm (0: off)"),
     ("EST_DSPEED", "online gain: largest relative speed change between two revolutions it pairs"),
     ("SUP_JUMP", "supervisor: growth factor in one revolution that trips at once (0: off)"),
-    ("RAMP_IN_STEP", "guard: scale change per sample of the learned feedforward's ramp back in "
-                     "after a fault (dt / 40 ms)"),
+    ("RAMP_IN_STEP", "guard: phase change per sample of the resume's raised-cosine ramp (K's "
+                     "input and the learned feedforward) after a fault (dt / ramp time)"),
+    ("SETTLE_N", "guard: samples after the resume's ramp before the learning trusts the "
+                 "filters again"),
 ))
 
 STATE = FixedArray("state", "S_", "N_FIXED_STATES", 56, (
@@ -155,7 +157,8 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 56, (
     ("VALID_Q", "guard: q_m of the last valid sample, rad"),
     ("GAP", "guard: consecutive invalid samples"),
     ("FAULT", "guard: 1 while in fault (command ramped to zero, learning frozen)"),
-    ("RAMP", "guard: scale of the command in [0, 1] (1 outside a fault and its ramps)"),
+    ("RAMP", "guard: scale of the command in [0, 1] in a fault; the phase in [0, 1] of the "
+             "resume's raised cosine after it (1 outside a fault and its ramps)"),
     ("Y_RAW", "guard: y of the previous sample as received"),
     ("STUCK_N", "guard: consecutive samples with a bit-identical y"),
     ("STUCK_ULO", "guard: lowest command since y got stuck, Nm"),

@@ -20,6 +20,7 @@
 
 #if HDT_PRECISION_FLOAT
 #define HDT__COS cosf
+#define HDT__ACOS acosf
 #define HDT__SIN sinf
 #define HDT__SQRT sqrtf
 #define HDT__FLOOR floorf
@@ -31,6 +32,7 @@
 #define HDT__INF HUGE_VALF
 #else
 #define HDT__COS cos
+#define HDT__ACOS acos
 #define HDT__SIN sin
 #define HDT__SQRT sqrt
 #define HDT__FLOOR floor
@@ -202,17 +204,27 @@ static void hdt__guard_inputs(hdt_controller *c, hdt_real *r, hdt_real *y, hdt_r
     W[HDT_W_Q] = *q;
 }
 
-/* Limit and ramp the command; W_UIN is its feedback part (no state change). */
+/* Scale of the learned feedforward at phase in [0, 1] of its resume: a raised cosine. */
+static hdt_real hdt__resume_shape(hdt_real phase)
+{
+    return R(0.5) - R(0.5) * HDT__COS(HDT__PI * phase);
+}
+
+/* Limit and ramp the command; W_UIN drives the internal model (no state change): the applied
+ * command less the learned feedforward W_UFF at full scale and less the in-loop DOB's share at
+ * the scale applied, so that the IMC's disturbance estimate does not follow the ramps. */
 static hdt_real hdt__guard_command(hdt_controller *c, hdt_real u_raw, hdt_real u_fb)
 {
     hdt_real u;
     hdt_real ramp = S[HDT_S_RAMP];
+    hdt_real ff = W[HDT_W_UFF];
     W[HDT_W_URAW] = u_raw;
     if (ramp < R(1.0) && S[HDT_S_FAULT] == R(0.0)) {
-        /* resuming: the feedback continues from its (scaled) state, the rest ramps back in */
-        hdt_real v = u_fb + ramp * (u_raw - u_fb);
+        /* resuming: the feedback continues from its (scaled) state, the feedforward ramps in */
+        hdt_real sc = hdt__resume_shape(ramp);
+        hdt_real v = u_fb + sc * (u_raw - u_fb);
         u = hdt__clamp(v, PF[HDT_P_MAX_U]);
-        W[HDT_W_UIN] = u == v ? u_fb : u - ramp * hdt__clamp(u_raw - u_fb, PF[HDT_P_MAX_U]);
+        W[HDT_W_UIN] = u - hdt__clamp(ff + sc * (u_raw - u_fb - ff), PF[HDT_P_MAX_U]);
         W[HDT_W_U] = u;
         return u;
     }
@@ -221,7 +233,7 @@ static hdt_real hdt__guard_command(hdt_controller *c, hdt_real u_raw, hdt_real u
         W[HDT_W_UIN] = u_fb;
     } else {
         u *= ramp;
-        W[HDT_W_UIN] = u - ramp * hdt__clamp(u_raw - u_fb, PF[HDT_P_MAX_U]);
+        W[HDT_W_UIN] = u - hdt__clamp(ff + ramp * (u_raw - u_fb - ff), PF[HDT_P_MAX_U]);
     }
     W[HDT_W_U] = u;
     return u;
@@ -277,6 +289,9 @@ static int hdt__guard_update(hdt_controller *c, hdt_real y, hdt_real q, int *res
         if (S[HDT_S_FAULT] == R(0.0) && S[HDT_S_GAP] >= PF[HDT_P_FAULT_N]) {
             S[HDT_S_FAULT] = R(1.0);
             S[HDT_S_N_FAULTS] += R(1.0);
+            if (S[HDT_S_RAMP] < R(1.0)) { /* a fault within a resume: its phase to its scale */
+                S[HDT_S_RAMP] = hdt__resume_shape(S[HDT_S_RAMP]);
+            }
         }
         if (S[HDT_S_FAULT] != R(0.0)) {
             hdt_real v = S[HDT_S_RAMP] - PF[HDT_P_RAMP_STEP];
@@ -291,11 +306,16 @@ static int hdt__guard_update(hdt_controller *c, hdt_real y, hdt_real q, int *res
         S[HDT_S_REHOME_N] = R(0.0);
     }
     if (S[HDT_S_FAULT] != R(0.0)) {
+        hdt_real hold;
         S[HDT_S_FAULT] = R(0.0);
         *resumed = 1;
+        /* from the command's scale reached to the phase of the resume's raised cosine there */
+        S[HDT_S_RAMP] = HDT__ACOS(R(1.0) - R(2.0) * S[HDT_S_RAMP]) / HDT__PI;
+        hold = (R(1.0) - S[HDT_S_RAMP]) / PF[HDT_P_RAMP_IN_STEP] + PF[HDT_P_SETTLE_N];
+        S[HDT_S_SETTLE] = S[HDT_S_SETTLE] > hold ? S[HDT_S_SETTLE] : hold;
     }
-    if (S[HDT_S_RAMP] < R(1.0)) {
-        hdt_real v = S[HDT_S_RAMP] + PF[HDT_P_RAMP_IN_STEP]; /* the feedforward ramps back in */
+    if (S[HDT_S_RAMP] < R(1.0)) { /* the resume's ramp of the learned feedforward */
+        hdt_real v = S[HDT_S_RAMP] + PF[HDT_P_RAMP_IN_STEP];
         S[HDT_S_RAMP] = v < R(1.0) ? v : R(1.0);
     }
     if (S[HDT_S_SETTLE] > R(0.0)) { /* the filters' transient after invalid data */
