@@ -101,7 +101,8 @@ from .layout import (
     W_YM,
 )
 
-__all__ = ["guard_inputs", "guard_command", "guard_update", "resume_shape", "Q_LIMIT", "VALID", "REHOMED"]
+__all__ = ["guard_inputs", "guard_command", "guard_update", "resume_shape", "Q_LIMIT", "VALID",
+           "REHOMED"]
 
 #: |q_m| at and beyond which an angle is refused, rad.
 Q_LIMIT = 1e12
