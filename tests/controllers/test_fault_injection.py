@@ -18,22 +18,24 @@ from hdtorque.controllers import registry
 SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump-plus-1000")
 
 
-#: Not met after a fault entry (measured, see the branch's report): the command's 10 ms ramp
-#: to zero (fixed by the issue) sets the actuator's 33 Hz resonance ringing (damping 0.068,
-#: decay time 72 ms); the IMC keeps the plant's poles (it cannot damp that ringing), so about
-#: a third of it is left in the second revolution after the fault: a loop that tracks to
-#: 0.03 Nm rms (dob-rlc-memory, converged) is then 4.2-6.8x its pre-fault rms there; after
-#: q_m lost for 100 samples (barely ramped) 2.6x, 0.075 Nm: 10 ms without feedback (the
-#: disturbance estimate held) and the return of the measured one excite the same mode (imc,
-#: dob-rlc, dob-rlc-pc, rlc-error, dob-feedback stay within 1.22x). dob-afc's weights move
-#: within a revolution as part of its compensation: held for 10 ms or more they leave it
-#: 1.6-2.1x.
+#: Not met after a fault entry (measured, ``pytest -m long ... -s``): the command's 10 ms ramp
+#: to zero (fixed by the issue) and the return from it ring the actuator's 33 Hz resonance
+#: (damping 0.068, decay time 72 ms), which the IMC keeps. The rms of that transient alone
+#: (fault run minus the same run without the fault) in the second revolution after the fault
+#: is 0.02-0.6 Nm for every kind (imc 0.47 Nm after a 41 ms fault): it only shows against
+#: the small pre-fault rms of the converged dob-rlc-memory (0.029 Nm; 1.5x leaves 0.04 Nm) and
+#: dob-afc. It is not learned in: learning frozen after the fault leaves it as it is. The
+#: resume now drives the internal model with the command less the full learned feedforward
+#: and ramps the feedforward in along a 61 ms raised cosine (guard_kernel): dob-rlc-memory
+#: 4.2-6.8x -> 2.3-2.6x, dob-afc 1.6-2.1x -> 1.56-1.70x (frozen, its continuously adapted
+#: weights are stale: held through the settling time it is 2.4-6.7x); every other kind
+#: within 1.15x.
 KNOWN_GAP = "not met after a fault entry, see the comment above"
 
 
 #: Not met on a reversal (measured): the learned compensation depends on the direction of
 #: rotation, so the learners that learn it learn the other one after a reversal: dob-rlc-memory
-#: moved 199 % (rms 67x in the second revolution), dob-afc 33 %, dob-rlc-pc 21 % (3.6x),
+#: moved 199 % (rms 67x in the second revolution), dob-afc 33 %, dob-rlc-pc 19 % (3.8x),
 #: rlc-error 17 %; imc, dob-rlc, dob-feedback meet both criteria.
 REVERSAL_GAP = "not met after a reversal: the learner learns the other direction"
 
