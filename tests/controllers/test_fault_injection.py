@@ -29,7 +29,12 @@ SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump
 #: and ramps the feedforward in along a 61 ms raised cosine (guard_kernel): dob-rlc-memory
 #: 4.2-6.8x -> 2.3-2.6x, dob-afc 1.6-2.1x -> 1.56-1.70x (frozen, its continuously adapted
 #: weights are stale: held through the settling time it is 2.4-6.7x); every other kind
-#: within 1.15x.
+#: within 1.15x. What is left is the IMC's own return from zero torque: imc alone rings
+#: 0.078 Nm rms in that window after y stuck 1 s (0.070 with K's input ramped along a 61 ms
+#: raised cosine, 0.094 along 92 ms), above the 0.037 Nm that 1.5x of dob-rlc-memory's
+#: 0.029 Nm leaves beside its own 0.022 Nm; dob-afc's transient is its own adaptation loop
+#: (a 10 ms gap grows to 4.3 Nm rms 40 ms later; its weights circle by +-2 Nm every
+#: revolution in steady state, driven by the DOB estimate's -5.6 Nm mean).
 KNOWN_GAP = "not met after a fault entry, see the comment above"
 
 
