@@ -24,18 +24,25 @@ def test_an_invalid_sample_feeds_no_learner(name):
     ints = ctrl.program.ints
     w = slice(layout.off_weights(ints), layout.off_weights(ints) + 2 * int(ints[layout.I_NORD]))
     weights = ctrl.learned_state()[w]
-    if registry.kind(name).stages.continuous:
-        # adapted every sample: the revolution's adaptation is dropped (back to its entry value)
-        e = layout.off_weights_entry(ints)
-        weights = ctrl.learned_state()[e:e + 2 * int(ints[layout.I_NORD])]
+    other = type(ctrl)(ctrl.program)  # in the same state, fed other invalid values
+    other.load_state(ctrl.learned_state())
+    other._X[:] = ctrl._X
     q = ctrl.learned_state()[layout.S_VALID_Q]
-    for r, y, qq in ((5.0, math.nan, q), (math.inf, 5.0, q), (5.0, 5.0, math.nan),
-                     (5.0, 1e3, q), (5.0, 5.0, q + 1000.0)):
+    for (r, y, qq), (r2, y2, q2) in zip(
+            ((5.0, math.nan, q), (math.inf, 5.0, q), (5.0, 5.0, math.nan),
+             (5.0, 1e3, q), (5.0, 5.0, q + 1000.0)),
+            ((5.0, -1e3, q), (math.nan, 5.0, q), (5.0, 5.0, math.inf),
+             (5.0, -math.inf, q), (5.0, 5.0, q - 1000.0)), strict=True):
         u = ctrl.step(r, y, qq)
         assert math.isfinite(u)
         assert ctrl.status()["invalid"]
+        assert other.step(r2, y2, q2) == u
     assert np.all(np.isfinite(ctrl._X))
-    assert np.array_equal(ctrl.learned_state()[w], weights)
+    if registry.kind(name).stages.continuous:
+        # adapted every sample: it goes on adapting on the prediction, never on the values
+        assert np.array_equal(ctrl.learned_state()[w], other.learned_state()[w])
+    else:
+        assert np.array_equal(ctrl.learned_state()[w], weights)
     assert ctrl.status()["invalid_samples"] == 5
     assert ctrl.status()["fault_entries"] == 0
 

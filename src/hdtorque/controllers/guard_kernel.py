@@ -19,9 +19,15 @@ driven by the command actually applied, and the DOB stay consistent with the
 plant) and the angle predicted at the last valid speed (the learned
 feedforward keeps its phase). No revolution is learned from that contains an
 invalid sample or one of the ``4 x fault_ms`` after it (the filters'
-transient); a learner that adapts every sample (``dob-afc``) drops what it
-adapted since the revolution began at the first invalid sample of a gap (a
-stuck y is only seen after ``stuck_ms``).
+transient). A learner that adapts every sample (``dob-afc``) goes on adapting
+on an invalid sample, on the DOB's estimate from the prediction y_m + d (the
+held disturbance: the estimate's mean, without the invalid value and without
+the ripple) at the predicted angle: its weights circle by about +-2 Nm within a
+revolution in steady state (driven by that mean), and frozen for 10 ms they
+left the order's compensation off by as much (1.56-1.70x the pre-fault rms in
+the second revolution after the fault; going on, 1.00-1.09x, measured in
+tests/controllers/test_fault_injection.py). A stuck y is adapted on until it
+is detected (``stuck_ms``): its estimate holds the same mean.
 After ``fault_ms`` of consecutive invalid samples the controller is in
 **fault**: the command ramps to zero within 10 ms. The first valid sample ends
 the fault, bumplessly: the IMC controller's state is scaled by the command's

@@ -72,7 +72,6 @@ from .layout import (
     S_CELL,
     S_ENTRY,
     S_ENTRY_VALID,
-    S_GAP,
     S_HOLD_D,
     S_INIT,
     S_LAST_SPEED,
@@ -108,7 +107,6 @@ from .layout import (
     off_table_signal,
     off_weight_acc,
     off_weights,
-    off_weights_entry,
 )
 from .map_kernel import map_bin_width, map_lookup, map_store
 from .schedule_kernel import (
@@ -466,23 +464,21 @@ def _table_reset_acc(pi, s):
         s[ang + j] = 0.0
 
 
-@nb.njit(**COLD)  # per revolution
-def _store_entry_weights(pi, s):
-    """Weights adapted every sample: keep their value at the revolution's entry."""
+@nb.njit(**HOT)
+def _afc_hold(pf, pi, s, d_hat, q):
+    """dob-afc on an invalid sample: its weights go on adapting on the DOB's estimate from the
+    IMC's prediction of y (the held disturbance: the estimate's mean, without the ripple), at
+    the predicted angle, so that their motion within a revolution goes on (frozen, they would
+    leave the order's compensation off by that motion when the data returns)."""
     nord, w, _ = _fourier_offsets(pi)
-    e = off_weights_entry(pi)
-    for j in range(2 * nord):
-        s[e + j] = s[w + j]
-
-
-@nb.njit(**COLD)  # per revolution
-def _restore_entry_weights(pi, s):
-    """Weights adapted every sample: back to their value at the revolution's entry (invalid
-    data in the revolution, e.g. a stuck y before it was detected, is not learned from)."""
-    nord, w, _ = _fourier_offsets(pi)
-    e = off_weights_entry(pi)
-    for j in range(2 * nord):
-        s[w + j] = s[e + j]
+    mo = off_orders(pi)
+    g = pf[P_GAIN] * pf[P_DT]
+    for j in range(nord):
+        m = pf[mo + j]
+        gj = g * sup_gain(pi, s, j)
+        s[w + 2 * j] += gj * d_hat * math.cos(m * q)
+        s[w + 2 * j + 1] += gj * d_hat * math.sin(m * q)
+        bound_pair(pf, s, w + 2 * j)
 
 
 @nb.njit(**COLD)  # once per fault
@@ -532,8 +528,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         bank_update(A, B, C, D, order, X, F_QU, u_fb, tmp)
         bank_update(A, B, C, D, order, X, F_QY, y, tmp)
         work[W_DHAT] = d_hat
-    if not valid and pi[I_CONTINUOUS] and s[S_GAP] == 1.0:
-        _restore_entry_weights(pi, s)  # as the per-revolution learners, drop this revolution
+    if not valid and pi[I_CONTINUOUS] and store == STORE_FOURIER:
+        _afc_hold(pf, pi, s, d_hat, q)
     if store == STORE_NONE or not valid:
         return 0
     if s[S_INIT] == 0.0:
@@ -559,7 +555,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         mo = off_orders(pi)
         acc = off_weight_acc(pi)
         # (not frozen while the filters settle: its weights move within a revolution as part of
-        # the compensation, frozen they would be stale; invalid data is dropped, see below)
+        # the compensation, frozen they would be stale; on invalid data see _afc_hold)
         g = pf[P_GAIN] * dt
         for j in range(nord):
             m = pf[mo + j]
@@ -607,8 +603,6 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         event = 1
     if store == STORE_FOURIER:
         _fourier_reset_acc(pi, s)
-        if not per_revolution:
-            _store_entry_weights(pi, s)
     elif store == STORE_TABLE:
         _table_reset_acc(pi, s)
     s[S_ENTRY] = boundary

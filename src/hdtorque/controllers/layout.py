@@ -190,8 +190,6 @@ __all__ = [
     "len_sup_gain",
     "off_sup_events",
     "len_sup_events",
-    "off_weights_entry",
-    "len_weights_entry",
     "state_size",
 ]
 
@@ -793,18 +791,6 @@ def len_sup_events(pi):
 
 
 @nb.njit(cache=True, inline="always")
-def off_weights_entry(pi):
-    """Start of weights_entry in state: weights adapted every sample (dob-afc): their value when the revolution was entered, restored on invalid data."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
-
-
-@nb.njit(cache=True, inline="always")
-def len_weights_entry(pi):
-    """Length of weights_entry in state (CONTINUOUS*2*NORD)."""
-    return 2 * pi[I_CONTINUOUS] * pi[I_NORD]
-
-
-@nb.njit(cache=True, inline="always")
 def state_size(pi):
     """Length of the state array of a program with these ints."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 2 * pi[I_CONTINUOUS] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]

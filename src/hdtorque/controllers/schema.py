@@ -247,8 +247,6 @@ BLOCKS = (
     Block("state", "sup_gain", "NSUP", "supervisor: factor on the learning gain (1, 1/2, 0)"),
     Block("state", "sup_events", "6*NSUP", "supervisor: (revolution, unit, action) of each event "
                                           "(at most two per unit)"),
-    Block("state", "weights_entry", "CONTINUOUS*2*NORD", "weights adapted every sample "
-          "(dob-afc): their value when the revolution was entered, restored on invalid data"),
 )
 
 _FIXED = {a.array: a for a in ARRAYS}

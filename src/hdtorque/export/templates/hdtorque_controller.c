@@ -1310,11 +1310,19 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     (void)y;
 #if HDT_SAFE_RUNTIME
     if (!valid) {
-#if HDT__FOURIER && !HDT__PER_REVOLUTION
-        if (S[HDT_S_GAP] == R(1.0)) { /* drop this revolution's adaptation, as the others do */
+#if HDT__FOURIER && !HDT__PER_REVOLUTION && HDT_DOB == HDT_DOB_OBSERVER
+        /* kernels.py: _afc_hold. The weights go on adapting on the DOB's estimate from the
+         * IMC's prediction of y, at the predicted angle (their motion within a revolution
+         * goes on). */
+        {
+            hdt_real g = PF[HDT_P_GAIN] * PF[HDT_P_DT];
             int j;
-            for (j = 0; j < 2 * HDT_NORD; ++j) {
-                S[HDT_OFF_WEIGHTS + j] = S[HDT_OFF_WEIGHTS_ENTRY + j];
+            for (j = 0; j < HDT_NORD; ++j) {
+                hdt_real m = PF[HDT_OFF_ORDERS + j];
+                hdt_real gj = g * hdt__sup_gain(c, j);
+                S[HDT_OFF_WEIGHTS + 2 * j] += gj * d_hat * HDT__COS(m * q);
+                S[HDT_OFF_WEIGHTS + 2 * j + 1] += gj * d_hat * HDT__SIN(m * q);
+                hdt__bound_pair(S, HDT_OFF_WEIGHTS + 2 * j);
             }
         }
 #endif
@@ -1457,14 +1465,6 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     hdt__fourier_reset_acc(c);
 #elif HDT__TABLE
     hdt__table_reset_acc(c);
-#endif
-#if HDT__FOURIER && !HDT__PER_REVOLUTION && HDT_SAFE_RUNTIME
-    { /* the weights adapted every sample, at the revolution's entry */
-        int j;
-        for (j = 0; j < 2 * HDT_NORD; ++j) {
-            S[HDT_OFF_WEIGHTS_ENTRY + j] = S[HDT_OFF_WEIGHTS + j];
-        }
-    }
 #endif
 #if HDT_WRAPPED_ANGLE
     c->entry = boundary;
