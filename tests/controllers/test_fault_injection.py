@@ -18,23 +18,19 @@ from hdtorque.controllers import registry
 SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump-plus-1000")
 
 
-#: Not met after a fault entry (measured, ``pytest -m long ... -s``): the command's 10 ms ramp
-#: to zero (fixed by the issue) and the return from it ring the actuator's 33 Hz resonance
-#: (damping 0.068, decay time 72 ms), which the IMC keeps. The rms of that transient alone
-#: (fault run minus the same run without the fault) in the second revolution after the fault
-#: is 0.02-0.6 Nm for every kind (imc 0.47 Nm after a 41 ms fault): it only shows against
-#: the small pre-fault rms of the converged dob-rlc-memory (0.029 Nm; 1.5x leaves 0.04 Nm) and
-#: dob-afc. It is not learned in: learning frozen after the fault leaves it as it is. The
-#: resume now drives the internal model with the command less the full learned feedforward
-#: and ramps the feedforward in along a 61 ms raised cosine (guard_kernel): dob-rlc-memory
-#: 4.2-6.8x -> 2.3-2.6x, dob-afc 1.6-2.1x -> 1.56-1.70x (frozen, its continuously adapted
-#: weights are stale: held through the settling time it is 2.4-6.7x); every other kind
-#: within 1.15x. What is left is the IMC's own return from zero torque: imc alone rings
-#: 0.078 Nm rms in that window after y stuck 1 s (0.070 with K's input ramped along a 61 ms
-#: raised cosine, 0.094 along 92 ms), above the 0.037 Nm that 1.5x of dob-rlc-memory's
-#: 0.029 Nm leaves beside its own 0.022 Nm; dob-afc's transient is its own adaptation loop
-#: (a 10 ms gap grows to 4.3 Nm rms 40 ms later; its weights circle by +-2 Nm every
-#: revolution in steady state, driven by the DOB estimate's -5.6 Nm mean).
+#: Not met after a fault entry by dob-rlc-memory (measured, ``pytest -m long ... -s``): the
+#: command's 10 ms ramp to zero (fixed by the issue) and the return from it ring the
+#: actuator's 33 Hz resonance (damping 0.068, decay time 72 ms), which the IMC keeps. That
+#: transient alone (the fault run minus the same run without the fault) in the second
+#: revolution after the fault is not learned in (learning frozen after the fault leaves it as
+#: it is) and shows only against the 0.029 Nm pre-fault rms of the converged dob-rlc-memory.
+#: The resume now drives the internal model with the command less the full learned
+#: feedforward and ramps the feedforward in along a 61 ms raised cosine (guard_kernel):
+#: dob-rlc-memory 4.2-6.8x -> 2.3-2.6x. What is left is the IMC's own return from zero
+#: torque: imc alone rings 0.078 Nm rms in that window after y stuck 1 s (0.070 with K's
+#: input ramped along a 61 ms raised cosine, 0.094 along 92 ms), above the 0.037 Nm that 1.5x
+#: of 0.029 Nm leaves beside the learner's own 0.022 Nm. dob-afc (1.6-2.1x before) now adapts
+#: on the prediction through a gap and is within 1.09x; every other kind within 1.15x.
 KNOWN_GAP = "not met after a fault entry, see the comment above"
 
 
