@@ -123,16 +123,29 @@ def check_stuck_sensor_bounded(name):
 
 
 def check_non_finite_angle_ignored(name):
-    """A NaN or infinite motor angle (encoder fault) is never learned from."""
+    """A NaN or infinite motor angle (encoder fault) is never learned from.
+
+    A kind that adapts every sample (``dob-afc``) goes on adapting on the prediction through
+    invalid samples: its learned state must not depend on the invalid values (a twin fed
+    others ends in the same state).
+    """
     ctrl = _design(name).controller()
     for k in range(3000):
         ctrl.step(0.0, 0.1, -0.007 * k)
     learned = _learned_block(ctrl)
     before = ctrl.learned_state()
+    twin = type(ctrl)(ctrl.program)
+    twin.load_state(before)
+    twin._X[:] = ctrl._X
     invalid = ctrl.status()["invalid_samples"]
-    for bad in (math.nan, math.inf, -math.inf):
+    for bad, other in zip((math.nan, math.inf, -math.inf), (-math.inf, math.nan, math.inf),
+                          strict=True):
         ctrl.step(0.0, 0.1, bad)
-    assert np.array_equal(before[learned], ctrl.learned_state()[learned])
+        twin.step(0.0, 0.1, other)
+    if registry.kind(name).stages.continuous:
+        assert np.array_equal(twin.learned_state()[learned], ctrl.learned_state()[learned])
+    else:
+        assert np.array_equal(before[learned], ctrl.learned_state()[learned])
     assert ctrl.status()["invalid_samples"] == invalid + 3
 
 
