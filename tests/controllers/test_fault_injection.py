@@ -18,22 +18,25 @@ from hdtorque.controllers import registry
 SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump-plus-1000")
 
 
-#: Not met after a fault entry (measured, see the branch's report): the command's 10 ms ramp
-#: to zero (fixed by the issue) sets the actuator's 33 Hz resonance ringing (damping 0.068,
-#: decay time 72 ms); the IMC keeps the plant's poles (it cannot damp that ringing), so about
-#: a third of it is left in the second revolution after the fault: a loop that tracks to
-#: 0.03 Nm rms (dob-rlc-memory, converged) is then 4.2-6.8x its pre-fault rms there; after
-#: q_m lost for 100 samples (barely ramped) 2.6x, 0.075 Nm: 10 ms without feedback (the
-#: disturbance estimate held) and the return of the measured one excite the same mode (imc,
-#: dob-rlc, dob-rlc-pc, rlc-error, dob-feedback stay within 1.22x). dob-afc's weights move
-#: within a revolution as part of its compensation: held for 10 ms or more they leave it
-#: 1.6-2.1x.
+#: Not met after a fault entry by dob-rlc-memory (measured, ``pytest -m long ... -s``): the
+#: command's 10 ms ramp to zero (fixed by the issue) and the return from it ring the
+#: actuator's 33 Hz resonance (damping 0.068, decay time 72 ms), which the IMC keeps. That
+#: transient alone (the fault run minus the same run without the fault) in the second
+#: revolution after the fault is not learned in (learning frozen after the fault leaves it as
+#: it is) and shows only against the 0.029 Nm pre-fault rms of the converged dob-rlc-memory.
+#: The resume now drives the internal model with the command less the full learned
+#: feedforward and ramps the feedforward in along a 61 ms raised cosine (guard_kernel):
+#: dob-rlc-memory 4.2-6.8x -> 2.3-2.6x. What is left is the IMC's own return from zero
+#: torque: imc alone rings 0.078 Nm rms in that window after y stuck 1 s (0.070 with K's
+#: input ramped along a 61 ms raised cosine, 0.094 along 92 ms), above the 0.037 Nm that 1.5x
+#: of 0.029 Nm leaves beside the learner's own 0.022 Nm. dob-afc (1.6-2.1x before) now adapts
+#: on the prediction through a gap and is within 1.09x; every other kind within 1.15x.
 KNOWN_GAP = "not met after a fault entry, see the comment above"
 
 
 #: Not met on a reversal (measured): the learned compensation depends on the direction of
 #: rotation, so the learners that learn it learn the other one after a reversal: dob-rlc-memory
-#: moved 199 % (rms 67x in the second revolution), dob-afc 33 %, dob-rlc-pc 21 % (3.6x),
+#: moved 199 % (rms 67x in the second revolution), dob-afc 33 %, dob-rlc-pc 19 % (3.8x),
 #: rlc-error 17 %; imc, dob-rlc, dob-feedback meet both criteria.
 REVERSAL_GAP = "not met after a reversal: the learner learns the other direction"
 

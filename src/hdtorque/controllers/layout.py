@@ -65,6 +65,7 @@ __all__ = [
     "P_EST_DSPEED",
     "P_SUP_JUMP",
     "P_RAMP_IN_STEP",
+    "P_SETTLE_N",
     "N_FIXED_FLOATS",
     "S_ENTRY",
     "S_ENTRY_VALID",
@@ -189,8 +190,6 @@ __all__ = [
     "len_sup_gain",
     "off_sup_events",
     "len_sup_events",
-    "off_weights_entry",
-    "len_weights_entry",
     "state_size",
 ]
 
@@ -305,8 +304,10 @@ P_EST_DITHER = 29
 P_EST_DSPEED = 30
 #: supervisor: growth factor in one revolution that trips at once (0: off)
 P_SUP_JUMP = 31
-#: guard: scale change per sample of the learned feedforward's ramp back in after a fault (dt / 40 ms)
+#: guard: phase change per sample of the resume's raised-cosine ramp (K's input and the learned feedforward) after a fault (dt / ramp time)
 P_RAMP_IN_STEP = 32
+#: guard: samples after the resume's ramp before the learning trusts the filters again
+P_SETTLE_N = 33
 #: length of the fixed part of floats
 N_FIXED_FLOATS = 40
 
@@ -369,7 +370,7 @@ S_VALID_Q = 26
 S_GAP = 27
 #: guard: 1 while in fault (command ramped to zero, learning frozen)
 S_FAULT = 28
-#: guard: scale of the command in [0, 1] (1 outside a fault and its ramps)
+#: guard: scale of the command in [0, 1] in a fault; the phase in [0, 1] of the resume's raised cosine after it (1 outside a fault and its ramps)
 S_RAMP = 29
 #: guard: y of the previous sample as received
 S_Y_RAW = 30
@@ -790,18 +791,6 @@ def len_sup_events(pi):
 
 
 @nb.njit(cache=True, inline="always")
-def off_weights_entry(pi):
-    """Start of weights_entry in state: weights adapted every sample (dob-afc): their value when the revolution was entered, restored on invalid data."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
-
-
-@nb.njit(cache=True, inline="always")
-def len_weights_entry(pi):
-    """Length of weights_entry in state (CONTINUOUS*2*NORD)."""
-    return 2 * pi[I_CONTINUOUS] * pi[I_NORD]
-
-
-@nb.njit(cache=True, inline="always")
 def state_size(pi):
     """Length of the state array of a program with these ints."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 2 * pi[I_CONTINUOUS] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
