@@ -34,8 +34,9 @@ the fault, bumplessly: the IMC controller's state is scaled by the command's
 scale reached, so u_fb continues from the command applied and returns to the
 full command through K's own step response (which cancels the actuator's
 resonance instead of exciting it, as a ramp would); the learned feedforward
-ramps back in along a raised cosine over ``RAMP_IN_S`` (two periods of P_n's
-32.6 Hz pair, where the ramp's spectrum has a zero); the learned weights are
+ramps back in along a raised cosine over two periods of P_n's least-damped
+pole pair (:func:`~.program.resume_ramp_s`: 61.6 ms on the built-in actuator's
+32.5 Hz pair, where the ramp's spectrum has a zero); the learned weights are
 kept, and no revolution is learned from until the ramp is done and
 ``SETTLE_S`` more have passed (``P_SETTLE_N``). Throughout the fault and the
 ramp back in, the internal model is driven by the applied command less the

@@ -92,7 +92,8 @@ state_size = layout.state_size
 __all__ = ["ControllerProgram", "Controller", "Schedule", "Safety", "OnlineGain",
            "build_program", "runtime_status", "fault_counters", "online_gain_status",
            "SUPERVISOR_GROWTH", "SUPERVISOR_FLOOR", "SUPERVISOR_FLOOR_TABLE",
-           "SUPERVISOR_JUMP", "RAMP_S", "RAMP_IN_S", "SETTLE_S"]
+           "SUPERVISOR_JUMP", "RAMP_S", "RAMP_IN_S", "RESUME_PERIODS",
+           "RESUME_DAMPING", "SETTLE_S", "resume_ramp_s"]
 
 #: Supervisor: relative growth of a revolution's compensation error over the last one's that
 #: makes the revolution bad.
@@ -107,12 +108,17 @@ SUPERVISOR_FLOOR_TABLE = 0.1
 #: with the inertias x0.7): 1.5 stops it; but converging learners' first transients grow as much
 #: (dob-rlc-pc at constant speed 50 rev/s: 3.7, 4.3, 9.65 Nm, then 0.05 Nm without a trip).
 SUPERVISOR_JUMP = 1.5
-#: Duration of the learned feedforward's raised-cosine ramp back in after a fault, s: two
-#: periods of P_n's lightly damped 32.6 Hz pair (paper.py), where the ramp's spectrum has a zero,
-#: so that it leaves little of the actuator's resonance ringing (measured in
+#: Periods of P_n's least-damped pole pair that the learned feedforward's raised-cosine ramp
+#: back in after a fault lasts (:func:`resume_ramp_s`): the ramp's spectrum has a zero there,
+#: so it leaves little of the actuator's resonance ringing (measured in
 #: tests/controllers/test_fault_injection.py: 40 ms linear left 4.2-6.8x the pre-fault rms of a
-#: converged dob-rlc-memory in the second revolution after a fault).
-RAMP_IN_S = 2.0 / 32.6
+#: converged dob-rlc-memory in the second revolution after a fault; 61.6 ms on the built-in
+#: actuator's 32.5 Hz pair).
+RESUME_PERIODS = 2
+#: Damping ratio below which a pole pair of P_n counts as a resonance for the resume's ramp.
+RESUME_DAMPING = 0.5
+#: Duration of the resume's ramp when P_n has no pole pair damped below ``RESUME_DAMPING``, s.
+RAMP_IN_S = 0.040
 #: Learning held after the resume's ramp, s (the filters' transient).
 SETTLE_S = 0.040
 #: Duration of the command's ramp to zero in a fault, s.
@@ -246,7 +252,8 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     fixed[P_LEAK] = leak
     fixed[P_WMAX] = bound
     fixed[P_MAP_LO], fixed[P_MAP_HI] = map_range
-    (safety or Safety()).pack(fixed, dt, bound)
+    model = realizations[1] if len(realizations) > 1 else None
+    (safety or Safety()).pack(fixed, dt, bound, resume_ramp_s(model))
     if stages.store == "table":
         fixed[P_SUP_FLOOR] = SUPERVISOR_FLOOR_TABLE * bound
     if schedule is not None:
@@ -285,6 +292,33 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         start = layout.off_est_cov(ints)
         state0[start:start + layout.len_est_cov(ints)] = online.prior_covariance
     return ControllerProgram(name, bank, ints, floats, state0, dt, orders)
+
+
+def resume_ramp_s(model) -> float:
+    """Duration of the learned feedforward's ramp back in after a fault, s.
+
+    ``RESUME_PERIODS`` periods of the damped oscillation of the least-damped
+    pole pair of the internal model P_n (eq. (1), or the identified model),
+    found from the discrete realization's eigenvalues; ``RAMP_IN_S`` when no
+    pair is damped below ``RESUME_DAMPING``.
+
+    Parameters
+    ----------
+    model : DiscreteLTI or None
+        The internal model's realization (the bank's second entry); None: no model.
+    """
+    if model is None:
+        return RAMP_IN_S
+    z = np.linalg.eigvals(np.asarray(model.A, float)).astype(complex)
+    z = z[(z.imag > 0) & (np.abs(z) > 0)]
+    if not z.size:
+        return RAMP_IN_S
+    s = np.log(z) / model.dt
+    zeta = -s.real / np.abs(s)
+    k = int(np.argmin(zeta))
+    if zeta[k] >= RESUME_DAMPING:
+        return RAMP_IN_S
+    return RESUME_PERIODS * 2 * np.pi / float(s[k].imag)
 
 
 def fault_counters(state) -> dict:
@@ -367,8 +401,12 @@ class Safety:
         """The safety fields of a :class:`~.settings.ControllerSettings` (or a kind's params)."""
         return cls(**{f.name: getattr(settings, f.name) for f in dataclasses.fields(cls)})
 
-    def pack(self, fixed: np.ndarray, dt: float, bound: float) -> None:
-        """Write the guard's and the supervisor's entries of the fixed floats."""
+    def pack(self, fixed: np.ndarray, dt: float, bound: float,
+             ramp_in_s: float = RAMP_IN_S) -> None:
+        """Write the guard's and the supervisor's entries of the fixed floats.
+
+        ``ramp_in_s`` is the resume's ramp duration, s (:func:`resume_ramp_s`).
+        """
         fixed[P_MAX_U] = self.max_command_nm
         fixed[P_MAX_Y] = self.max_measurement_nm
         fixed[P_MAX_DQ] = self.max_speed_rps * dt * 2 * np.pi * 1.5
@@ -382,7 +420,7 @@ class Safety:
         fixed[P_SUP_GROWTH] = SUPERVISOR_GROWTH
         fixed[P_SUP_FLOOR] = SUPERVISOR_FLOOR * bound
         fixed[P_SUP_JUMP] = self.supervisor_jump
-        fixed[P_RAMP_IN_STEP] = min(dt / RAMP_IN_S, 1.0)
+        fixed[P_RAMP_IN_STEP] = min(dt / ramp_in_s, 1.0)
         fixed[P_SETTLE_N] = round(SETTLE_S / dt)
 
 
