@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["equivalent_stiffness", "spring_torque"]
+__all__ = ["equivalent_stiffness", "spring_torque", "spring_twist"]
 
 _PHI = (np.arange(64) + 0.5) * (2.0 * np.pi / 64)
 _SIN = np.sin(_PHI)
@@ -33,7 +33,8 @@ def spring_torque(params, delta):
     return np.copysign(f, delta)
 
 
-def _twist(params, torque):
+def spring_twist(params, torque):
+    """The series spring's twist f^-1(torque), rad (vectorized; inverse of spring_torque)."""
     k, d1, d2 = params.stiffness_segments()
     a = np.abs(np.asarray(torque, float))
     d = np.where(a <= params.gear_t1, a / k[0],
@@ -72,7 +73,7 @@ def equivalent_stiffness(params, torque, amplitude, *, iterations: int = 4) -> n
     """
     tau, amp = np.broadcast_arrays(np.asarray(torque, float), np.abs(np.asarray(amplitude, float)))
     k, _, _ = params.stiffness_segments()
-    d0 = _twist(params, tau)[..., None]
+    d0 = spring_twist(params, tau)[..., None]
     local = np.where(np.abs(tau) <= params.gear_t1, k[0],
                      np.where(np.abs(tau) <= params.gear_t2, k[1], k[2]))
     keq = local.astype(float)

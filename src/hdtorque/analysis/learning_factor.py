@@ -40,18 +40,11 @@ import math
 import numpy as np
 
 from .loop_models import FOURIER_KINDS, fourier_gain
+from .revolution_map import learning_loop_ss
 
 __all__ = ["learning_factor"]
 
 _TWO_PI = 2.0 * math.pi
-
-
-def _loop_ss(design, plant_d):
-    # revolution_map's module name is shadowed in the package by its function
-    import importlib
-
-    return importlib.import_module(f"{__package__}.revolution_map").learning_loop_ss(
-        design, plant_d)
 
 
 def learning_factor(design, plant_d, speeds_rps, *, order_index: int = 0,
@@ -89,7 +82,7 @@ def learning_factor(design, plant_d, speeds_rps, *, order_index: int = 0,
     """
     if design.settings.name not in FOURIER_KINDS:
         raise ValueError(f"design must be a Fourier-form learner, got {design.settings.name!r}")
-    a, b, c, d = _loop_ss(design, plant_d)
+    a, b, c, d = learning_loop_ss(design, plant_d)
     lam, vec = np.linalg.eig(a)
     bm = np.linalg.solve(vec, b)
     cm = c @ vec

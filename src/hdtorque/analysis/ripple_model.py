@@ -24,25 +24,21 @@ ripple of y per unit kinematic-error phasor is
 Its input-equivalent ``d_eq = Y / P`` is what a learned feedforward cancels
 (the ``d`` of eqs. (2), (28)).
 
-``ripple_work_per_revolution`` is the mean of ``tau_s omega_L`` per motor
-revolution and order with the motor speed held (``omega_L = theta_m' +
-theta_ke' - delta'``): ``pi m Im(T conj(E))``. On a free load whose mean
-transmitted torque the loop holds at r, the load's own equation makes the
-ripple's torque and speed ripple quadrature, and the mean work is zero to
-second order: :mod:`hdtorque.analysis.run_convergence` does not use it (with
-it, IMC's predicted speed on the pendulum ran 1.2 rev/s ahead of the run's in
-24 revolutions from 17 rev/s).
+The ripple does no mean work on a free load whose mean transmitted torque
+the loop holds at r: the load's own equation makes the ripple's torque and
+speed ripple quadrature, so :mod:`hdtorque.analysis.run_convergence` leaves
+it out (the mean of ``tau_s omega_L`` with the motor speed held,
+``pi m Im(T conj(E))``, made IMC's predicted speed on the pendulum run
+1.2 rev/s ahead of the run's in 24 revolutions from 17 rev/s).
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
 from ..plant.layout import X_THM, X_WL, X_WM
 
-__all__ = ["ripple_input_matrices", "ripple_response", "ripple_work_per_revolution"]
+__all__ = ["ripple_input_matrices", "ripple_response"]
 
 
 def ripple_input_matrices(plant, *, operating_torque: float, motor_speed: float,
@@ -113,17 +109,3 @@ def ripple_response(plant, omega, *, operating_torque: float, motor_speed: float
     x = np.linalg.solve(mats, rhs[..., None])[..., 0]
     return x @ c + d_e + d_g * gfac
 
-
-def ripple_work_per_revolution(order: float, amplitude_rad: float, transmitted) -> float:
-    """Mean work of one order of the ripple on the load over one motor revolution, J.
-
-    ``pi m |E|^2 Im(T / E)`` with ``T / E`` the transmitted ripple per unit
-    kinematic-error phasor (``transmitted``, Nm/rad, complex), see the module
-    notes.
-
-    Examples
-    --------
-    >>> round(ripple_work_per_revolution(2.0, 1e-4, 1e4j), 6)
-    0.000628
-    """
-    return float(math.pi * order * amplitude_rad ** 2 * np.imag(transmitted))

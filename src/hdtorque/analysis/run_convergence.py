@@ -63,7 +63,7 @@ from ..controllers.loops import zpk_response
 from ..controllers.pc_loop_gain import LoadOperatingPoints, loop_plants
 from ..errors import DesignError, ParameterError
 from .formatting import order_key
-from .gear_stiffness import equivalent_stiffness
+from .gear_stiffness import equivalent_stiffness, spring_twist
 from .learning_factor import learning_factor
 from .loop_models import FOURIER_KINDS, discrete_parts, discrete_plant, imc_of
 from .ripple_model import ripple_response
@@ -148,7 +148,14 @@ class RunConvergence:
         return float((v[-1] - v[0]) / max(1, v.size - 1))
 
     def to_dict(self) -> dict:
-        """JSON form (per-revolution arrays over the run only)."""
+        """JSON form (per-revolution arrays over the run only).
+
+        ``rho_first`` is ``rho`` of the first revolution and ``rho_last`` its mean over the
+        last ``window`` revolutions: the learner's factor with the loop's transients
+        (:func:`~hdtorque.analysis.learning_factor.learning_factor`), not condition (15)'s
+        ``|beta - K G_d|``, which these keys held before the gear's describing function and
+        the transients were followed.
+        """
         n = self.revolutions
         last = slice(max(0, n - self.window), n)
         return {"speed_rps": self.speed_rps, "order": None if self.order is None
@@ -328,16 +335,7 @@ class _Points:
                       - np.asarray(reference.value(0.0, q_mid - dq), float)) / (2 * dq)
         self.slope = self.slope * np.ones(horizon)
         self.angle = q_mid / params.gear_ratio if load == "pendulum" else np.zeros(horizon)
-        self.twist = _twist_of(params, self.tau)
-
-
-def _twist_of(params, tau):
-    k, d1, d2 = params.stiffness_segments()
-    a = np.abs(tau)
-    d = np.where(a <= params.gear_t1, a / k[0],
-                 np.where(a <= params.gear_t2, d1 + (a - params.gear_t1) / k[1],
-                          d2 + (a - params.gear_t2) / k[2]))
-    return np.copysign(d, tau)
+        self.twist = spring_twist(params, self.tau)
 
 
 def _stiffness_grid(params, tau, points=4):
