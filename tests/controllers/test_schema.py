@@ -3,7 +3,14 @@
 import numpy as np
 import pytest
 
-from hdtorque.controllers import ControllerSettings, design_controller, layout, registry, schema
+from hdtorque.controllers import (
+    ControllerSettings,
+    design_controller,
+    layout,
+    program,
+    registry,
+    schema,
+)
 
 
 def test_layout_module_is_generated_from_the_schema():
@@ -49,8 +56,14 @@ def test_blocks_tile_each_array_without_gaps(name):
             assert getattr(layout, "off_" + b.name)(ints) == pos
             n = getattr(layout, "len_" + b.name)(ints)
             assert n == schema.block_length(b, ints)
+            # program.py builds with the same functions run as Python: they agree
+            assert getattr(program.layout, "off_" + b.name)(ints) == pos
+            assert getattr(program.layout, "len_" + b.name)(ints) == n
             pos += n
         assert pos == total
+    assert program.floats_size(ints) == layout.floats_size(ints) == prog.floats.size
+    assert program.state_size(ints) == layout.state_size(ints) == prog.state0.size
+    assert not hasattr(program.layout.off_weights, "py_func")  # the wrapper hands out Python
 
 
 def test_the_program_places_its_float_blocks_where_the_kernels_read_them():
