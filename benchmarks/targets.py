@@ -5,7 +5,9 @@
    minus that of the same at 12 revolutions) / (wall time of the first minus
    wall time of the second); medians over ``--repeats`` alternating runs.
    The same ratio on CPU time (user + sys of the process) is printed beside:
-   it depends less on what else the machine runs. The 240-revolution loop
+   it depends less on what else the machine runs. A difference of medians not
+   above the larger min-max spread of the two lengths' runs is reported as
+   nan (below the noise), not as a factor. The 240-revolution loop
    takes a fraction of a second against several seconds of startup, so the
    same ratio at ``--long-revolutions`` (2400) and the loop's own factor
    (``simulate --json``) are reported with it.
@@ -101,8 +103,11 @@ def marginal(repeats: int, long: int = 2400) -> dict:
                   for k in ("wall_s", "cpu_s")} for n in runs}
 
     def factor(n, key):
+        # below the noise (not more than the larger min-max spread of the two lengths' runs,
+        # or not positive): no factor, rather than a large one that says "met"
         d = med[n][key] - med[12][key]
-        return (sim[n] - sim[12]) / d if d > 0 else math.nan  # below the noise: no factor
+        noise = max(spread[n][key][1] - spread[n][key][0], spread[12][key][1] - spread[12][key][0])
+        return (sim[n] - sim[12]) / d if d > max(noise, 0.0) else math.nan
 
     return {"sim_time_s": sim, "median": med, "min_max": spread, "repeats": repeats,
             "long": long, "rtf_wall": factor(240, "wall_s"), "rtf_cpu": factor(240, "cpu_s"),
@@ -161,13 +166,13 @@ def main(argv=None) -> int:
     def met(ok):
         return "met" if ok else "MISSED"
 
-    m = res["marginal"]
+    m, goal = res["marginal"], TARGETS["marginal_rtf"]
     print(f"hdtorque {res['hdtorque']}, load average {res['loadavg_before'][0]:.1f} -> "
           f"{res['loadavg_after'][0]:.1f} on {os.cpu_count()} cores")
     print(f"marginal real-time factor (240 - 12 revolutions, medians of {m['repeats']}): "
           f"{m['rtf_wall']:.0f}x wall, {m['rtf_cpu']:.0f}x CPU "
-          f"(target >= {TARGETS['marginal_rtf']:.0f}: {met(m['rtf_wall'] >= 250)}; nan: the "
-          f"longer run was not slower, the difference is below the startup's noise); walls "
+          f"(target >= {goal:.0f}: {met(m['rtf_wall'] >= goal)}; nan: "
+          f"the difference is not above the runs' min-max spread, the startup's noise); walls "
           f"{m['median'][12]['wall_s']:.2f} s and {m['median'][240]['wall_s']:.2f} s")
     print(f"  {m['long']} - 12 revolutions: {m['rtf_wall_long']:.0f}x wall, "
           f"{m['rtf_cpu_long']:.0f}x CPU (walls {m['median'][m['long']]['wall_s']:.2f} s); "
