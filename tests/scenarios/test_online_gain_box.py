@@ -19,8 +19,8 @@ from hdtorque.config import load_config
 pytestmark = pytest.mark.slow
 
 #: IMC bandwidth of these runs, rad/s (condition (8) holds on the box up to 162.5 rad/s
-#: with a pole-radius margin of 0.001; at that edge the binding corner's loop rings for a
-#: revolution and no per-revolution learner converges there).
+#: with a pole-radius margin of 0.001; there order 2 at 12 rps sits on the binding corner's
+#: resonance and the box's robust gain contracts only 0.958 per revolution on 1.2 / 0.7).
 WC = 125.0
 
 
@@ -105,7 +105,9 @@ def test_box_converges_15db_below_imc(plant, speed, online):
     off, the random plants -22.3 / -24.0 dB; with the nominal gain and the estimate on 3 of 48
     missed, 2 diverged). At the robust wc of ``hdtorque design imc`` (162.5 rad/s) instead of
     ``WC`` the 30 rps corners hold (-21.2 dB worst) but at 12 rps only 2 of 4 do (-9.5 dB at
-    1.2/0.7): its binding pole decays at 9.8 1/s, slower than a revolution at 12 rps."""
+    1.2/0.7): the robust gain's steady-state contraction there is 0.958 per revolution, and the
+    exact factor with the loop's transients is the same (tests/analysis/
+    test_box_learning_factor.py): the gain, scaled by gamma (1 - rho*), is small."""
     ks, js = plant
     imc, _ = _order2("imc", ks, js, speed, 30)
     pc, run = _order2("dob-rlc-pc", ks, js, speed, 30, f"controller.pc_online_gain={online}",
