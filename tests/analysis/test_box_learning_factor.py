@@ -26,7 +26,7 @@ from hdtorque.analysis.loop_models import discrete_plant
 from hdtorque.app.scenario import build_design, scenario_load
 from hdtorque.config import load_config
 from hdtorque.controllers.loops import learning_gain_discrete
-from hdtorque.controllers.pc_loop_gain import _minimax, loop_plants
+from hdtorque.controllers.pc_loop_gain import SLOW_CONTRACTION, _minimax, loop_plants
 
 WC = 162.54
 SPEED = 12.0
@@ -103,11 +103,14 @@ def test_a_gain_chosen_on_the_exact_factor_contracts_faster_on_the_whole_box(box
 
 def _exact_minimax(design, plants, j, k_star):
     """The fixed gain of order index j at SPEED minimising the box's worst exact factor
-    (a grid of 0.05-1.5 x |K*| and +-90 deg about K*)."""
+    (a grid of 0.05-1.5 x |K*| and +-90 deg about K*); 0 (not learned) where that worst
+    factor is above the design's SLOW_CONTRACTION (at 30 rps order 1 at 0.951 diverges the
+    1.2 / 0.7 corner: the per-order factor omits the orders' coupling)."""
     cands = [k_star * c * np.exp(1j * math.radians(ph))
              for c in np.geomspace(0.05, 1.5, 15) for ph in np.linspace(-90.0, 90.0, 19)]
     worst = [max(_factor(_with_gain(design, j, k), p, j) for p in plants) for k in cands]
-    return cands[int(np.argmin(worst))]
+    best = int(np.argmin(worst))
+    return cands[best] if worst[best] <= SLOW_CONTRACTION else 0j
 
 
 @pytest.mark.check_long
@@ -116,7 +119,8 @@ def test_gains_chosen_on_the_exact_factor_bring_the_12_rps_corners_within_the_bo
     the worst exact factor over the design's 9 box plants, put into the design at 12 rps only.
     Measured, session 5 (finer grid, 30 x 37): order 2 over revolutions 21-30 against IMC,
     0.8/0.7 -29.6, 0.8/1.3 -23.7, 1.2/0.7 -16.4, 1.2/1.3 -32.2 dB (the design's gains:
-    -13.8, -23.1, -9.5, -17.6 dB)."""
+    -13.8, -23.1, -9.5, -17.6 dB). At 30 rps the same rule keeps the corners (-38.4 / -40.3 /
+    -35.9 / -22.9 dB against the design's -39.6 / -41.6 / -38.7 / -23.1 dB)."""
     from hdtorque.app.scenario import run_scenario
 
     design, _, plants = box
