@@ -55,7 +55,7 @@ def _loop_ss(design, plant_d):
 
 
 def learning_factor(design, plant_d, speeds_rps, *, order_index: int = 0,
-                    min_participation: float = 0.01) -> np.ndarray:
+                    min_participation: float = 0.01, gains=None) -> np.ndarray:
     """Per-revolution factor of one learned order, transients included (see the module).
 
     Parameters
@@ -70,6 +70,9 @@ def learning_factor(design, plant_d, speeds_rps, *, order_index: int = 0,
         Index of the order in ``design.orders``.
     min_participation : float
         Participation of the weight in an eigenvalue that makes it the learner's.
+    gains : array_like of complex, optional
+        K per entry of ``speeds_rps`` instead of the design's table (speeds may repeat:
+        candidate gains at one speed).
 
     Returns
     -------
@@ -105,7 +108,8 @@ def learning_factor(design, plant_d, speeds_rps, *, order_index: int = 0,
     s = bm[None, :] / (2.0 * den)
     h = (2.0 / n_rev[:, None]) * cm[None, :] * (1.0 - mu) * ej / den
     beta = 1.0 - design.settings.leak
-    k = np.asarray(fourier_gain(design, _TWO_PI * v, order_index), complex)
+    k = (np.asarray(fourier_gain(design, _TWO_PI * v, order_index), complex) if gains is None
+         else np.broadcast_to(np.asarray(gains, complex), v.shape))
     n = lam.size
     mat = np.zeros((v.size, n + 1, n + 1), complex)
     idx = np.arange(n)

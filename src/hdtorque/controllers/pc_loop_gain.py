@@ -44,7 +44,7 @@ from ..errors import LearningWarning, ParameterError
 __all__ = ["LoadOperatingPoints", "operating_points", "loop_plants", "loop_gain_table",
            "LoopGainTable", "SLOW_CONTRACTION", "SPREAD_FLOOR", "DISAGREE", "SPEED_SENSITIVE",
            "DRIFT_ORDER", "RUN_DRIFT", "gain_table_from_samples", "free_load_slowed",
-           "torque_feature_usable", "warn_left_out", "design_on_load"]
+           "torque_feature_usable", "warn_left_out", "design_on_load", "exact_factor_gains"]
 
 #: Worst-case contraction per revolution above which an order is not learned
 #: at a speed (more than ~45 revolutions to lose 20 dB).
@@ -368,11 +368,16 @@ def design_on_load(design, actuator, load: LoadOperatingPoints):
     free = s.pc_free_load_gamma if load.load == "pendulum" else None
     table = loop_gain_table(design, plants, speeds, s.pc_orders, s.pc_gamma,
                             free_load_gamma=free)
+    gain = table.gain
+    if (s.pc_exact_factor and load.load == "clamped"
+            and (s.pc_robust_stiffness > 0 or s.pc_robust_inertia > 0)):
+        gain = exact_factor_gains(design, plants, speeds, s.pc_orders, gain, load.speed_rps)
+        table = dataclasses.replace(table, gain=gain)
     warn_left_out(table, load.speed_range_rps)
     run = (RUN_DRIFT[0] * load.speed_rps, RUN_DRIFT[1] * load.speed_rps)
     if not torque_feature_usable(act, load, table.disagree(run)):
         s = dataclasses.replace(s, pc_schedule_torque_nm=0.0)
-    return dataclasses.replace(design, settings=s, gain_speeds=speeds, gain=table.gain)
+    return dataclasses.replace(design, settings=s, gain_speeds=speeds, gain=gain)
 
 
 def warn_left_out(table: LoopGainTable, speed_range_rps) -> None:
@@ -381,3 +386,72 @@ def warn_left_out(table: LoopGainTable, speed_range_rps) -> None:
         warnings.warn(f"dob-rlc-pc: order {m:g} is not learned at {rps.size} speed(s) in "
                       f"{rps.min():.1f}-{rps.max():.1f} rev/s: no gain contracts its update on "
                       "the scenario's load there", LearningWarning, stacklevel=3)
+
+
+def exact_factor_gains(design, plants, speeds, orders, gain, speed_rps: float,
+                       slow: float = SLOW_CONTRACTION) -> np.ndarray:
+    """Gains chosen on the exact per-revolution factor at the table speeds around ``speed_rps``.
+
+    Condition (15)'s ``|1 - K G_d|`` is the revolution map's factor in steady
+    state; with the loop's transients the factor is
+    :func:`~hdtorque.analysis.learning_factor.learning_factor`. Per order
+    learned at the two table speeds bracketing ``speed_rps``, K is the
+    candidate around the minimax K* (0.05-1.5 |K*|, +-90 deg, refined twice)
+    that minimises the worst exact factor over ``plants``; it replaces the
+    table's gain only where it beats that gain's worst exact factor and is at
+    most ``slow``, else the order is left out there (K = 0) when even the
+    table's gain is above ``slow``. Measured (constant-speed, wc 162.54, the
+    box's 1.2 / 0.7 corner, 12 rps): the table's order-2 gain contracts 0.958
+    per revolution exactly as in steady state, K* itself diverges (above 1).
+
+    Parameters
+    ----------
+    plants : list of control.StateSpace
+        The box's linearizations (:func:`loop_plants`).
+    speeds : ndarray
+        Table speeds, rad/s.
+    gain : ndarray
+        The table's K per (speed, order).
+    speed_rps : float
+        The run's motor speed, rev/s.
+    """
+    from ..analysis.learning_factor import learning_factor
+    from ..analysis.loop_models import discrete_plant
+    from .loops import learning_gain_discrete
+
+    gain = np.array(gain, complex)
+    w = 2 * math.pi * speed_rps
+    i = int(np.clip(np.searchsorted(speeds, w), 1, len(speeds) - 1))
+    pds = [discrete_plant(p, design.dt, "zoh") for p in plants]
+    for idx in {i - 1, i}:
+        rps = speeds[idx] / (2 * math.pi)
+        for j, m in enumerate(orders):
+            if gain[idx, j] == 0:
+                continue
+            g = np.array([learning_gain_discrete(design, p, np.array([m * speeds[idx]]))[0]
+                          for p in plants])
+            k_star, _ = _minimax(g)
+
+            def worst(cand, j=j, rps=rps):
+                v = np.full(len(cand), rps)
+                return np.max([np.abs(learning_factor(design, pd, v, order_index=j,
+                                                      gains=cand)) for pd in pds], axis=0)
+
+            a0, p0, da, dp = math.log(0.28), 0.0, 1.7, math.pi / 2
+            best_k, best = gain[idx, j], float(worst(np.array([gain[idx, j]]))[0])
+            current = best
+            for n in (9, 5, 5):
+                a = a0 + np.linspace(-da, da, n)
+                ph = p0 + np.linspace(-dp, dp, n)
+                cand = k_star * np.exp(a[:, None] + 1j * ph[None, :]).ravel()
+                wc = worst(cand)
+                b = int(np.argmin(wc))
+                a0, p0 = a[b // n], ph[b % n]
+                da, dp = 2 * da / (n - 1), 2 * dp / (n - 1)
+                if wc[b] < best:
+                    best_k, best = cand[b], float(wc[b])
+            if best < current and best <= slow:
+                gain[idx, j] = best_k
+            elif current > slow:
+                gain[idx, j] = 0.0
+    return gain

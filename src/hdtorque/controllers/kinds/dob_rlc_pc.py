@@ -103,6 +103,12 @@ class PcParams(LearnerParams):
                                              "pairs", Interval(0.0, 1.0), kind=_K)
     pc_online_dither_nm: float = param(0.0, "Nm", "probing kick on a converged order's weights "
                                        "(0: none)", NonNegative(), kind=_K)
+    pc_exact_factor: bool = param(False, "-", "on a clamped load with pc_robust_* set, pick "
+                                  "each order's gain at the table speeds around the run's speed "
+                                  "on the exact per-revolution factor with the loop's transients "
+                                  "over the box's plants, instead of gamma (1 - rho*) K* from "
+                                  "condition (15) (beyond the paper; about 10 s per design)",
+                                  Flag(), kind=_K)
 
 
 def gain_table(design, actuator=None):
