@@ -142,3 +142,30 @@ def test_gains_chosen_on_the_exact_factor_bring_the_12_rps_corners_within_the_bo
         pc = np.mean([r.order_amplitude_nm[2] for r in run.revolutions[20:30]])
         ref = np.mean([r.order_amplitude_nm[2] for r in imc.revolutions[20:30]])
         assert 20 * math.log10(pc / ref) <= -15.0, (ks, js)
+
+
+def test_explicit_gains_give_the_tables_factor(box):
+    design, ops, _ = box
+    plant = discrete_plant(loop_plants(_config(1.2, 0.7).plant, ops)[0], design.dt, "zoh")
+    j = design.orders.index(2.0)
+    table = learning_factor(design, plant, [SPEED], order_index=j)
+    given = learning_factor(design, plant, [SPEED, SPEED], order_index=j,
+                            gains=[_gain(design, j), 0.5 * _gain(design, j)])
+    assert given[0] == pytest.approx(table[0])
+    assert abs(given[1]) != pytest.approx(abs(table[0]), abs=1e-3)
+
+
+def test_the_exact_factor_design_contracts_faster_on_every_plant_of_the_box(box):
+    design, _, plants = box
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        exact = build_design(load_config(overrides=[
+            'scenario.name="constant-speed"', f"scenario.initial_speed_rps={SPEED}",
+            "scenario.revolutions=30", f"controller.wc={WC}", 'controller.name="dob-rlc-pc"',
+            "controller.pc_exact_factor=true", *ROBUST]))
+    j = design.orders.index(2.0)
+    before = max(_factor(design, p, j) for p in plants)
+    after = max(_factor(exact, p, j) for p in plants)
+    assert after < before - 0.02 and after < SLOW_CONTRACTION
+    far = np.abs(exact.gain_speeds / (2 * math.pi) - SPEED) > 1.5
+    assert np.array_equal(exact.gain[far], design.gain[far])   # only around the run's speed
