@@ -116,6 +116,27 @@ def test_box_converges_15db_below_imc(plant, speed, online):
     assert 20 * math.log10(np.mean(pc[20:30]) / np.mean(imc[20:30])) <= -15.0
 
 
+#: The robust wc of ``hdtorque design imc`` on the box (rad/s).
+ROBUST_WC = 162.54
+
+
+@ROBUST_WARNS
+@pytest.mark.check_long
+@pytest.mark.parametrize("plant,speed,online", _cases())
+def test_box_at_the_robust_wc_with_gains_on_the_exact_factor(plant, speed, online):
+    """The must-show at the robust wc: with ``pc_exact_factor`` the gains around the run's
+    speed minimise the box's worst exact per-revolution factor (measured, session 5: worst of
+    the 48 -17.3 dB with the estimate off, -20.1 dB on, both at 1.2 / 0.7, 12 rps; without it
+    2 of the 4 corners at 12 rps miss, -9.5 dB at 1.2 / 0.7)."""
+    ks, js = plant
+    wc = [f"controller.wc={ROBUST_WC}"]
+    imc, _ = _order2("imc", ks, js, speed, 30, *wc)
+    pc, run = _order2("dob-rlc-pc", ks, js, speed, 30, f"controller.pc_online_gain={online}",
+                      "controller.pc_exact_factor=true", *ROBUST, *wc)
+    assert not run.result.diverged and len(pc) == 30
+    assert 20 * math.log10(np.mean(pc[20:30]) / np.mean(imc[20:30])) <= -15.0
+
+
 #: The issue's three plants at 11.4 rps with the paper's wc (stiffness, inertia scales).
 THREE = [(1.0, 0.7), (1.0, 1.3), (1.2, 0.7)]
 
