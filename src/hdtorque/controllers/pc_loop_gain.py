@@ -400,9 +400,15 @@ def exact_factor_gains(design, plants, speeds, orders, gain, speed_rps: float,
     that minimises the worst exact factor over ``plants``; it replaces the
     table's gain only where it beats that gain's worst exact factor and is at
     most ``slow``, else the order is left out there (K = 0) when even the
-    table's gain is above ``slow``. Measured (constant-speed, wc 162.54, the
-    box's 1.2 / 0.7 corner, 12 rps): the table's order-2 gain contracts 0.958
-    per revolution exactly as in steady state, K* itself diverges (above 1).
+    table's gain is above ``slow``. Where condition (8) fails on a plant of the box (its
+    IMC loop has a pole outside the unit circle: the paper's wc at stiffness x0.8 /
+    inertias x1.3) the table's gains are returned unchanged: the exact factor then measures
+    the unstable loop, not the learning (measured at 11.4 rps with the paper's wc, order 2
+    over the last 5 of 30 revolutions: 1.10 / 4.39 / 0.95 Nm against the table's 0.024 /
+    0.034 / 0.123 Nm on the issue's three plants without this rule). Measured
+    (constant-speed, wc 162.54, the box's 1.2 / 0.7 corner, 12 rps): the table's
+    order-2 gain contracts 0.958 per revolution exactly as in steady state, K* itself
+    diverges (above 1).
 
     Parameters
     ----------
@@ -415,14 +421,20 @@ def exact_factor_gains(design, plants, speeds, orders, gain, speed_rps: float,
     speed_rps : float
         The run's motor speed, rev/s.
     """
+    import importlib
+
     from ..analysis.learning_factor import learning_factor
     from ..analysis.loop_models import discrete_plant
+
+    learning_loop_ss = importlib.import_module("hdtorque.analysis.revolution_map").learning_loop_ss
     from .loops import learning_gain_discrete
 
     gain = np.array(gain, complex)
     w = 2 * math.pi * speed_rps
     i = int(np.clip(np.searchsorted(speeds, w), 1, len(speeds) - 1))
     pds = [discrete_plant(p, design.dt, "zoh") for p in plants]
+    if max(np.abs(np.linalg.eigvals(learning_loop_ss(design, pd)[0])).max() for pd in pds) >= 1:
+        return gain     # condition (8) fails somewhere in the box: no factor to minimise
     for idx in {i - 1, i}:
         rps = speeds[idx] / (2 * math.pi)
         for j, m in enumerate(orders):
