@@ -169,3 +169,14 @@ def test_the_exact_factor_design_contracts_faster_on_every_plant_of_the_box(box)
     assert after < before - 0.02 and after < SLOW_CONTRACTION
     far = np.abs(exact.gain_speeds / (2 * math.pi) - SPEED) > 1.5
     assert np.array_equal(exact.gain[far], design.gain[far])   # only around the run's speed
+
+
+def test_the_exact_factor_design_keeps_the_table_where_condition_8_fails_on_the_box():
+    """The paper's wc: the IMC loop is unstable on the softest, heaviest corner."""
+    items = ['scenario.name="constant-speed"', "scenario.initial_speed_rps=11.4",
+             "scenario.revolutions=30", 'controller.name="dob-rlc-pc"', *ROBUST]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        table = build_design(load_config(overrides=items))
+        exact = build_design(load_config(overrides=[*items, "controller.pc_exact_factor=true"]))
+    assert np.array_equal(exact.gain, table.gain)
