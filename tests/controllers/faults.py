@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from hdtorque.controllers import ControllerSettings, design_controller, registry
+from hdtorque.controllers.layout import S_TABLE_DIR
 from hdtorque.plant import ActuatorParams, PhysicalActuator
 from hdtorque.plant.layout import X_WL
 from hdtorque.plant.physical_kernel import physical_advance, physical_measure, physical_motion
@@ -78,13 +79,21 @@ def _setup(name, **settings):
     return design, act.parameter_array(), np.array(act.initial_state(), float)
 
 
-def _weight_block(ctrl):
+def _weight_block(ctrl, direction=0.0):
+    """The learned weights (or the table); for a table, the one of ``direction`` (+1, -1).
+
+    A table store keeps one table per direction of rotation (``table`` for the
+    direction of ``S_TABLE_DIR``, ``table_other``): ``direction`` 0 gives the
+    one in use.
+    """
     from hdtorque.controllers import layout
 
     s = ctrl.learned_state()
     ints = ctrl.program.ints
     if registry.kind(ctrl.program.name).stages.store == "table":
-        return s[layout.off_table(ints):layout.off_table(ints) + layout.len_table(ints)].copy()
+        name = "table" if direction * s[layout.S_TABLE_DIR] >= 0.0 else "table_other"
+        off = getattr(layout, f"off_{name}")(ints)
+        return s[off:off + layout.len_table(ints)].copy()
     return s[layout.off_weights(ints):layout.off_weights(ints) + layout.len_weights(ints)].copy()
 
 
@@ -110,7 +119,8 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     start and at the end; for a learner that adapts every sample (``dob-afc``)
     it is the weights' mean over the revolution before the fault and over the
     last revolution (within a revolution its weights wobble with the residual
-    they follow).
+    they follow). A table kind keeps a table per direction of rotation: the one
+    compared at the end is that of the direction before the fault.
     """
     design, pp, x = _setup(name, **settings)
     ctrl = design.controller()
@@ -142,6 +152,7 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
                 if moved <= converged or k >= max_warm_revolutions * rev:
                     n_warm = k
                     w_before = w_now
+                    direction = float(ctrl.learned_state()[S_TABLE_DIR])
         q, _, _ = physical_motion(pp, x)
         y = physical_measure(pp, x)
         r = TORQUE
@@ -183,7 +194,7 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     before = float(np.sqrt(np.mean(err[n_warm - rev:n_warm] ** 2)))
     a = n_warm + n_fault + rev
     after = float(np.sqrt(np.mean(err[a:a + rev] ** 2)))
-    w_after = w_tail / rev if continuous else _weight_block(ctrl)
+    w_after = w_tail / rev if continuous else _weight_block(ctrl, direction)
     change = _relative(w_after, w_before)
     return FaultOutcome(k, bad, beyond, before, after, change, ctrl.status())
 

@@ -5,7 +5,10 @@ no command may be non-finite or beyond ``max_command_nm``; the second
 revolution after the fault (the window [end of the fault + 1 revolution, + 2
 revolutions]) tracks within 1.5x the revolution before the fault (rms of
 r - y_true); the learned weights stay within 10 % of theirs, the learner having
-converged before the fault. ``make test`` runs a short set;
+converged before the fault. The table kinds (dob-rlc-memory, rlc-error) keep one
+table per direction of rotation: the weights compared are the table of the
+direction that ran before the fault (after a reversal, ``table_other``: the
+direction's last table at a steady speed). ``make test`` runs a short set;
 ``make check-long`` (marker ``long``) every fault on every kind, more than
 1e6 closed-loop steps in total.
 """
@@ -34,11 +37,18 @@ SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump
 KNOWN_GAP = "not met after a fault entry, see the comment above"
 
 
-#: Not met on a reversal (measured): the learned compensation depends on the direction of
-#: rotation, so the learners that learn it learn the other one after a reversal: dob-rlc-memory
-#: moved 199 % (rms 67x in the second revolution), dob-afc 33 %, dob-rlc-pc 19 % (3.8x),
-#: rlc-error 17 %; imc, dob-rlc, dob-feedback meet both criteria.
-REVERSAL_GAP = "not met after a reversal: the learner learns the other direction"
+#: Not met on a reversal (measured, ``pytest -m long ... -s``, the reversal from -11.4 to
+#: +11.4 rev/s, the first one the learner meets): the table kinds keep one table per direction
+#: (kernels._table_direction: the friction in the table's mean changes sign) and the direction's
+#: table before the reversal is kept as it was at its last steady revolution: rlc-error meets
+#: both (0.85x, 0.0 %; before 17 %), dob-rlc-memory keeps its weights (0.0 %; before 199 %) but
+#: tracks 5.4x in the second revolution (before 67x): the other direction's table starts as the
+#: mirror of this one (the mean negated) and its ripple is learned over about 5 revolutions
+#: (0.16 Nm rms, then 0.03 Nm). Not addressed: dob-afc (weights 33 %: it adapts every sample,
+#: through the reversal) and dob-rlc-pc (21 %, 3.6x: its map and schedule follow the signed
+#: speed); imc, dob-rlc, dob-feedback meet both criteria.
+REVERSAL_GAP = ("not met after a first reversal: the other direction's ripple is learned, see "
+                "the comment above")
 
 
 def _check(name, fault, out):

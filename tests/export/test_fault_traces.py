@@ -152,3 +152,17 @@ def test_supervisor_trips_in_c_as_in_python(tmp_path):
 def test_header_says_the_safe_runtime_is_compiled():
     h = c_sources(program_of("imc")).files["hdtorque_controller.h"]
     assert "#define HDT_SAFE_RUNTIME 1" in h
+
+
+@pytest.mark.parametrize("kind", [k for k in KINDS if k in ("dob-rlc-memory", "rlc-error")])
+def test_reversal_back_to_back(kind, c_controller):
+    """A reversal of the rotation two thirds in: the table kinds exchange their table for the
+    other direction's (the first time its mirror: the mean negated) and blend it in, alike."""
+    r, y, q = golden_trace(kind, "quasi-constant")
+    k = 2 * q.size // 3
+    q = q.copy()
+    q[k:] = 2 * q[k] - q[k:]
+    ctrl = Controller(program_of(kind))
+    _, counters, rel = assert_same(ctrl, c_controller(kind), r, y, q)
+    print(f"REVERSAL {kind} max|du|/max|u|={rel:.3e} counters={counters}")
+    assert abs(ctrl._s[layout.S_TABLE_DIR]) == 2.0  # the tables were exchanged

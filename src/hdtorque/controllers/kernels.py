@@ -63,6 +63,7 @@ from .layout import (
     P_DT,
     P_GAIN,
     P_LEAK,
+    P_RAMP_IN_STEP,
     P_WMAX,
     S_ACC_LEN,
     S_ACC_R,
@@ -84,6 +85,9 @@ from .layout import (
     S_RAMP,
     S_SCHED_HAVE,
     S_SPEED_EST,
+    S_TABLE_BLEND,
+    S_TABLE_DIR,
+    S_TABLE_TURN,
     W_DHAT,
     W_E,
     W_EVENT,
@@ -103,8 +107,10 @@ from .layout import (
     off_orders,
     off_table,
     off_table_angle,
+    off_table_other,
     off_table_scratch,
     off_table_signal,
+    off_table_steady,
     off_weight_acc,
     off_weights,
 )
@@ -191,10 +197,9 @@ def _fourier_synthesis(pf, pi, s, q, r):
 
 
 @nb.njit(**HOT)
-def _table_readout(pi, s, q):
-    """Periodic linear interpolation of the memory table between cell centres."""
+def _table_readout(pi, s, q, off):
+    """Periodic linear interpolation of the memory table at ``off`` between cell centres."""
     n = pi[I_NGRID]
-    off = off_table(pi)
     x = (q / TWO_PI - math.floor(q / TWO_PI)) * n - 0.5
     j0 = int(math.floor(x))
     frac = x - j0
@@ -227,7 +232,10 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
         u_ff = clamp(_fourier_synthesis(pf, pi, s, q, r), pf[P_WMAX])
         u = u_fb + u_ff
     elif store == STORE_TABLE:
-        u_ff = _table_readout(pi, s, q)
+        u_ff = _table_readout(pi, s, q, off_table(pi))
+        if s[S_TABLE_BLEND] > 0.0:  # after a change of direction: from the other table to this
+            c = 0.5 + 0.5 * math.cos(math.pi * s[S_TABLE_BLEND])
+            u_ff = c * u_ff + (1.0 - c) * _table_readout(pi, s, q, off_table_other(pi))
         u = u_fb + u_ff
     work[W_UFF] = u_ff
     return guard_command(pf, s, work, u, u_fb)
@@ -454,6 +462,80 @@ def _table_update(pf, pi, s, gain, lead):
               at_bound, pi[I_STORE] == STORE_TABLE)
 
 
+#: table store: a revolution whose mean speed is within this fraction of the one before (in
+#: the same direction) is steady; the table after it is kept (``table_steady``)
+TABLE_MAX_DSPEED = 0.05
+
+
+@nb.njit(**COLD)  # per revolution
+def _table_steady(pi, s, speed, prev):
+    """After a revolution's update: ``table_steady`` <- ``table`` when the revolution was at a
+    steady speed (the first one too; ``S_TABLE_DIR`` is set then).
+
+    A rotation that reverses slows down first: the revolutions then learn the
+    acceleration's torque the DOB sees, which is not a function of the angle.
+    On the reversal the direction's table kept is this snapshot.
+    """
+    if s[S_TABLE_DIR] == 0.0:
+        s[S_TABLE_DIR] = 1.0 if speed > 0.0 else -1.0
+        s[S_TABLE_TURN] = 0.0
+    elif prev * speed > 0.0 and abs(speed - prev) > TABLE_MAX_DSPEED * abs(prev):
+        return
+    n = pi[I_NGRID]
+    off = off_table(pi)
+    st = off_table_steady(pi)
+    for j in range(n):
+        s[st + j] = s[off + j]
+
+
+@nb.njit(**HOT)
+def _table_direction(pf, pi, s, signed):
+    """One table per direction of rotation, exchanged when the rotation reverses.
+
+    Through the DOB the table learns the disturbance as a function of the
+    angle plus its mean, which holds the friction and so changes sign with the
+    rotation. The present direction's table is ``table``, the other's
+    ``table_other``. The rotation has reversed when the motor angle came back
+    one table cell from the furthest it reached along the table's direction
+    (``S_TABLE_TURN``, from the signed angle step ``signed``): the other's
+    table comes into use, this direction's last steady one (``table_steady``,
+    see :func:`_table_steady`) is kept, the revolution in progress is not
+    learned, and the feedforward passes from the other table to this one
+    along the resume's raised cosine (``S_TABLE_BLEND``, ``P_RAMP_IN_STEP``: a
+    step of twice the friction rings the actuator's resonance). The first
+    time (``|S_TABLE_DIR|`` 1: the other table never learned) the other table
+    is the steady one with its mean negated (the same ripple, the friction
+    reversed).
+    """
+    have = s[S_TABLE_DIR]
+    if have == 0.0:
+        return
+    n = pi[I_NGRID]
+    back = max(s[S_TABLE_TURN] - signed if have > 0.0 else s[S_TABLE_TURN] + signed, 0.0)
+    s[S_TABLE_TURN] = back
+    if not back > TWO_PI / n:
+        return
+    off = off_table(pi)
+    oth = off_table_other(pi)
+    st = off_table_steady(pi)
+    if abs(have) < 1.5:  # the other direction never learned: the mirrored mean
+        mean = 0.0
+        for j in range(n):
+            mean += s[st + j]
+        mean /= n
+        wmax = pf[P_WMAX]
+        for j in range(n):
+            s[oth + j] = clamp(s[st + j] - 2.0 * mean, wmax)
+    for j in range(n):  # this direction's steady table kept, the other's in use
+        s[off + j] = s[oth + j]
+        s[oth + j] = s[st + j]
+        s[st + j] = s[off + j]
+    s[S_TABLE_DIR] = -2.0 if have > 0.0 else 2.0
+    s[S_TABLE_TURN] = 0.0
+    s[S_TABLE_BLEND] = 1.0
+    s[S_ENTRY_VALID] = 0.0  # the revolution in progress is not learned
+
+
 @nb.njit(cache=True, inline="always")
 def _table_reset_acc(pi, s):
     n = pi[I_NGRID]
@@ -537,6 +619,10 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         s[S_QPREV] = q
         s[S_CELL] = math.floor(q / TWO_PI)
         return 0
+    if store == STORE_TABLE:
+        if s[S_TABLE_BLEND] > 0.0:  # the resume's ramp time
+            s[S_TABLE_BLEND] = max(s[S_TABLE_BLEND] - pf[P_RAMP_IN_STEP], 0.0)
+        _table_direction(pf, pi, s, q - s[S_QPREV])
     dq = abs(q - s[S_QPREV])
     dt = pf[P_DT]
     steps = gap + 1.0  # samples since the last valid one
@@ -597,6 +683,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
             # the lead looks ahead along the direction of rotation
             lead = pi[I_LEAD] if speed > 0.0 else -pi[I_LEAD]
             _table_update(pf, pi, s, pf[P_GAIN], lead)
+            _table_steady(pi, s, speed, s[S_PREV_SPEED])
         else:
             _supervise_continuous(pf, pi, s)
         s[S_NUPD] += 1.0

@@ -118,6 +118,9 @@ __all__ = [
     "S_VALID_DQ",
     "S_MAP_SPEED",
     "S_MAP_JUMP",
+    "S_TABLE_DIR",
+    "S_TABLE_TURN",
+    "S_TABLE_BLEND",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -160,6 +163,10 @@ __all__ = [
     "len_table_angle",
     "off_table_scratch",
     "len_table_scratch",
+    "off_table_other",
+    "len_table_other",
+    "off_table_steady",
+    "len_table_steady",
     "off_map_weights",
     "len_map_weights",
     "off_map_flags",
@@ -414,6 +421,12 @@ S_VALID_DQ = 48
 S_MAP_SPEED = 49
 #: speed map: 1 when the speed left the live weights' bin in this revolution (a jump: nothing stored), 2 when the weights were then read from the map (nothing updated, the schedule's slopes held)
 S_MAP_JUMP = 50
+#: table store: direction of rotation the table holds, +-1 (table_other not learned yet) or +-2 (table_other learned in the other direction); 0: none yet
+S_TABLE_DIR = 51
+#: table store: motor angle travelled back against the table's direction from the furthest point reached, rad (one cell: a change of direction)
+S_TABLE_TURN = 52
+#: table store: phase left, in [0, 1], of the raised-cosine blend from table_other to table after a change of direction (0: none)
+S_TABLE_BLEND = 53
 #: length of the fixed part of state
 N_FIXED_STATES = 56
 
@@ -611,9 +624,33 @@ def len_table_scratch(pi):
 
 
 @nb.njit(cache=True, inline="always")
+def off_table_other(pi):
+    """Start of table_other in state: the angle table of the other direction of rotation, Nm."""
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + 4 * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_table_other(pi):
+    """Length of table_other in state (NGRID)."""
+    return pi[I_NGRID]
+
+
+@nb.njit(cache=True, inline="always")
+def off_table_steady(pi):
+    """Start of table_steady in state: the table after its last revolution at a steady speed (kept as this direction's on a reversal), Nm."""
+    return N_FIXED_STATES + 5 * pi[I_NGRID] + 4 * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_table_steady(pi):
+    """Length of table_steady in state (NGRID)."""
+    return pi[I_NGRID]
+
+
+@nb.njit(cache=True, inline="always")
 def off_map_weights(pi):
     """Start of map_weights in state: speed map: 2M weights per bin."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + 4 * pi[I_NORD]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + 4 * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -625,7 +662,7 @@ def len_map_weights(pi):
 @nb.njit(cache=True, inline="always")
 def off_map_flags(pi):
     """Start of map_flags in state: speed map: 1 where a bin holds weights."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -637,7 +674,7 @@ def len_map_flags(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_speed_slopes(pi):
     """Start of sched_speed_slopes in state: schedule: speed slopes b_v."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -649,7 +686,7 @@ def len_sched_speed_slopes(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_torque_slopes(pi):
     """Start of sched_torque_slopes in state: schedule: torque slopes b_x."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -661,7 +698,7 @@ def len_sched_torque_slopes(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_targets(pi):
     """Start of sched_targets in state: schedule: last revolution's target."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -673,7 +710,7 @@ def len_sched_targets(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_speed_cross(pi):
     """Start of sched_speed_cross in state: schedule: cross terms of b_v's LSQ."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 6 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 6 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -685,7 +722,7 @@ def len_sched_speed_cross(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_torque_cross(pi):
     """Start of sched_torque_cross in state: schedule: cross terms of b_x's LSQ."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 8 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 8 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -697,7 +734,7 @@ def len_sched_torque_cross(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_gain(pi):
     """Start of est_gain in state: online gain: estimated learning-loop gain K G per (bin, order), re/im."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -709,7 +746,7 @@ def len_est_gain(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_cov(pi):
     """Start of est_cov in state: online gain: RLS covariance per (bin, order), 1/Nm^2."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -721,7 +758,7 @@ def len_est_cov(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_conf(pi):
     """Start of est_conf in state: online gain: 1 once confident (latched), per (bin, order)."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -733,7 +770,7 @@ def len_est_conf(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_prev(pi):
     """Start of est_prev in state: online gain: last revolution's theta and applied weights per order, re/im."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -745,7 +782,7 @@ def len_est_prev(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_prev(pi):
     """Start of sup_prev in state: supervisor: compensation error of the last revolution."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -757,7 +794,7 @@ def len_sup_prev(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_count(pi):
     """Start of sup_count in state: supervisor: consecutive bad revolutions."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -769,7 +806,7 @@ def len_sup_count(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_gain(pi):
     """Start of sup_gain in state: supervisor: factor on the learning gain (1, 1/2, 0)."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -781,7 +818,7 @@ def len_sup_gain(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_events(pi):
     """Start of sup_events in state: supervisor: (revolution, unit, action) of each event (at most two per unit)."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -793,4 +830,4 @@ def len_sup_events(pi):
 @nb.njit(cache=True, inline="always")
 def state_size(pi):
     """Length of the state array of a program with these ints."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]

@@ -46,7 +46,8 @@ _FIELDS = ("kind", "dt", "orders", "q_do", "gains", "table_cells", "map_bins", "
 
 
 _STATE_BLOCKS = ("weights", "weight_acc", "table", "table_signal", "table_angle",
-                 "table_scratch", "map_weights", "map_flags", "sched_speed_slopes",
+                 "table_scratch", "table_other", "table_steady",
+                 "map_weights", "map_flags", "sched_speed_slopes",
                  "sched_torque_slopes", "sched_targets", "sched_speed_cross",
                  "sched_torque_cross")
 
@@ -294,6 +295,13 @@ def _check_bounds(where, state, program) -> None:
                             f"{pf[L.P_WMAX]:g} Nm, got a component of {mag:.4g} Nm")
     toff, n = _block("table", pi)
     if n:
+        if float(state[L.S_TABLE_DIR]) not in (-2.0, -1.0, 0.0, 1.0, 2.0):
+            raise DataError(f"{where}: {_entry(program, L.S_TABLE_DIR)} must be -2, -1, 0, 1 "
+                            f"or 2, got {float(state[L.S_TABLE_DIR]):g}")
+    for name in ("table", "table_other", "table_steady"):  # both directions' tables
+        toff, n = _block(name, pi)
+        if not n:
+            continue
         cells = np.abs(state[toff: toff + n])
         j = int(np.argmax(cells))
         if cells[j] > wmax:

@@ -184,6 +184,13 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 56, (
     ("MAP_JUMP", "speed map: 1 when the speed left the live weights' bin in this revolution "
                  "(a jump: nothing stored), 2 when the weights were then read from the map "
                  "(nothing updated, the schedule's slopes held)"),
+    ("TABLE_DIR", "table store: direction of rotation the table holds, +-1 (table_other "
+                  "not learned yet) or +-2 (table_other learned in the other direction); 0: "
+                  "none yet"),
+    ("TABLE_TURN", "table store: motor angle travelled back against the table's direction "
+                   "from the furthest point reached, rad (one cell: a change of direction)"),
+    ("TABLE_BLEND", "table store: phase left, in [0, 1], of the raised-cosine blend from "
+                    "table_other to table after a change of direction (0: none)"),
 ))
 
 WORK = FixedArray("work", "W_", "N_WORK", 16, (
@@ -228,6 +235,10 @@ BLOCKS = (
     Block("state", "table_signal", "NGRID", "accumulated signal |dq| per cell"),
     Block("state", "table_angle", "NGRID", "accumulated angle |dq| per cell, rad"),
     Block("state", "table_scratch", "NGRID", "scratch row of the alpha convolution"),
+    Block("state", "table_other", "NGRID", "the angle table of the other direction of "
+                                           "rotation, Nm"),
+    Block("state", "table_steady", "NGRID", "the table after its last revolution at a steady "
+                                            "speed (kept as this direction's on a reversal), Nm"),
     Block("state", "map_weights", "NMAP*2*NORD", "speed map: 2M weights per bin"),
     Block("state", "map_flags", "NMAP", "speed map: 1 where a bin holds weights"),
     Block("state", "sched_speed_slopes", "SCHED*2*NORD", "schedule: speed slopes b_v"),

@@ -573,8 +573,8 @@ static void hdt__trig(const hdt_controller *c, int j, hdt_real q, hdt_real *cq, 
 #endif
 
 #if HDT__TABLE
-/* Periodic linear interpolation of the memory table between cell centres. */
-static hdt_real hdt__table_readout(const hdt_controller *c, hdt_real q)
+/* Periodic linear interpolation of the memory table at off between cell centres. */
+static hdt_real hdt__table_readout(const hdt_controller *c, hdt_real q, int off)
 {
     const int n = HDT_NGRID;
     hdt_real x = (q / HDT__TWO_PI - HDT__FLOOR(q / HDT__TWO_PI)) * R(HDT_NGRID) - R(0.5);
@@ -584,7 +584,7 @@ static hdt_real hdt__table_readout(const hdt_controller *c, hdt_real q)
     int j1;
     j0 = ((j0 % n) + n) % n;
     j1 = (j0 + 1) % n;
-    return (R(1.0) - frac) * S[HDT_OFF_TABLE + j0] + frac * S[HDT_OFF_TABLE + j1];
+    return (R(1.0) - frac) * S[off + j0] + frac * S[off + j1];
 }
 #endif
 
@@ -616,7 +616,13 @@ static hdt_real hdt__output(hdt_controller *c, hdt_real r, hdt_real y, hdt_real 
 #endif
     u = u_fb + u_ff;
 #elif HDT__TABLE
-    u_ff = hdt__table_readout(c, q);
+    u_ff = hdt__table_readout(c, q, HDT_OFF_TABLE);
+#if HDT_SAFE_RUNTIME
+    if (S[HDT_S_TABLE_BLEND] > R(0.0)) { /* after a change of direction: from the other table */
+        hdt_real w = R(0.5) + R(0.5) * HDT__COS(HDT__PI * S[HDT_S_TABLE_BLEND]);
+        u_ff = w * u_ff + (R(1.0) - w) * hdt__table_readout(c, q, HDT_OFF_TABLE_OTHER);
+    }
+#endif
     u = u_fb + u_ff;
 #else
     (void)q;
@@ -1260,6 +1266,72 @@ static void hdt__table_update(hdt_controller *c, hdt_real gain, int lead)
     hdt__supervise(c, 0, HDT__SQRT(var > R(0.0) ? var : R(0.0)), at_bound, 1);
 #endif
 }
+
+#if HDT_SAFE_RUNTIME
+/* kernels.py: _table_steady. After a revolution's update: table_steady <- table when the
+ * revolution was at a steady speed, within HDT__TABLE_MAX_DSPEED of the one before (the first
+ * one too; S_TABLE_DIR set then): on a reversal the direction's table kept is this snapshot. */
+#define HDT__TABLE_MAX_DSPEED R(0.05)
+static void hdt__table_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
+{
+    int j;
+    if (S[HDT_S_TABLE_DIR] == R(0.0)) {
+        S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
+        S[HDT_S_TABLE_TURN] = R(0.0);
+    } else if (prev * speed > R(0.0)
+               && HDT__FABS(speed - prev) > HDT__TABLE_MAX_DSPEED * HDT__FABS(prev)) {
+        return;
+    }
+    for (j = 0; j < HDT_NGRID; ++j) {
+        S[HDT_OFF_TABLE_STEADY + j] = S[HDT_OFF_TABLE + j];
+    }
+}
+
+/* kernels.py: _table_direction. One table per direction of rotation: when the motor angle came
+ * back one table cell from the furthest it reached along the table's direction, table and
+ * table_other are exchanged, the direction's table kept being its last steady one
+ * (table_steady; the first time table_other is that one with its mean negated), the revolution
+ * in progress is not learned and the feedforward passes from the other table to
+ * this one along the resume's raised cosine (S_TABLE_BLEND). */
+static void hdt__table_direction(hdt_controller *c, hdt_real signed_dq)
+{
+    const int n = HDT_NGRID;
+    const int off = HDT_OFF_TABLE;
+    const int oth = HDT_OFF_TABLE_OTHER;
+    const int st = HDT_OFF_TABLE_STEADY;
+    hdt_real have = S[HDT_S_TABLE_DIR];
+    hdt_real back;
+    int j;
+    if (have == R(0.0)) {
+        return;
+    }
+    back = have > R(0.0) ? S[HDT_S_TABLE_TURN] - signed_dq : S[HDT_S_TABLE_TURN] + signed_dq;
+    back = back > R(0.0) ? back : R(0.0);
+    S[HDT_S_TABLE_TURN] = back;
+    if (!(back > HDT__TWO_PI / R(HDT_NGRID))) {
+        return;
+    }
+    if (HDT__FABS(have) < R(1.5)) { /* the other direction never learned: the mirrored mean */
+        hdt_real mean = R(0.0);
+        for (j = 0; j < n; ++j) {
+            mean += S[st + j];
+        }
+        mean /= R(HDT_NGRID);
+        for (j = 0; j < n; ++j) {
+            S[oth + j] = hdt__clamp(S[st + j] - R(2.0) * mean, PF[HDT_P_WMAX]);
+        }
+    }
+    for (j = 0; j < n; ++j) { /* this direction's steady table kept, the other's in use */
+        S[off + j] = S[oth + j];
+        S[oth + j] = S[st + j];
+        S[st + j] = S[off + j];
+    }
+    S[HDT_S_TABLE_DIR] = have > R(0.0) ? R(-2.0) : R(2.0);
+    S[HDT_S_TABLE_TURN] = R(0.0);
+    S[HDT_S_TABLE_BLEND] = R(1.0);
+    S[HDT_S_ENTRY_VALID] = R(0.0); /* the revolution in progress is not learned */
+}
+#endif
 #endif
 
 /* kernels.py: controller_update. The stages compiled in are the program's flags
@@ -1372,6 +1444,13 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     }
 #endif
     dq = HDT__FABS(signed_dq);
+#if HDT__TABLE && HDT_SAFE_RUNTIME
+    if (S[HDT_S_TABLE_BLEND] > R(0.0)) { /* the resume's ramp time */
+        S[HDT_S_TABLE_BLEND] -= PF[HDT_P_RAMP_IN_STEP];
+        S[HDT_S_TABLE_BLEND] = S[HDT_S_TABLE_BLEND] > R(0.0) ? S[HDT_S_TABLE_BLEND] : R(0.0);
+    }
+    hdt__table_direction(c, signed_dq);
+#endif
     dt = PF[HDT_P_DT];
 #if HDT_SIGNAL == HDT_SIGNAL_DHAT
     sig = d_hat;
@@ -1463,6 +1542,9 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #elif HDT__TABLE
         /* the lead looks ahead along the direction of rotation */
         hdt__table_update(c, PF[HDT_P_GAIN], speed > R(0.0) ? HDT_LEAD : -HDT_LEAD);
+#if HDT_SAFE_RUNTIME
+        hdt__table_steady(c, speed, S[HDT_S_PREV_SPEED]);
+#endif
 #elif HDT_SAFE_RUNTIME
         (void)speed;
         hdt__supervise_continuous(c);
