@@ -78,6 +78,17 @@ def test_fault_is_survived(name, fault):
     _check(name, fault, out)
 
 
+@pytest.mark.parametrize("name", [n for n in registry.names()
+                                  if registry.kind(n).stages.store == "table"])
+def test_reversal_keeps_each_direction_table(name):
+    """A first reversal: the table of the direction before it is kept (within 10 %; it is the
+    direction's last steady table), the other direction's starts as its mirror."""
+    fault = next(f for f in FAULTS if f.name == "reversal")
+    out = run_fault(name, fault, warm_revolutions=12)
+    assert out.weight_change <= 0.10, f"{name}: weights moved {out.weight_change:.1%}"
+    _check(name, fault, out)  # rms: dob-rlc-memory learns the other direction's ripple
+
+
 @pytest.mark.long
 @pytest.mark.parametrize("name", registry.names())
 def test_every_fault_is_survived(name):

@@ -139,14 +139,27 @@ def test_weight_beyond_the_bound(designs, tmp_path):
     assert w.learned_state()[WEIGHTS] == 300.0
 
 
-def test_table_cell_beyond_the_bound(designs, tmp_path):
+@pytest.mark.parametrize("block", ["table", "table_other", "table_steady"])
+def test_table_cell_beyond_the_bound(designs, tmp_path, block):
+    """Both directions' tables (and the kept steady one) are bounded."""
     ctrl = _learned(designs["dob-rlc-memory"])
     p = ctrl.save(tmp_path / "t.npz")
     with np.load(p) as f:
         state = f["state"].copy()
-    state[int(layout.off_table.py_func(ctrl.program.ints)) + 3] = -300.0
+    state[int(getattr(layout, f"off_{block}").py_func(ctrl.program.ints)) + 3] = -300.0
     _rewrite(p, state=state)
-    _assert_refused(_learned(designs["dob-rlc-memory"], 0.1), p, "(table)", "bound")
+    _assert_refused(_learned(designs["dob-rlc-memory"], 0.1), p, f"({block.replace('_', ' ')})",
+                    "bound")
+
+
+def test_table_direction_out_of_range(designs, tmp_path):
+    ctrl = _learned(designs["dob-rlc-memory"])
+    p = ctrl.save(tmp_path / "d.npz")
+    with np.load(p) as f:
+        state = f["state"].copy()
+    state[layout.S_TABLE_DIR] = 3.0
+    _rewrite(p, state=state)
+    _assert_refused(_learned(designs["dob-rlc-memory"], 0.1), p, "table_dir", "-2, -1, 0, 1")
 
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
