@@ -203,3 +203,41 @@ def _relative(w, ref) -> float:
     """||w - ref|| / ||ref|| (0 when ref is zero: nothing learned)."""
     norm = float(np.linalg.norm(ref))
     return float(np.linalg.norm(w - ref) / norm) if norm > 0 else 0.0
+
+
+def run_second_reversal(name, *, warm_revolutions=30, between_revolutions=30,
+                        after_revolutions=3, **settings):
+    """Two reversals (the :data:`FAULTS` one, then back) ``between_revolutions`` apart.
+
+    At the second the learner has met both directions. Returns ``(rms_before,
+    rms_after, weight_change)`` of the second reversal, as :func:`run_fault`
+    measures them: the revolution before it, the second revolution after its
+    end, and the table (or weights) of the direction that ran before it, at
+    its start and at the end.
+    """
+    design, pp, x = _setup(name, **settings)
+    ctrl = design.controller()
+    dt = design.dt
+    rev = int(round(1.0 / SPEED_RPS / dt))
+    n_fault = next(f for f in FAULTS if f.channel == "reversal").samples
+    k1 = warm_revolutions * rev
+    k2 = k1 + n_fault + between_revolutions * rev
+    n = k2 + n_fault + after_revolutions * rev
+    w_load = x[X_WL]
+    err = np.empty(n)
+    for k in range(n):
+        if k == k2:
+            direction = float(ctrl.learned_state()[S_TABLE_DIR])
+            w_before = _weight_block(ctrl)
+        q, _, _ = physical_motion(pp, x)
+        y = physical_measure(pp, x)
+        if k1 <= k < k1 + n_fault:
+            x[X_WL] = w_load * math.cos(math.pi * (k - k1 + 1) / n_fault)
+        elif k2 <= k < k2 + n_fault:
+            x[X_WL] = -w_load * math.cos(math.pi * (k - k2 + 1) / n_fault)
+        err[k] = TORQUE - y
+        physical_advance(pp, x, ctrl.step(TORQUE, y, q), TORQUE, dt, False)
+    before = float(np.sqrt(np.mean(err[k2 - rev:k2] ** 2)))
+    a = k2 + n_fault + rev
+    after = float(np.sqrt(np.mean(err[a:a + rev] ** 2)))
+    return before, after, _relative(_weight_block(ctrl, direction), w_before)

@@ -14,7 +14,7 @@ direction's last table at a steady speed). ``make test`` runs a short set;
 """
 
 import pytest
-from faults import FAULTS, run_fault
+from faults import FAULTS, run_fault, run_second_reversal
 
 from hdtorque.controllers import registry
 
@@ -37,18 +37,22 @@ SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump
 KNOWN_GAP = "not met after a fault entry, see the comment above"
 
 
-#: Not met on a reversal (measured, ``pytest -m long ... -s``, the reversal from -11.4 to
-#: +11.4 rev/s, the first one the learner meets): the table kinds keep one table per direction
-#: (kernels._table_direction: the friction in the table's mean changes sign) and the direction's
-#: table before the reversal is kept as it was at its last steady revolution: rlc-error meets
-#: both (0.85x, 0.0 %; before 17 %), dob-rlc-memory keeps its weights (0.0 %; before 199 %) but
-#: tracks 5.4x in the second revolution (before 67x): the other direction's table starts as the
-#: mirror of this one (the mean negated) and its ripple is learned over about 5 revolutions
-#: (0.16 Nm rms, then 0.03 Nm). Not addressed: dob-afc (weights 33 %: it adapts every sample,
-#: through the reversal) and dob-rlc-pc (21 %, 3.6x: its map and schedule follow the signed
-#: speed); imc, dob-rlc, dob-feedback meet both criteria.
-REVERSAL_GAP = ("not met after a first reversal: the other direction's ripple is learned, see "
-                "the comment above")
+#: Not met on a first reversal (measured, ``pytest -m long ... -s``: from -11.4 to +11.4
+#: rev/s, the first the learner meets). The table kinds keep one table per direction
+#: (kernels._table_direction: the friction in the table's mean changes sign with the
+#: rotation): the direction's table is kept as at its last steady revolution, the other's
+#: blended in, learning held until the speed is steady again. rlc-error meets both (0.77x,
+#: 0.0 %; before 17 %); dob-rlc-memory keeps its weights (0.0 %; before 199 %) but tracks
+#: 7.2x in the second revolution (before 67x): the other direction's table starts as the
+#: mirror of this one (the mean negated) and its ripple is learned over a few revolutions. On
+#: the way back (test_second_reversal_is_survived, 60 revolutions before and between) both
+#: keep that direction's table (0.0-1.0 %); rlc-error tracks 1.20x, dob-rlc-memory 1.25x to
+#: 4.9x depending on where the reversals fall (revolutions before/between 40/40: 1.25x,
+#: 30/30: 1.42x, 30/60: 1.71x, 60/60: 4.9x; its 0.018-0.027 Nm pre-reversal rms leaves little
+#: to 1.5x), not understood yet. Not addressed: dob-afc (weights 33 %: it adapts every
+#: sample, through the reversal) and dob-rlc-pc (19 %, 3.8x: its map and schedule follow the
+#: signed speed); imc, dob-rlc (9.1 %, 1.12x), dob-feedback meet both criteria.
+REVERSAL_GAP = "not met after a reversal by dob-rlc-memory, see the comment above"
 
 
 def _check(name, fault, out):
@@ -87,6 +91,22 @@ def test_reversal_keeps_each_direction_table(name):
     out = run_fault(name, fault, warm_revolutions=12)
     assert out.weight_change <= 0.10, f"{name}: weights moved {out.weight_change:.1%}"
     _check(name, fault, out)  # rms: dob-rlc-memory learns the other direction's ripple
+
+
+@pytest.mark.parametrize("name", [n for n in registry.names()
+                                  if registry.kind(n).stages.store == "table"])
+def test_second_reversal_is_survived(name):
+    """Back to the first direction, 60 revolutions after a first reversal (rlc-error, learning
+    from the tracking error, converges in about that): that direction's table is in use
+    again and kept (within 10 %); the rms within 1.5x (rlc-error; dob-rlc-memory: see
+    REVERSAL_GAP)."""
+    before, after, moved = run_second_reversal(name, warm_revolutions=60,
+                                               between_revolutions=60)
+    msg = f"{name}: rms {before:.4f} -> {after:.4f} Nm, weights moved {moved:.1%}"
+    assert moved <= 0.10, msg
+    if after > 1.5 * before and name == "dob-rlc-memory":
+        pytest.xfail(f"{msg} ({REVERSAL_GAP})")
+    assert after <= 1.5 * before, msg
 
 
 @pytest.mark.long

@@ -87,6 +87,7 @@ from .layout import (
     S_SPEED_EST,
     S_TABLE_BLEND,
     S_TABLE_DIR,
+    S_TABLE_SETTLE,
     S_TABLE_TURN,
     W_DHAT,
     W_E,
@@ -499,8 +500,9 @@ def _table_direction(pf, pi, s, signed):
     one table cell from the furthest it reached along the table's direction
     (``S_TABLE_TURN``, from the signed angle step ``signed``): the other's
     table comes into use, this direction's last steady one (``table_steady``,
-    see :func:`_table_steady`) is kept, the revolution in progress is not
-    learned, and the feedforward passes from the other table to this one
+    see :func:`_table_steady`) is kept, the revolution in progress and those
+    until one at a steady speed (``S_TABLE_SETTLE``) are not learned, and the
+    feedforward passes from the other table to this one
     along the resume's raised cosine (``S_TABLE_BLEND``, ``P_RAMP_IN_STEP``: a
     step of twice the friction rings the actuator's resonance). The first
     time (``|S_TABLE_DIR|`` 1: the other table never learned) the other table
@@ -533,6 +535,7 @@ def _table_direction(pf, pi, s, signed):
     s[S_TABLE_DIR] = -2.0 if have > 0.0 else 2.0
     s[S_TABLE_TURN] = 0.0
     s[S_TABLE_BLEND] = 1.0
+    s[S_TABLE_SETTLE] = 1.0  # nor those until the speed is steady again
     s[S_ENTRY_VALID] = 0.0  # the revolution in progress is not learned
 
 
@@ -682,8 +685,14 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         elif store == STORE_TABLE:
             # the lead looks ahead along the direction of rotation
             lead = pi[I_LEAD] if speed > 0.0 else -pi[I_LEAD]
-            _table_update(pf, pi, s, pf[P_GAIN], lead)
-            _table_steady(pi, s, speed, s[S_PREV_SPEED])
+            prev = s[S_PREV_SPEED]
+            # after a reversal, not learned until the speed is steady again (the DOB's signal
+            # holds the acceleration's torque, not a function of the angle)
+            if s[S_TABLE_SETTLE] == 0.0 or (prev * speed > 0.0 and abs(speed - prev)
+                                            <= TABLE_MAX_DSPEED * abs(prev)):
+                s[S_TABLE_SETTLE] = 0.0
+                _table_update(pf, pi, s, pf[P_GAIN], lead)
+                _table_steady(pi, s, speed, prev)
         else:
             _supervise_continuous(pf, pi, s)
         s[S_NUPD] += 1.0

@@ -120,6 +120,7 @@ __all__ = [
     "S_MAP_JUMP",
     "S_TABLE_DIR",
     "S_TABLE_TURN",
+    "S_TABLE_SETTLE",
     "S_TABLE_BLEND",
     "N_FIXED_STATES",
     "W_UFB",
@@ -425,8 +426,10 @@ S_MAP_JUMP = 50
 S_TABLE_DIR = 51
 #: table store: motor angle travelled back against the table's direction from the furthest point reached, rad (one cell: a change of direction)
 S_TABLE_TURN = 52
+#: table store: 1 after a change of direction until a revolution at a steady speed: the revolutions before it are not learned
+S_TABLE_SETTLE = 53
 #: table store: phase left, in [0, 1], of the raised-cosine blend from table_other to table after a change of direction (0: none)
-S_TABLE_BLEND = 53
+S_TABLE_BLEND = 54
 #: length of the fixed part of state
 N_FIXED_STATES = 56
 

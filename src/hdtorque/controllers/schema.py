@@ -189,6 +189,8 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 56, (
                   "none yet"),
     ("TABLE_TURN", "table store: motor angle travelled back against the table's direction "
                    "from the furthest point reached, rad (one cell: a change of direction)"),
+    ("TABLE_SETTLE", "table store: 1 after a change of direction until a revolution at a "
+                     "steady speed: the revolutions before it are not learned"),
     ("TABLE_BLEND", "table store: phase left, in [0, 1], of the raised-cosine blend from "
                     "table_other to table after a change of direction (0: none)"),
 ))

@@ -1291,7 +1291,8 @@ static void hdt__table_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
  * back one table cell from the furthest it reached along the table's direction, table and
  * table_other are exchanged, the direction's table kept being its last steady one
  * (table_steady; the first time table_other is that one with its mean negated), the revolution
- * in progress is not learned and the feedforward passes from the other table to
+ * in progress and those until one at a steady speed (S_TABLE_SETTLE) are not learned and the
+ * feedforward passes from the other table to
  * this one along the resume's raised cosine (S_TABLE_BLEND). */
 static void hdt__table_direction(hdt_controller *c, hdt_real signed_dq)
 {
@@ -1329,7 +1330,8 @@ static void hdt__table_direction(hdt_controller *c, hdt_real signed_dq)
     S[HDT_S_TABLE_DIR] = have > R(0.0) ? R(-2.0) : R(2.0);
     S[HDT_S_TABLE_TURN] = R(0.0);
     S[HDT_S_TABLE_BLEND] = R(1.0);
-    S[HDT_S_ENTRY_VALID] = R(0.0); /* the revolution in progress is not learned */
+    S[HDT_S_TABLE_SETTLE] = R(1.0); /* nor those until the speed is steady again */
+    S[HDT_S_ENTRY_VALID] = R(0.0);  /* the revolution in progress is not learned */
 }
 #endif
 #endif
@@ -1541,9 +1543,18 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
         }
 #elif HDT__TABLE
         /* the lead looks ahead along the direction of rotation */
-        hdt__table_update(c, PF[HDT_P_GAIN], speed > R(0.0) ? HDT_LEAD : -HDT_LEAD);
 #if HDT_SAFE_RUNTIME
-        hdt__table_steady(c, speed, S[HDT_S_PREV_SPEED]);
+        /* after a reversal, not learned until the speed is steady again */
+        if (S[HDT_S_TABLE_SETTLE] == R(0.0)
+            || (S[HDT_S_PREV_SPEED] * speed > R(0.0)
+                && HDT__FABS(speed - S[HDT_S_PREV_SPEED])
+                   <= HDT__TABLE_MAX_DSPEED * HDT__FABS(S[HDT_S_PREV_SPEED]))) {
+            S[HDT_S_TABLE_SETTLE] = R(0.0);
+            hdt__table_update(c, PF[HDT_P_GAIN], speed > R(0.0) ? HDT_LEAD : -HDT_LEAD);
+            hdt__table_steady(c, speed, S[HDT_S_PREV_SPEED]);
+        }
+#else
+        hdt__table_update(c, PF[HDT_P_GAIN], speed > R(0.0) ? HDT_LEAD : -HDT_LEAD);
 #endif
 #elif HDT_SAFE_RUNTIME
         (void)speed;
