@@ -52,7 +52,8 @@ KNOWN_GAP = "not met after a fault entry, see the comment above"
 #: to 1.5x), not understood yet. Not addressed: dob-afc (weights 33 %: it adapts every
 #: sample, through the reversal) and dob-rlc-pc (19 %, 3.8x: its map and schedule follow the
 #: signed speed); imc, dob-rlc (9.1 %, 1.12x), dob-feedback meet both criteria.
-REVERSAL_GAP = "not met after a reversal (dob-rlc-memory, dob-afc, dob-rlc-pc), see the comment above"
+REVERSAL_GAP = ("not met after a reversal (dob-rlc-memory, dob-afc, dob-rlc-pc), see the comment "
+                "above")
 
 
 def _check(name, fault, out):
