@@ -20,6 +20,7 @@ import numpy as np
 
 from ..controllers import registry
 from ..controllers.loops import zpk_response
+from ..controllers.revolution_factor import fourier_gain
 from ..errors import DesignError, ParameterError
 from ..lti.realize import as_zpk, discretize
 
@@ -312,13 +313,3 @@ def table_factor(omega, cells, speed):
     """Cell averaging (sinc) times linear-interpolation readout (sinc^2) at order omega/speed."""
     x = np.asarray(omega, float) * math.pi / (cells * speed)
     return np.sinc(x / math.pi) ** 3
-
-
-
-def fourier_gain(design, speed_rad, j):
-    """K of order index j at |speed| (rad/s), linear in the table, clamped (as the kernel)."""
-    sp = np.asarray(design.gain_speeds, float)
-    g = np.asarray(design.gain)[:, j]
-    if sp.size == 1:
-        return np.full(np.shape(speed_rad), g[0], complex)
-    return np.interp(speed_rad, sp, g.real) + 1j * np.interp(speed_rad, sp, g.imag)

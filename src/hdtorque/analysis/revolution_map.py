@@ -22,60 +22,15 @@ import math
 
 import numpy as np
 
+from ..controllers.revolution_factor import fourier_gain, learning_loop_ss
 from ..errors import DesignError, ParameterError
 from .condition_15 import condition_15
-from .loop_models import FOURIER_KINDS, discrete_plant, fourier_gain, plant_cases, plant_zpk
+from .loop_models import FOURIER_KINDS, discrete_plant, plant_cases, plant_zpk
 from .speeds import check_speeds
 
 __all__ = ["RevolutionMapResult", "learning_loop_ss", "revolution_map"]
 
 _TWO_PI = 2.0 * math.pi
-
-
-def learning_loop_ss(design, plant_d):
-    """Discrete closed loop from u_ff to the DOB output d_hat, as the runtime computes it.
-
-    States: IMC controller K, internal model M, sampled plant P_d, Q_do on
-    u_fb and Q_do P_n^-1 on y (in that order).
-
-    Parameters
-    ----------
-    design : ControllerDesign
-    plant_d : DiscreteLTI
-        P sampled at the design's dt.
-
-    Returns
-    -------
-    A, B, C, D : ndarray
-        ``z[n+1] = A z[n] + B u_ff[n]``, ``d_hat[n] = C z[n] + D u_ff[n]``;
-        its frequency response is ``-G_d`` of
-        :func:`hdtorque.controllers.loops.learning_gain_discrete`.
-    """
-    blocks = [design.imc.k, design.imc.model, plant_d, design.dob.q_do, design.dob.q_do_pinv]
-    sizes = [b.order for b in blocks]
-    offs = np.concatenate([[0], np.cumsum(sizes)]).astype(int)
-    n = int(offs[-1])
-
-    def out(i):  # row over [z, u_ff] of block i's C x
-        row = np.zeros(n + 1)
-        row[offs[i]:offs[i + 1]] = blocks[i].C
-        return row
-
-    e_u = np.zeros(n + 1)
-    e_u[n] = 1.0
-    k, m, p, qu, qy = blocks
-    g = 1.0 / (1.0 + k.D * p.D - k.D * m.D)
-    u_fb = g * (out(0) + k.D * (out(1) - out(2) - p.D * e_u))
-    y = out(2) + p.D * (u_fb + e_u)
-    e_in = -y + out(1) + m.D * u_fb
-    d_hat = out(3) + qu.D * u_fb - out(4) - qy.D * y
-    inputs = [e_in, u_fb, u_fb + e_u, u_fb, y]
-    ab = np.zeros((n, n + 1))
-    for i, b in enumerate(blocks):
-        sl = slice(offs[i], offs[i + 1])
-        ab[sl, sl] += b.A
-        ab[sl, :] += np.outer(b.B, inputs[i])
-    return ab[:, :n], ab[:, n], d_hat[:n], float(d_hat[n])
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

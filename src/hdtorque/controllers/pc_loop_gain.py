@@ -394,7 +394,7 @@ def exact_factor_gains(design, plants, speeds, orders, gain, speed_rps: float,
 
     Condition (15)'s ``|1 - K G_d|`` is the revolution map's factor in steady
     state; with the loop's transients the factor is
-    :func:`~hdtorque.analysis.learning_factor.learning_factor`. Per order
+    :func:`~.revolution_factor.learning_factor`. Per order
     learned at the two table speeds bracketing ``speed_rps``, K is the
     candidate around the minimax K* (0.05-1.5 |K*|, +-90 deg, refined twice)
     that minimises the worst exact factor over ``plants``; it replaces the
@@ -421,18 +421,14 @@ def exact_factor_gains(design, plants, speeds, orders, gain, speed_rps: float,
     speed_rps : float
         The run's motor speed, rev/s.
     """
-    import importlib
-
-    from ..analysis.learning_factor import learning_factor
-    from ..analysis.loop_models import discrete_plant
-
-    learning_loop_ss = importlib.import_module("hdtorque.analysis.revolution_map").learning_loop_ss
+    from ..lti.realize import discretize
     from .loops import learning_gain_discrete
+    from .revolution_factor import learning_factor, learning_loop_ss
 
     gain = np.array(gain, complex)
     w = 2 * math.pi * speed_rps
     i = int(np.clip(np.searchsorted(speeds, w), 1, len(speeds) - 1))
-    pds = [discrete_plant(p, design.dt, "zoh") for p in plants]
+    pds = [discretize(p, design.dt, method="zoh", name="P") for p in plants]
     if max(np.abs(np.linalg.eigvals(learning_loop_ss(design, pd)[0])).max() for pd in pds) >= 1:
         return gain     # condition (8) fails somewhere in the box: no factor to minimise
     for idx in {i - 1, i}:
