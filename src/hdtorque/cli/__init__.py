@@ -6,6 +6,7 @@ Errors of hdtorque become one line on stderr and exit code 2.
 
 from __future__ import annotations
 
+import gc
 import sys
 
 import typer
@@ -38,6 +39,9 @@ def _register() -> None:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     _register()
+    # The imports (scipy, python-control, numba) leave ~150k objects that every full garbage
+    # collection would scan again; a run's per-revolution records then cost 10x more.
+    gc.freeze()
     if argv is None:
         argv = sys.argv[1:]
     if not argv:  # `hdtorque` alone: the help, not an error

@@ -73,9 +73,9 @@ def _print_text(scenario, run) -> None:
                f"({run.result.real_time_factor:.0f}x real time)"
                + (f", DIVERGED in revolution {run.diverged_at_revolution}"
                   if run.result.diverged else ""))
-    typer.echo(" rev  speed(rps)  " + "  ".join(f"order{m}(Nm)" for m in range(1, 7))
-               + "  rms(Nm)")
+    lines = [" rev  speed(rps)  " + "  ".join(f"order{m}(Nm)" for m in range(1, 7)) + "  rms(Nm)"]
     for m in run.revolutions:
         amps = "  ".join(f"{m.order_amplitude_nm[k]:10.4f}" for k in range(1, 7))
-        typer.echo(f"{m.index + 1:4d}  {m.mean_speed_rps:9.3f}  {amps}  {m.rms_error_nm:7.4f}")
+        lines.append(f"{m.index + 1:4d}  {m.mean_speed_rps:9.3f}  {amps}  {m.rms_error_nm:7.4f}")
+    typer.echo("\n".join(lines))  # one write: a line per echo cost 0.1 ms per revolution
 

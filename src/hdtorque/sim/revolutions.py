@@ -123,7 +123,6 @@ def rows_to_metrics(rows: np.ndarray) -> list:
     from ..analysis.orders import RevolutionMetrics
 
     nord = rows.shape[1] - N_ROW_FIXED
-    return [RevolutionMetrics(i, int(r[0]), int(r[1]), float(r[2]),
-                              {m + 1: float(r[N_ROW_FIXED + m]) for m in range(nord)},
-                              float(r[3]))
-            for i, r in enumerate(rows)]
+    return [RevolutionMetrics(i, int(r[0]), int(r[1]), r[2],
+                              {m + 1: r[N_ROW_FIXED + m] for m in range(nord)}, r[3])
+            for i, r in enumerate(rows.tolist())]  # Python floats: no numpy scalar per field
