@@ -5,9 +5,12 @@
    minus that of the same at 12 revolutions) / (wall time of the first minus
    wall time of the second); medians over ``--repeats`` alternating runs.
    The same ratio on CPU time (user + sys of the process) is printed beside:
-   it depends less on what else the machine runs. A difference of medians not
-   above the larger min-max spread of the two lengths' runs is reported as
-   nan (below the noise), not as a factor. The 240-revolution loop
+   it depends less on what else the machine runs. The difference is taken
+   within each round (the runs of one round follow each other, so the
+   machine's drift between rounds cancels): the factor is that of the
+   median paired difference, with the range of the rounds' own factors; when
+   a round's difference is not positive, the difference is inside the
+   startup's noise and the factor is nan, not a large number. The 240-revolution loop
    takes a fraction of a second against several seconds of startup, so the
    same ratio at ``--long-revolutions`` (2400) and the loop's own factor
    (``simulate --json``) are reported with it.
@@ -101,16 +104,26 @@ def marginal(repeats: int, long: int = 2400) -> dict:
            for n in runs}
     spread = {n: {k: [min(r[k] for r in runs[n]), max(r[k] for r in runs[n])]
                   for k in ("wall_s", "cpu_s")} for n in runs}
+    paired = {n: {k: [a[k] - b[k] for a, b in zip(runs[n], runs[12], strict=True)]
+                  for k in ("wall_s", "cpu_s")} for n in lengths[1:]}
 
     def factor(n, key):
-        # below the noise (not more than the larger min-max spread of the two lengths' runs,
-        # or not positive): no factor, rather than a large one that says "met"
-        d = med[n][key] - med[12][key]
-        noise = max(spread[n][key][1] - spread[n][key][0], spread[12][key][1] - spread[12][key][0])
-        return (sim[n] - sim[12]) / d if d > max(noise, 0.0) else math.nan
+        # a round whose difference is not positive: inside the startup's noise, no factor
+        # (rather than a large one that says "met")
+        d = paired[n][key]
+        return (sim[n] - sim[12]) / statistics.median(d) if min(d) > 0.0 else math.nan
 
-    return {"sim_time_s": sim, "median": med, "min_max": spread, "repeats": repeats,
-            "long": long, "rtf_wall": factor(240, "wall_s"), "rtf_cpu": factor(240, "cpu_s"),
+    def factor_range(n, key):
+        d = paired[n][key]
+        if min(d) <= 0.0:
+            return [math.nan, math.nan]
+        return [(sim[n] - sim[12]) / max(d), (sim[n] - sim[12]) / min(d)]
+
+    return {"sim_time_s": sim, "median": med, "min_max": spread, "paired_difference_s": paired,
+            "repeats": repeats, "long": long,
+            "rtf_wall": factor(240, "wall_s"), "rtf_cpu": factor(240, "cpu_s"),
+            "rtf_wall_range": factor_range(240, "wall_s"),
+            "rtf_cpu_range": factor_range(240, "cpu_s"),
             "rtf_wall_long": factor(long, "wall_s"), "rtf_cpu_long": factor(long, "cpu_s"),
             "loop_rtf_median": {n: statistics.median(v) for n, v in loop_rtf.items()}}
 
@@ -169,10 +182,12 @@ def main(argv=None) -> int:
     m, goal = res["marginal"], TARGETS["marginal_rtf"]
     print(f"hdtorque {res['hdtorque']}, load average {res['loadavg_before'][0]:.1f} -> "
           f"{res['loadavg_after'][0]:.1f} on {os.cpu_count()} cores")
-    print(f"marginal real-time factor (240 - 12 revolutions, medians of {m['repeats']}): "
-          f"{m['rtf_wall']:.0f}x wall, {m['rtf_cpu']:.0f}x CPU "
-          f"(target >= {goal:.0f}: {met(m['rtf_wall'] >= goal)}; nan: "
-          f"the difference is not above the runs' min-max spread, the startup's noise); walls "
+    lo, hi = m["rtf_wall_range"]
+    print(f"marginal real-time factor (240 - 12 revolutions, median of {m['repeats']} paired "
+          f"rounds): {m['rtf_wall']:.0f}x wall (rounds {lo:.0f}-{hi:.0f}x), "
+          f"{m['rtf_cpu']:.0f}x CPU "
+          f"(target >= {goal:.0f}: {met(m['rtf_wall'] >= goal)}; nan: a round's difference "
+          f"was not positive, inside the startup's noise); walls "
           f"{m['median'][12]['wall_s']:.2f} s and {m['median'][240]['wall_s']:.2f} s")
     print(f"  {m['long']} - 12 revolutions: {m['rtf_wall_long']:.0f}x wall, "
           f"{m['rtf_cpu_long']:.0f}x CPU (walls {m['median'][m['long']]['wall_s']:.2f} s); "
