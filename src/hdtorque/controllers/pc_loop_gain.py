@@ -357,6 +357,17 @@ def design_on_load(design, actuator, load: LoadOperatingPoints):
     and the schedule's torque slope is dropped where the run's torques cross
     a stiffness breakpoint at speeds where the segments' loop gains disagree
     (:func:`torque_feature_usable`); the returned design's settings say so.
+
+    On a clamped load the schedule's speed slope is dropped
+    (``pc_schedule_speed_rps = 0``): the dynamometer holds the speed, so two
+    revolutions of a step do not differ in speed and the only pairs that do
+    straddle a ramp, where the weights' change is the learning's transient at
+    the new speed, not a speed dependence; that slope then outlives the step
+    (its least squares forget the one informative pair no faster than its
+    ridge) and, held across the next jump, moves the map's weights (measured,
+    ``speed-steps`` 8 -> 25 -> 8 rps, S-curve ramps: the first complete revolution
+    back 0.35x IMC's order 2 with the slope, 0.004x without). Across steps the
+    speed dependence is the map's (learned per bin, read at the speed reached).
     """
     from ..plant.physical import ActuatorParams
 
@@ -377,6 +388,8 @@ def design_on_load(design, actuator, load: LoadOperatingPoints):
     run = (RUN_DRIFT[0] * load.speed_rps, RUN_DRIFT[1] * load.speed_rps)
     if not torque_feature_usable(act, load, table.disagree(run)):
         s = dataclasses.replace(s, pc_schedule_torque_nm=0.0)
+    if load.load == "clamped":
+        s = dataclasses.replace(s, pc_schedule_speed_rps=0.0)
     return dataclasses.replace(design, settings=s, gain_speeds=speeds, gain=gain)
 
 
