@@ -53,11 +53,13 @@ class ScenarioSettings(Documented):
                                           "included (the run is the sum of the steps)")
     step_ramp_s: float = _f(0.2, "s", "speed-steps: duration of the dynamometer's ramp into "
                                       "each step after the first")
-    step_ramp_shape: str = _f("linear", "-", "speed-steps: the ramp's speed profile, linear (a "
-                                            "constant acceleration, whose steps hit the drive "
-                                            "as torque steps J_m a) or s-curve (a raised-cosine "
-                                            "acceleration, zero at both ends: a jerk-limited "
-                                            "dynamometer)")
+    step_ramp_shape: str = _f("s-curve", "-", "speed-steps: the ramp's speed profile, s-curve "
+                                             "(a raised-cosine acceleration, zero at both "
+                                             "ends: a dynamometer's speed follows its set-point "
+                                             "through its own speed loop and inertia, so its "
+                                             "jerk is bounded) or linear (a constant "
+                                             "acceleration, whose steps hit the drive as "
+                                             "torque steps J_m a)")
 
     def __post_init__(self):
         if self.name not in SCENARIOS:

@@ -30,7 +30,7 @@ def test_the_steps_become_the_dynamometer_in_the_scenarios_direction():
     act = build_actuator(cfg)
     assert act.load == "constant-speed" and act.initial_speed_rps == -5.0
     assert act.speed_steps.speeds_rps == (-5.0, -8.0) and act.speed_steps.revolutions == 7
-    assert not act.speed_steps.smooth
+    assert act.speed_steps.smooth  # the S-curve by default
     assert scenario_revolutions(cfg) == 14
     assert scenario_speeds_rps(cfg) == (5.0, 8.0)
     ops = scenario_load(cfg)
@@ -38,7 +38,7 @@ def test_the_steps_become_the_dynamometer_in_the_scenarios_direction():
     assert check_scenario_size(cfg) > 7 / 5 / cfg.controller.dt
 
 
-def test_the_s_curve_ramp_reaches_the_dynamometer():
+def test_the_linear_ramp_reaches_the_dynamometer():
     cfg = load_config(overrides=['scenario.name="speed-steps"',
-                                 'scenario.step_ramp_shape="s-curve"'])
-    assert build_actuator(cfg).speed_steps.smooth
+                                 'scenario.step_ramp_shape="linear"'])
+    assert not build_actuator(cfg).speed_steps.smooth

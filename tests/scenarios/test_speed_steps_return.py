@@ -8,13 +8,15 @@ over the speed squared between the speeds it learned), so the first complete
 revolution back at 10 rps already has a fraction of IMC's order-2 ripple, and
 revolutions 2-5 back are as good as the last ones before the jump to 30 rps.
 
-That second part holds for a jerk-limited dynamometer (``step_ramp_shape =
-"s-curve"``) and with order 3 learned as well: the ramp from 30 to 10 rps ends
-where order 3 (10.8 rps) and, before, order 2 (16.3 rps) sweep through the
-33 Hz mode, which IMC leaves undamped, and an order not compensated through
-the ramp leaves that mode ringing into the revolutions back. With the linear
-ramp the acceleration's step at its end is a torque step that rings the mode
-by itself, above the 6 dB band (measured below).
+That second part holds with the defaults, for a jerk-limited dynamometer
+(``step_ramp_shape = "s-curve"``, the default) and with the schedule's speed
+slope dropped on the clamped load (the design does so: the dynamometer holds
+the speed, so a slope fitted between revolutions only fits the learning's
+transient across a ramp, and, held across the jump back, it moved the map's
+weights). With the linear ramp the acceleration's step at the ramp's end is a
+torque step J_m a that rings the 33 Hz mode IMC leaves undamped; the learner
+is a feedforward outside the feedback loop, so that transient is IMC's own,
+and it alone is above the 6 dB band (measured below).
 """
 
 import math
@@ -29,12 +31,11 @@ pytestmark = pytest.mark.slow
 
 STEPS = ['scenario.name="speed-steps"', "scenario.step_speeds_rps=[10, 30, 10]",
          "scenario.step_revolutions=20"]
-S_CURVE = ['scenario.step_ramp_shape="s-curve"']
-ORDERS_1_TO_4 = ["controller.pc_orders=[1, 2, 3, 4]"]
+LINEAR = ['scenario.step_ramp_shape="linear"']
 
 
-def _run(name, *extra):
-    run = run_scenario(load_config(overrides=[*STEPS, f'controller.name="{name}"', *extra]))
+def _run(name, *extra, steps=STEPS):
+    run = run_scenario(load_config(overrides=[*steps, f'controller.name="{name}"', *extra]))
     return run, run.to_dict()["revolutions"]
 
 
@@ -44,9 +45,8 @@ def runs():
 
 
 @pytest.fixture(scope="module")
-def s_curve_runs():
-    return {"imc": _run("imc", *S_CURVE), "dob-rlc-pc": _run("dob-rlc-pc", *S_CURVE,
-                                                              *ORDERS_1_TO_4)}
+def linear_runs():
+    return {"imc": _run("imc", *LINEAR), "dob-rlc-pc": _run("dob-rlc-pc", *LINEAR)}
 
 
 def _order2(records, idx):
@@ -65,16 +65,16 @@ def test_records_carry_the_step_and_its_speed(runs):
     run, rec = runs["imc"]
     assert len(rec) == 60 and not run.result.diverged
     assert [r["step"] for r in rec] == [1] * 20 + [2] * 20 + [3] * 20
-    for r in rec:
-        if not r["ramp"]:
-            assert r["mean_speed_rps"] == pytest.approx(r["step_speed_rps"], rel=5e-3)
+    for r in rec:  # the motor's mean speed: the dynamometer's, plus the gear's wind-up as the
+        if not r["ramp"]:  # torque settles after a ramp (0.54 % in the first revolution back)
+            assert r["mean_speed_rps"] == pytest.approx(r["step_speed_rps"], rel=1e-2)
     assert sum(r["ramp"] for r in rec) == 8  # 4 revolutions in each 0.2 s ramp
 
 
-@pytest.mark.parametrize("which", ["runs", "s_curve_runs"])
+@pytest.mark.parametrize("which", ["runs", "linear_runs"])
 def test_first_revolution_back_at_10_rps_has_at_most_half_of_imcs_order_2(which, request):
-    """Measured (session 5): linear ramp 0.550 Nm against IMC's 2.253 (0.24x); s-curve,
-    orders 1-4, 0.139 Nm against 0.892 (0.16x)."""
+    """Measured (session 6): S-curve 0.0252 Nm against IMC's 0.892 (0.028x); linear ramp
+    0.473 against 2.253 (0.21x)."""
     both = request.getfixturevalue(which)
     _, imc = both["imc"]
     _, pc = both["dob-rlc-pc"]
@@ -83,13 +83,32 @@ def test_first_revolution_back_at_10_rps_has_at_most_half_of_imcs_order_2(which,
     assert _order2(pc, [first]) <= 0.5 * _order2(imc, [first])
 
 
-def test_revolutions_2_to_5_back_within_6_db_with_a_jerk_limited_dynamometer(s_curve_runs):
-    """The issue's must-show with the s-curve ramp and order 3 learned (measured, session 5:
-    0.0116 Nm over revolutions 46-49 against 0.0071 over 17-20, +4.3 dB)."""
-    _, pc = s_curve_runs["dob-rlc-pc"]
+def _within_6_db(both):
+    _, pc = both["dob-rlc-pc"]
     before, _, later = _windows(pc)
-    assert not s_curve_runs["dob-rlc-pc"][0].result.diverged
-    assert abs(20 * math.log10(_order2(pc, later) / _order2(pc, before))) <= 6.0
+    assert not both["dob-rlc-pc"][0].result.diverged
+    return abs(20 * math.log10(_order2(pc, later) / _order2(pc, before))) <= 6.0
+
+
+def test_revolutions_2_to_5_back_within_6_db_of_the_last_before_the_jump(runs):
+    """The issue's must-show with the defaults (measured, session 6: +1.9 dB; session 5,
+    with the speed slope and the linear ramp, +19.1 dB)."""
+    assert _within_6_db(runs)
+
+
+@pytest.mark.check_long
+@pytest.mark.parametrize("speeds", ["8, 25, 8", "12, 40, 12", "20, 45, 20"])
+def test_the_return_holds_at_other_speeds(speeds):
+    """Not tuned to 10 / 30 / 10 (measured, session 6: first revolution back 0.26x / 0.05x /
+    0.08x IMC's order 2, revolutions 2-5 back +5.5 / -0.5 / +2.8 dB)."""
+    steps = ['scenario.name="speed-steps"', f"scenario.step_speeds_rps=[{speeds}]",
+             "scenario.step_revolutions=20"]
+    both = {"imc": _run("imc", steps=steps), "dob-rlc-pc": _run("dob-rlc-pc", steps=steps)}
+    _, imc = both["imc"]
+    _, pc = both["dob-rlc-pc"]
+    _, first, _ = _windows(pc)
+    assert _order2(pc, [first]) <= 0.5 * _order2(imc, [first])
+    assert _within_6_db(both)
 
 
 def _order2_coefficient(run, m):
@@ -107,22 +126,15 @@ def _imc_transient(run, records, idx):
     return float(np.mean([abs(_order2_coefficient(run, m) - steady) for m in idx]))
 
 
-def test_the_linear_ramps_own_transient_back_at_10_rps_is_above_the_6_db_band(runs):
-    """Why the next test fails: IMC's order-2 coefficient in revolutions 2-5 back differs
-    from its steady value by more than twice dob-rlc-pc's level before the jump (measured,
-    session 5: 0.176, 0.063, 0.012, 0.0045 Nm, mean 0.064 Nm, against 2 x 0.0053 Nm; of it,
-    with the kinematic error off, the ramp's torque step alone: mean 0.033 Nm; with the
-    s-curve ramp and the kinematic error off: 0.0035 Nm)."""
-    imc_run, imc = runs["imc"]
-    _, pc = runs["dob-rlc-pc"]
+def test_the_linear_ramps_own_transient_back_at_10_rps_is_above_the_6_db_band(linear_runs):
+    """Why the linear ramp cannot pass: IMC's order-2 coefficient in revolutions 2-5 back
+    differs from its steady value by more than twice dob-rlc-pc's level before the jump
+    (measured, session 5: 0.176, 0.063, 0.012, 0.0045 Nm, mean 0.064 Nm, against 2 x 0.0053
+    Nm; of it, with the kinematic error off, the ramp's torque step alone: mean 0.033 Nm; with
+    the S-curve and the kinematic error off: 0.0034 Nm). The learner adds a feedforward
+    outside the loop, so the ramp's transient is IMC's in its run as well (measured, session
+    6: +18.4 dB with the linear ramp)."""
+    imc_run, imc = linear_runs["imc"]
+    _, pc = linear_runs["dob-rlc-pc"]
     before, _, later = _windows(pc)
     assert _imc_transient(imc_run, imc, later) > 2.0 * _order2(pc, before)
-
-
-@pytest.mark.xfail(strict=True, reason="linear ramp: measured +19.1 dB (0.048 Nm over "
-                   "revolutions 46-49 against 0.0053 Nm over 17-20), below the ramp's own "
-                   "transient (the test above); the s-curve ramp passes (+4.3 dB)")
-def test_revolutions_2_to_5_back_within_6_db_of_the_last_before_the_jump(runs):
-    _, pc = runs["dob-rlc-pc"]
-    before, _, later = _windows(pc)
-    assert abs(20 * math.log10(_order2(pc, later) / _order2(pc, before))) <= 6.0

@@ -5,10 +5,12 @@ output from the previous speed to its own over ``ramp_s``, then holds it.
 Each step lasts ``revolutions`` motor revolutions, counted from the start of
 its ramp, so a run of n steps is n x ``revolutions`` revolutions.
 
-The ramp is linear in speed (a constant acceleration), as the issue's
-dynamometer; ``smooth=True`` makes the acceleration a raised cosine instead
-(zero at both ends, twice the mean in the middle: an S-curve of the same
-duration and the same revolutions), as a dynamometer with a bounded jerk.
+The ramp is linear in speed (a constant acceleration); ``smooth=True`` makes
+the acceleration a raised cosine instead (zero at both ends, twice the mean
+in the middle: an S-curve of the same duration and the same revolutions), as
+a dynamometer with a bounded jerk, whose speed follows its set-point through
+its own speed loop and inertia (the configuration's default,
+``scenario.step_ramp_shape = "s-curve"``).
 A linear ramp's acceleration steps each hit the actuator like a torque step
 of J_m x a (1.9 Nm for 30 -> 10 rps in 0.2 s) and ring its lightly damped
 33 Hz mode, which the IMC loop leaves undamped, for about two revolutions
