@@ -34,7 +34,9 @@ def test_the_steps_become_the_dynamometer_in_the_scenarios_direction():
     assert scenario_revolutions(cfg) == 14
     assert scenario_speeds_rps(cfg) == (5.0, 8.0)
     ops = scenario_load(cfg)
-    assert ops.load == "clamped" and ops.speed_range_rps == (5.0, 8.0)
+    assert ops.load == "clamped" and ops.speed_range_rps == (5.0, 8.0) and ops.speed_steps
+    constant = scenario_load(load_config(overrides=['scenario.name="constant-speed"']))
+    assert constant.load == "clamped" and not constant.speed_steps
     assert check_scenario_size(cfg) > 7 / 5 / cfg.controller.dt
 
 

@@ -10,8 +10,8 @@ revolutions 2-5 back are as good as the last ones before the jump to 30 rps.
 
 That second part holds with the defaults, for a jerk-limited dynamometer
 (``step_ramp_shape = "s-curve"``, the default) and with the schedule's speed
-slope dropped on the clamped load (the design does so: the dynamometer holds
-the speed, so a slope fitted between revolutions only fits the learning's
+slope dropped (the design does so on ``speed-steps``: the dynamometer holds
+each speed, so a slope fitted between revolutions only fits the learning's
 transient across a ramp, and, held across the jump back, it moved the map's
 weights). With the linear ramp the acceleration's step at the ramp's end is a
 torque step J_m a that rings the 33 Hz mode IMC leaves undamped; the learner
@@ -73,8 +73,8 @@ def test_records_carry_the_step_and_its_speed(runs):
 
 @pytest.mark.parametrize("which", ["runs", "linear_runs"])
 def test_first_revolution_back_at_10_rps_has_at_most_half_of_imcs_order_2(which, request):
-    """Measured (session 6): S-curve 0.0252 Nm against IMC's 0.892 (0.028x); linear ramp
-    0.473 against 2.253 (0.21x)."""
+    """Measured (session 6): S-curve 0.0253 Nm against IMC's 0.892 (0.028x); linear ramp
+    0.474 against 2.253 (0.21x)."""
     both = request.getfixturevalue(which)
     _, imc = both["imc"]
     _, pc = both["dob-rlc-pc"]
@@ -129,11 +129,11 @@ def _imc_transient(run, records, idx):
 def test_the_linear_ramps_own_transient_back_at_10_rps_is_above_the_6_db_band(linear_runs):
     """Why the linear ramp cannot pass: IMC's order-2 coefficient in revolutions 2-5 back
     differs from its steady value by more than twice dob-rlc-pc's level before the jump
-    (measured, session 5: 0.176, 0.063, 0.012, 0.0045 Nm, mean 0.064 Nm, against 2 x 0.0053
-    Nm; of it, with the kinematic error off, the ramp's torque step alone: mean 0.033 Nm; with
-    the S-curve and the kinematic error off: 0.0034 Nm). The learner adds a feedforward
-    outside the loop, so the ramp's transient is IMC's in its run as well (measured, session
-    6: +18.4 dB with the linear ramp)."""
+    (measured: 0.176, 0.063, 0.012, 0.0045 Nm, mean 0.064 Nm, against 2 x 0.0067 Nm; of it,
+    with the kinematic error off, the ramp's torque steps alone: mean 0.033 Nm; with the
+    S-curve and the kinematic error off: 0.0034 Nm). The learner adds a feedforward outside
+    the loop, so the ramp's transient is IMC's in its run as well (measured, session 6:
+    +18.4 dB with the linear ramp)."""
     imc_run, imc = linear_runs["imc"]
     _, pc = linear_runs["dob-rlc-pc"]
     before, _, later = _windows(pc)

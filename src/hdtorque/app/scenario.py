@@ -107,6 +107,7 @@ def scenario_load(config: Config, reference: Reference | None = None) -> LoadOpe
     extra = {}
     if sc.name == "speed-steps":
         extra["speed_range_rps"] = (min(sc.step_speeds_rps), max(sc.step_speeds_rps))
+        extra["speed_steps"] = True
     return operating_points(load, reference or build_reference(config),
                             speed_rps=scenario_speed_rps(config),
                             revolutions=scenario_revolutions(config),

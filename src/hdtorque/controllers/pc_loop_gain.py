@@ -81,6 +81,8 @@ class LoadOperatingPoints:
         Motor speed of the friction linearization, rev/s.
     speed_range_rps : (float, float)
         Motor speeds the run will meet, rev/s: orders left out inside it warn.
+    speed_steps : bool
+        The dynamometer steps the speed (``speed-steps``), holding each step.
     """
 
     load: str
@@ -88,6 +90,7 @@ class LoadOperatingPoints:
     load_angles_rad: tuple
     speed_rps: float
     speed_range_rps: tuple
+    speed_steps: bool = False
 
     def __post_init__(self):
         if self.load not in ("clamped", "pendulum"):
@@ -103,7 +106,7 @@ class LoadOperatingPoints:
 
 def operating_points(load: str, reference, *, speed_rps: float, revolutions: float,
                      gear_ratio: float, speed_range_rps: tuple | None = None,
-                     points: int = 16) -> LoadOperatingPoints:
+                     points: int = 16, speed_steps: bool = False) -> LoadOperatingPoints:
     """Operating points of a run: the reference torque over the load angles it travels.
 
     The motor turns ``revolutions`` times from q_m = 0 (negative direction, as
@@ -127,6 +130,8 @@ def operating_points(load: str, reference, *, speed_rps: float, revolutions: flo
         Default: 0.5x to 1.6x ``speed_rps`` (the pendulum's drift).
     points : int
         Operating points along the travel.
+    speed_steps : bool
+        The dynamometer steps the speed (clamped load only).
     """
     span = min(2 * math.pi, 2 * math.pi * (revolutions + 1) / gear_ratio)
     angles = -np.linspace(0.0, span, points, endpoint=span < 2 * math.pi)
@@ -136,7 +141,8 @@ def operating_points(load: str, reference, *, speed_rps: float, revolutions: flo
         torques = np.array([torques.mean()])
     rng = speed_range_rps or (0.5 * speed_rps, 1.6 * speed_rps)
     return LoadOperatingPoints(load, tuple(torques), tuple(angles), float(speed_rps),
-                               tuple(float(x) for x in rng))
+                               tuple(float(x) for x in rng),
+                               speed_steps=bool(speed_steps) and load == "clamped")
 
 
 def loop_plants(actuator, ops: LoadOperatingPoints, *, stiffness: float = 0.0,
@@ -358,16 +364,19 @@ def design_on_load(design, actuator, load: LoadOperatingPoints):
     a stiffness breakpoint at speeds where the segments' loop gains disagree
     (:func:`torque_feature_usable`); the returned design's settings say so.
 
-    On a clamped load the schedule's speed slope is dropped
-    (``pc_schedule_speed_rps = 0``): the dynamometer holds the speed, so two
-    revolutions of a step do not differ in speed and the only pairs that do
-    straddle a ramp, where the weights' change is the learning's transient at
+    When the dynamometer steps the speed (``load.speed_steps``) the schedule's
+    speed slope is dropped (``pc_schedule_speed_rps = 0``): it holds each speed,
+    so two revolutions of a step do not differ in speed and the only pairs that
+    do straddle a ramp, where the weights' change is the learning's transient at
     the new speed, not a speed dependence; that slope then outlives the step
-    (its least squares forget the one informative pair no faster than its
-    ridge) and, held across the next jump, moves the map's weights (measured,
-    ``speed-steps`` 8 -> 25 -> 8 rps, S-curve ramps: the first complete revolution
-    back 0.35x IMC's order 2 with the slope, 0.004x without). Across steps the
-    speed dependence is the map's (learned per bin, read at the speed reached).
+    (its least squares forget that pair's weight change as fast as its speed
+    change) and, held across the next jump, moves the map's weights (measured,
+    ``speed-steps`` S-curve ramps, revolutions 2-5 back: 10 -> 30 -> 10 rps +17.4 dB
+    with the slope, +1.9 dB without). Across steps the speed dependence is the
+    map's (learned per bin, read at the speed reached). On ``constant-speed`` the
+    slope stays (dropped there too, the online estimate no longer rescued the
+    stiffness x0.8 / inertias x1.3 plant at 12 rps, wc 125, from the nominal gain:
+    order 2 23.6 Nm against IMC's 8.3 Nm; not understood).
     """
     from ..plant.physical import ActuatorParams
 
@@ -388,7 +397,7 @@ def design_on_load(design, actuator, load: LoadOperatingPoints):
     run = (RUN_DRIFT[0] * load.speed_rps, RUN_DRIFT[1] * load.speed_rps)
     if not torque_feature_usable(act, load, table.disagree(run)):
         s = dataclasses.replace(s, pc_schedule_torque_nm=0.0)
-    if load.load == "clamped":
+    if load.speed_steps:
         s = dataclasses.replace(s, pc_schedule_speed_rps=0.0)
     return dataclasses.replace(design, settings=s, gain_speeds=speeds, gain=gain)
 
