@@ -96,11 +96,24 @@ def test_revolutions_2_to_5_back_within_6_db_of_the_last_before_the_jump(runs):
     assert _within_6_db(runs)
 
 
+#: Where the return misses (measured, session 6, first revolution back / revolutions 2-5):
+#: back to 30 rps after 10, 0.013x / +20.1 dB, and back to 15 rps after 50, 0.064x / +28.5 dB.
+#: There IMC's own order-2 transient in revolutions 2-5 back, from the ripple sweeping through
+#: the 33 Hz mode in the ramp (the kinematic error off: 0.002 / 0.021 Nm), is 0.116 / 0.468 Nm
+#: against the band's 2 x 0.006 / 2 x 0.014 Nm; the learner halves it at 30 rps, and its
+#: second revolution back is worse than its first (0.120 against 0.033 Nm): the update after
+#: the first learns a transient that has decayed by the next.
+MISSES = pytest.mark.xfail(strict=True, reason="the ripple's sweep through the 33 Hz mode "
+                           "leaves IMC's transient above the band (see MISSES)")
+
+
 @pytest.mark.check_long
-@pytest.mark.parametrize("speeds", ["8, 25, 8", "12, 40, 12", "20, 45, 20"])
+@pytest.mark.parametrize("speeds", ["8, 25, 8", "12, 40, 12", "20, 45, 20", "5, 15, 5",
+                                    pytest.param("30, 10, 30", marks=MISSES),
+                                    pytest.param("15, 50, 15", marks=MISSES)])
 def test_the_return_holds_at_other_speeds(speeds):
     """Not tuned to 10 / 30 / 10 (measured, session 6: first revolution back 0.26x / 0.05x /
-    0.08x IMC's order 2, revolutions 2-5 back +5.5 / -0.5 / +2.8 dB)."""
+    0.08x / 0.06x IMC's order 2, revolutions 2-5 back +5.5 / -0.5 / +2.8 / -2.8 dB)."""
     steps = ['scenario.name="speed-steps"', f"scenario.step_speeds_rps=[{speeds}]",
              "scenario.step_revolutions=20"]
     both = {"imc": _run("imc", steps=steps), "dob-rlc-pc": _run("dob-rlc-pc", steps=steps)}
