@@ -80,21 +80,26 @@ def _setup(name, **settings):
 
 
 def _weight_block(ctrl, direction=0.0):
-    """The learned weights (or the table); for a table, the one of ``direction`` (+1, -1).
+    """The learned weights (or the table); for a store per direction of rotation, the one of
+    ``direction`` (+1, -1).
 
     A table store keeps one table per direction of rotation (``table`` for the
-    direction of ``S_TABLE_DIR``, ``table_other``): ``direction`` 0 gives the
-    one in use.
+    direction of ``S_TABLE_DIR``, ``table_other``), and so do the Fourier weights of
+    a kind with ``I_DIRW`` (``weights``, ``weights_other``): ``direction`` 0 gives
+    the one in use.
     """
     from hdtorque.controllers import layout
 
     s = ctrl.learned_state()
     ints = ctrl.program.ints
+    other = direction * s[layout.S_TABLE_DIR] < 0.0
     if registry.kind(ctrl.program.name).stages.store == "table":
-        name = "table" if direction * s[layout.S_TABLE_DIR] >= 0.0 else "table_other"
+        name = "table_other" if other else "table"
         off = getattr(layout, f"off_{name}")(ints)
         return s[off:off + layout.len_table(ints)].copy()
-    return s[layout.off_weights(ints):layout.off_weights(ints) + layout.len_weights(ints)].copy()
+    name = "weights_other" if other and ints[layout.I_DIRW] else "weights"
+    off = getattr(layout, f"off_{name}")(ints)
+    return s[off:off + layout.len_weights(ints)].copy()
 
 
 #: A learner is given time to converge before the fault: at least ``warm_revolutions``, then

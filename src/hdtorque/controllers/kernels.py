@@ -49,6 +49,7 @@ from .layout import (
     F_QU,
     F_QY,
     I_CONTINUOUS,
+    I_DIRW,
     I_DOB,
     I_LEAD,
     I_NGRID,
@@ -73,6 +74,8 @@ from .layout import (
     S_CELL,
     S_ENTRY,
     S_ENTRY_VALID,
+    S_EST_HAVE,
+    S_HALF_N,
     S_HOLD_D,
     S_INIT,
     S_LAST_SPEED,
@@ -82,8 +85,12 @@ from .layout import (
     S_NUPD,
     S_PREV_SPEED,
     S_QPREV,
+    S_R11,
+    S_R12,
+    S_R22,
     S_RAMP,
     S_SCHED_HAVE,
+    S_SCHED_SIGN,
     S_SPEED_EST,
     S_TABLE_BLEND,
     S_TABLE_DIR,
@@ -101,11 +108,14 @@ from .layout import (
     W_VALID,
     W_Y,
     W_YM,
+    len_sched_torque_cross,
     off_alpha,
     off_gain_im,
     off_gain_re,
     off_gain_speeds,
     off_orders,
+    off_sched_speed_slopes,
+    off_sched_torque_cross,
     off_table,
     off_table_angle,
     off_table_other,
@@ -114,6 +124,8 @@ from .layout import (
     off_table_steady,
     off_weight_acc,
     off_weights,
+    off_weights_other,
+    off_weights_steady,
 )
 from .map_kernel import map_bin_width, map_lookup, map_store
 from .schedule_kernel import (
@@ -540,6 +552,99 @@ def _table_direction(pf, pi, s, signed):
 
 
 @nb.njit(cache=True, inline="always")
+def _steady(speed, prev):
+    """True when a revolution at ``speed`` ran at a steady speed: within
+    :data:`TABLE_MAX_DSPEED` of the one before (``prev``), in the same direction."""
+    return prev * speed > 0.0 and abs(speed - prev) <= TABLE_MAX_DSPEED * abs(prev)
+
+
+@nb.njit(cache=True, inline="always")
+def _settled(s, speed, prev):
+    """After a change of direction: True when the revolution just completed ran at a steady
+    speed, :func:`_steady` or its two halves within :data:`TABLE_MAX_DSPEED` of each other
+    (``S_HALF_N``: the first revolution at the new speed after the acceleration, which the
+    one before it does not match, is learned)."""
+    n = s[S_NSAMP]
+    half = s[S_HALF_N]
+    return _steady(speed, prev) or (half > 0.0
+                                    and abs(n - 2.0 * half) <= 0.5 * TABLE_MAX_DSPEED * n)
+
+
+#: per-direction Fourier weights (``I_DIRW``): motor angle travelled back against the
+#: weights' direction that is a change of direction, rad
+DIRW_TURN_RAD = TWO_PI / 64.0
+
+
+@nb.njit(**COLD)  # per revolution
+def _weights_steady(pi, s, speed, prev):
+    """After a revolution's update (``I_DIRW``): ``weights_steady`` <- ``weights`` when the
+    revolution was at a steady speed (the first one too; ``S_TABLE_DIR`` is set then), as
+    :func:`_table_steady` does for a table."""
+    if s[S_TABLE_DIR] == 0.0:
+        s[S_TABLE_DIR] = 1.0 if speed > 0.0 else -1.0
+        s[S_TABLE_TURN] = 0.0
+    elif not _steady(speed, prev):
+        return
+    w = off_weights(pi)
+    st = off_weights_steady(pi)
+    for k in range(2 * pi[I_NORD]):
+        s[st + k] = s[w + k]
+
+
+@nb.njit(**HOT)
+def _weights_direction(pi, s, signed):
+    """One set of Fourier weights per direction of rotation (``I_DIRW``: ``dob-rlc-pc``).
+
+    The drive's response to the angle-periodic ripple differs with the
+    direction (its phase and the damping's part change sign with the speed): the
+    converged weights of the two directions differ (by 17 % at 11.4 rev/s on the
+    built-in actuator). As for the tables (:func:`_table_direction`): when the
+    motor angle came back :data:`DIRW_TURN_RAD` from the furthest it reached
+    along the weights' direction, the other direction's weights come into use
+    (the first time: this direction's, the same angle-periodic disturbance), this
+    direction's last steady ones (``weights_steady``: the revolutions that
+    slowed down before the turn learned the deceleration's torque) are kept in
+    ``weights_other``, the schedule's slopes restart (fitted across the
+    slowing revolutions they would scale the weights through zero speed) and
+    the revolution in progress and those until one at a steady speed
+    (``S_TABLE_SETTLE``) are not learned; the speed map stays as it is (it
+    belongs to one direction and is cleared by its first write in the other).
+    """
+    have = s[S_TABLE_DIR]
+    if have == 0.0:
+        return
+    back = max(s[S_TABLE_TURN] - signed if have > 0.0 else s[S_TABLE_TURN] + signed, 0.0)
+    s[S_TABLE_TURN] = back
+    if not back > DIRW_TURN_RAD:
+        return
+    n2 = 2 * pi[I_NORD]
+    w = off_weights(pi)
+    oth = off_weights_other(pi)
+    st = off_weights_steady(pi)
+    if abs(have) < 1.5:  # the other direction never learned: this one's weights
+        for k in range(n2):
+            s[oth + k] = s[st + k]
+    for k in range(n2):  # this direction's steady weights kept, the other's in use
+        s[w + k] = s[oth + k]
+        s[oth + k] = s[st + k]
+        s[st + k] = s[w + k]
+    if pi[I_SCHED]:  # the slopes restart (as schedule_update does on a change of sign)
+        so = off_sched_speed_slopes(pi)
+        for k in range(off_sched_torque_cross(pi) + len_sched_torque_cross(pi) - so):
+            s[so + k] = 0.0
+        s[S_SCHED_HAVE] = 0.0
+        s[S_R11] = 0.0
+        s[S_R12] = 0.0
+        s[S_R22] = 0.0
+        s[S_SCHED_SIGN] = 0.0
+    s[S_EST_HAVE] = 0.0  # the online estimate pairs no revolution across the turn
+    s[S_TABLE_DIR] = -2.0 if have > 0.0 else 2.0
+    s[S_TABLE_TURN] = 0.0
+    s[S_TABLE_SETTLE] = 1.0  # nor those until the speed is steady again
+    s[S_ENTRY_VALID] = 0.0  # the revolution in progress is not learned
+
+
+@nb.njit(cache=True, inline="always")
 def _table_reset_acc(pi, s):
     n = pi[I_NGRID]
     sig = off_table_signal(pi)
@@ -626,6 +731,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         if s[S_TABLE_BLEND] > 0.0:  # the resume's ramp time
             s[S_TABLE_BLEND] = max(s[S_TABLE_BLEND] - pf[P_RAMP_IN_STEP], 0.0)
         _table_direction(pf, pi, s, q - s[S_QPREV])
+    elif pi[I_DIRW]:
+        _weights_direction(pi, s, q - s[S_QPREV])
     dq = abs(q - s[S_QPREV])
     dt = pf[P_DT]
     steps = gap + 1.0  # samples since the last valid one
@@ -662,6 +769,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         _table_accumulate(pi, s, sig, q, dq)
     s[S_ACC_LEN] += dq
     s[S_NSAMP] += steps
+    if s[S_HALF_N] == 0.0 and s[S_ACC_LEN] >= math.pi:
+        s[S_HALF_N] = s[S_NSAMP]
     signed = q - s[S_QPREV]
     s[S_QPREV] = q
     cell = math.floor(q / TWO_PI)
@@ -677,19 +786,28 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         s[S_LAST_SPEED] = speed
         if store == STORE_FOURIER and per_revolution and s[S_MAP_JUMP] > 1.5:
             _map_jumped(pf, pi, s)
-        elif store == STORE_FOURIER and per_revolution:
+        elif store == STORE_FOURIER and per_revolution and not (
+                pi[I_DIRW] and s[S_TABLE_SETTLE] != 0.0 and not _settled(s, speed,
+                                                                         s[S_PREV_SPEED])):
+            s[S_TABLE_SETTLE] = 0.0
             _fourier_update(pf, pi, s, speed)
             if pi[I_SCHED]:
                 schedule_update(pf, pi, s, speed)
             _map_step(pf, pi, s, speed)
+            if pi[I_DIRW]:
+                _weights_steady(pi, s, speed, s[S_PREV_SPEED])
+        elif store == STORE_FOURIER and per_revolution:
+            # after a reversal, not learned until the speed is steady again (the DOB's signal
+            # holds the acceleration's torque); the weights hold for this speed
+            s[S_MAP_SPEED] = abs(speed)
+            s[S_MAP_JUMP] = 0.0
         elif store == STORE_TABLE:
             # the lead looks ahead along the direction of rotation
             lead = pi[I_LEAD] if speed > 0.0 else -pi[I_LEAD]
             prev = s[S_PREV_SPEED]
             # after a reversal, not learned until the speed is steady again (the DOB's signal
             # holds the acceleration's torque, not a function of the angle)
-            if s[S_TABLE_SETTLE] == 0.0 or (prev * speed > 0.0 and abs(speed - prev)
-                                            <= TABLE_MAX_DSPEED * abs(prev)):
+            if s[S_TABLE_SETTLE] == 0.0 or _settled(s, speed, prev):
                 s[S_TABLE_SETTLE] = 0.0
                 _table_update(pf, pi, s, pf[P_GAIN], lead)
                 _table_steady(pi, s, speed, prev)
@@ -708,6 +826,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     s[S_ACC_V] = 0.0
     s[S_ACC_R] = 0.0
     s[S_NSAMP] = 0.0
+    s[S_HALF_N] = 0.0
     work[W_EVENT] = float(event)
     return event
 

@@ -31,6 +31,7 @@ __all__ = [
     "I_NX",
     "I_ONLINE",
     "I_NEST",
+    "I_DIRW",
     "N_INTS",
     "P_DT",
     "P_GAIN",
@@ -122,6 +123,7 @@ __all__ = [
     "S_TABLE_TURN",
     "S_TABLE_SETTLE",
     "S_TABLE_BLEND",
+    "S_HALF_N",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -156,6 +158,10 @@ __all__ = [
     "len_weights",
     "off_weight_acc",
     "len_weight_acc",
+    "off_weights_other",
+    "len_weights_other",
+    "off_weights_steady",
+    "len_weights_steady",
     "off_table",
     "len_table",
     "off_table_signal",
@@ -244,6 +250,8 @@ I_NX = 12
 I_ONLINE = 13
 #: speed bins of the online loop-gain estimate (NMAP, at least 1; 0: off)
 I_NEST = 14
+#: 1: Fourier weights kept per direction of rotation (weights_other, weights_steady; the kinds whose map and schedule follow the signed speed)
+I_DIRW = 15
 #: length of the fixed part of ints
 N_INTS = 16
 
@@ -422,14 +430,16 @@ S_VALID_DQ = 48
 S_MAP_SPEED = 49
 #: speed map: 1 when the speed left the live weights' bin in this revolution (a jump: nothing stored), 2 when the weights were then read from the map (nothing updated, the schedule's slopes held)
 S_MAP_JUMP = 50
-#: table store: direction of rotation the table holds, +-1 (table_other not learned yet) or +-2 (table_other learned in the other direction); 0: none yet
+#: table store (and DIRW weights): direction of rotation the table (the weights) holds, +-1 (table_other, weights_other not learned yet) or +-2 (learned in the other direction); 0: none yet
 S_TABLE_DIR = 51
-#: table store: motor angle travelled back against the table's direction from the furthest point reached, rad (one cell: a change of direction)
+#: table store (and DIRW weights): motor angle travelled back against that direction from the furthest point reached, rad (one table cell, for weights DIRW_TURN_RAD: a change of direction)
 S_TABLE_TURN = 52
-#: table store: 1 after a change of direction until a revolution at a steady speed: the revolutions before it are not learned
+#: table store (and DIRW weights): 1 after a change of direction until a revolution at a steady speed: the revolutions before it are not learned
 S_TABLE_SETTLE = 53
 #: table store: phase left, in [0, 1], of the raised-cosine blend from table_other to table after a change of direction (0: none)
 S_TABLE_BLEND = 54
+#: samples of the current revolution when it had travelled half a revolution (0: not yet)
+S_HALF_N = 55
 #: length of the fixed part of state
 N_FIXED_STATES = 56
 
@@ -579,9 +589,33 @@ def len_weight_acc(pi):
 
 
 @nb.njit(cache=True, inline="always")
+def off_weights_other(pi):
+    """Start of weights_other in state: the weights of the other direction of rotation, Nm."""
+    return N_FIXED_STATES + 4 * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_weights_other(pi):
+    """Length of weights_other in state (DIRW*2*NORD)."""
+    return 2 * pi[I_DIRW] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def off_weights_steady(pi):
+    """Start of weights_steady in state: the weights after their last revolution at a steady speed (kept as this direction's on a reversal), Nm."""
+    return N_FIXED_STATES + 4 * pi[I_NORD] + 2 * pi[I_DIRW] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_weights_steady(pi):
+    """Length of weights_steady in state (DIRW*2*NORD)."""
+    return 2 * pi[I_DIRW] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
 def off_table(pi):
     """Start of table in state: angle table of the learned feedforward, Nm."""
-    return N_FIXED_STATES + 4 * pi[I_NORD]
+    return N_FIXED_STATES + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -593,7 +627,7 @@ def len_table(pi):
 @nb.njit(cache=True, inline="always")
 def off_table_signal(pi):
     """Start of table_signal in state: accumulated signal |dq| per cell."""
-    return N_FIXED_STATES + pi[I_NGRID] + 4 * pi[I_NORD]
+    return N_FIXED_STATES + pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -605,7 +639,7 @@ def len_table_signal(pi):
 @nb.njit(cache=True, inline="always")
 def off_table_angle(pi):
     """Start of table_angle in state: accumulated angle |dq| per cell, rad."""
-    return N_FIXED_STATES + 2 * pi[I_NGRID] + 4 * pi[I_NORD]
+    return N_FIXED_STATES + 2 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -617,7 +651,7 @@ def len_table_angle(pi):
 @nb.njit(cache=True, inline="always")
 def off_table_scratch(pi):
     """Start of table_scratch in state: scratch row of the alpha convolution."""
-    return N_FIXED_STATES + 3 * pi[I_NGRID] + 4 * pi[I_NORD]
+    return N_FIXED_STATES + 3 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -629,7 +663,7 @@ def len_table_scratch(pi):
 @nb.njit(cache=True, inline="always")
 def off_table_other(pi):
     """Start of table_other in state: the angle table of the other direction of rotation, Nm."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + 4 * pi[I_NORD]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -641,7 +675,7 @@ def len_table_other(pi):
 @nb.njit(cache=True, inline="always")
 def off_table_steady(pi):
     """Start of table_steady in state: the table after its last revolution at a steady speed (kept as this direction's on a reversal), Nm."""
-    return N_FIXED_STATES + 5 * pi[I_NGRID] + 4 * pi[I_NORD]
+    return N_FIXED_STATES + 5 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -653,7 +687,7 @@ def len_table_steady(pi):
 @nb.njit(cache=True, inline="always")
 def off_map_weights(pi):
     """Start of map_weights in state: speed map: 2M weights per bin."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + 4 * pi[I_NORD]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -665,7 +699,7 @@ def len_map_weights(pi):
 @nb.njit(cache=True, inline="always")
 def off_map_flags(pi):
     """Start of map_flags in state: speed map: 1 where a bin holds weights."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -677,7 +711,7 @@ def len_map_flags(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_speed_slopes(pi):
     """Start of sched_speed_slopes in state: schedule: speed slopes b_v."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -689,7 +723,7 @@ def len_sched_speed_slopes(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_torque_slopes(pi):
     """Start of sched_torque_slopes in state: schedule: torque slopes b_x."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -701,7 +735,7 @@ def len_sched_torque_slopes(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_targets(pi):
     """Start of sched_targets in state: schedule: last revolution's target."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -713,7 +747,7 @@ def len_sched_targets(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_speed_cross(pi):
     """Start of sched_speed_cross in state: schedule: cross terms of b_v's LSQ."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 6 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 6 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -725,7 +759,7 @@ def len_sched_speed_cross(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_torque_cross(pi):
     """Start of sched_torque_cross in state: schedule: cross terms of b_x's LSQ."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 8 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 8 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -737,7 +771,7 @@ def len_sched_torque_cross(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_gain(pi):
     """Start of est_gain in state: online gain: estimated learning-loop gain K G per (bin, order), re/im."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -749,7 +783,7 @@ def len_est_gain(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_cov(pi):
     """Start of est_cov in state: online gain: RLS covariance per (bin, order), 1/Nm^2."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -761,7 +795,7 @@ def len_est_cov(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_conf(pi):
     """Start of est_conf in state: online gain: 1 once confident (latched), per (bin, order)."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 3 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -773,7 +807,7 @@ def len_est_conf(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_prev(pi):
     """Start of est_prev in state: online gain: last revolution's theta and applied weights per order, re/im."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -785,7 +819,7 @@ def len_est_prev(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_prev(pi):
     """Start of sup_prev in state: supervisor: compensation error of the last revolution."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -797,7 +831,7 @@ def len_sup_prev(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_count(pi):
     """Start of sup_count in state: supervisor: consecutive bad revolutions."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -809,7 +843,7 @@ def len_sup_count(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_gain(pi):
     """Start of sup_gain in state: supervisor: factor on the learning gain (1, 1/2, 0)."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -821,7 +855,7 @@ def len_sup_gain(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_events(pi):
     """Start of sup_events in state: supervisor: (revolution, unit, action) of each event (at most two per unit)."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
 
 
 @nb.njit(cache=True, inline="always")
@@ -833,4 +867,4 @@ def len_sup_events(pi):
 @nb.njit(cache=True, inline="always")
 def state_size(pi):
     """Length of the state array of a program with these ints."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]

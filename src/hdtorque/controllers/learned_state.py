@@ -45,8 +45,8 @@ _FIELDS = ("kind", "dt", "orders", "q_do", "gains", "table_cells", "map_bins", "
            "bound")
 
 
-_STATE_BLOCKS = ("weights", "weight_acc", "table", "table_signal", "table_angle",
-                 "table_scratch", "table_other", "table_steady",
+_STATE_BLOCKS = ("weights", "weight_acc", "weights_other", "weights_steady", "table",
+                 "table_signal", "table_angle", "table_scratch", "table_other", "table_steady",
                  "map_weights", "map_flags", "sched_speed_slopes",
                  "sched_torque_slopes", "sched_targets", "sched_speed_cross",
                  "sched_torque_cross")
@@ -285,7 +285,8 @@ def _check_bounds(where, state, program) -> None:
     pf, pi = program.floats, program.ints
     wmax = float(pf[L.P_WMAX]) * (1 + _BOUND_TOL)
     pairs = []  # (cos, sin) pairs bounded by the kernels: weights, map, schedule slopes
-    for name in ("weights", "map_weights", "sched_speed_slopes", "sched_torque_slopes"):
+    for name in ("weights", "weights_other", "weights_steady", "map_weights",
+                 "sched_speed_slopes", "sched_torque_slopes"):
         start, n = _block(name, pi)
         pairs += list(range(start, start + n, 2))
     for i in pairs:
@@ -294,7 +295,7 @@ def _check_bounds(where, state, program) -> None:
             raise DataError(f"{where}: {_entry(program, i)} must be within the bound "
                             f"{pf[L.P_WMAX]:g} Nm, got a component of {mag:.4g} Nm")
     toff, n = _block("table", pi)
-    if n:
+    if n or pi[L.I_DIRW]:  # a store per direction of rotation
         if float(state[L.S_TABLE_DIR]) not in (-2.0, -1.0, 0.0, 1.0, 2.0):
             raise DataError(f"{where}: {_entry(program, L.S_TABLE_DIR)} must be -2, -1, 0, 1 "
                             f"or 2, got {float(state[L.S_TABLE_DIR]):g}")

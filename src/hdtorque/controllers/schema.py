@@ -84,6 +84,8 @@ INTS = FixedArray("ints", "I_", "N_INTS", 16, (
     ("NX", "state length of each filter of the bank (its padded order)"),
     ("ONLINE", "1: the learning-loop gain per order is estimated online (gain_est_kernel)"),
     ("NEST", "speed bins of the online loop-gain estimate (NMAP, at least 1; 0: off)"),
+    ("DIRW", "1: Fourier weights kept per direction of rotation (weights_other, "
+             "weights_steady; the kinds whose map and schedule follow the signed speed)"),
 ))
 
 FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 40, (
@@ -184,15 +186,19 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 56, (
     ("MAP_JUMP", "speed map: 1 when the speed left the live weights' bin in this revolution "
                  "(a jump: nothing stored), 2 when the weights were then read from the map "
                  "(nothing updated, the schedule's slopes held)"),
-    ("TABLE_DIR", "table store: direction of rotation the table holds, +-1 (table_other "
-                  "not learned yet) or +-2 (table_other learned in the other direction); 0: "
-                  "none yet"),
-    ("TABLE_TURN", "table store: motor angle travelled back against the table's direction "
-                   "from the furthest point reached, rad (one cell: a change of direction)"),
-    ("TABLE_SETTLE", "table store: 1 after a change of direction until a revolution at a "
-                     "steady speed: the revolutions before it are not learned"),
+    ("TABLE_DIR", "table store (and DIRW weights): direction of rotation the table (the "
+                  "weights) holds, +-1 (table_other, weights_other not learned yet) or +-2 "
+                  "(learned in the other direction); 0: none yet"),
+    ("TABLE_TURN", "table store (and DIRW weights): motor angle travelled back against that "
+                   "direction from the furthest point reached, rad (one table cell, for "
+                   "weights DIRW_TURN_RAD: a change of direction)"),
+    ("TABLE_SETTLE", "table store (and DIRW weights): 1 after a change of direction until a "
+                     "revolution at a steady speed: the revolutions before it are not "
+                     "learned"),
     ("TABLE_BLEND", "table store: phase left, in [0, 1], of the raised-cosine blend from "
                     "table_other to table after a change of direction (0: none)"),
+    ("HALF_N", "samples of the current revolution when it had travelled half a revolution "
+               "(0: not yet)"),
 ))
 
 WORK = FixedArray("work", "W_", "N_WORK", 16, (
@@ -233,6 +239,11 @@ BLOCKS = (
                                        "(I - A)^-1 B"),
     Block("state", "weights", "2*NORD", "learned cos/sin weights per order, Nm"),
     Block("state", "weight_acc", "2*NORD", "their accumulators over the revolution, eq. (12)"),
+    Block("state", "weights_other", "DIRW*2*NORD", "the weights of the other direction of "
+                                                   "rotation, Nm"),
+    Block("state", "weights_steady", "DIRW*2*NORD", "the weights after their last revolution at "
+                                                    "a steady speed (kept as this direction's "
+                                                    "on a reversal), Nm"),
     Block("state", "table", "NGRID", "angle table of the learned feedforward, Nm"),
     Block("state", "table_signal", "NGRID", "accumulated signal |dq| per cell"),
     Block("state", "table_angle", "NGRID", "accumulated angle |dq| per cell, rad"),

@@ -1191,6 +1191,28 @@ static void hdt__map_step(hdt_controller *c, hdt_real speed)
 }
 #endif
 
+#if HDT_SAFE_RUNTIME && (HDT__TABLE || (HDT_DIRW && HDT__FOURIER && HDT__PER_REVOLUTION))
+/* kernels.py: TABLE_MAX_DSPEED, _steady, _settled. A revolution ran at a steady speed when it
+ * is within HDT__TABLE_MAX_DSPEED of the one before, in the same direction; after a change of
+ * direction it is learned again when steady or when its two halves (S_HALF_N) ran within
+ * HDT__TABLE_MAX_DSPEED of each other. */
+#define HDT__TABLE_MAX_DSPEED R(0.05)
+static int hdt__steady(hdt_real speed, hdt_real prev)
+{
+    return prev * speed > R(0.0)
+           && HDT__FABS(speed - prev) <= HDT__TABLE_MAX_DSPEED * HDT__FABS(prev);
+}
+
+static int hdt__settled(const hdt_controller *c, hdt_real speed, hdt_real prev)
+{
+    hdt_real n = S[HDT_S_NSAMP];
+    hdt_real half = S[HDT_S_HALF_N];
+    return hdt__steady(speed, prev)
+           || (half > R(0.0)
+               && HDT__FABS(n - R(2.0) * half) <= R(0.5) * HDT__TABLE_MAX_DSPEED * n);
+}
+#endif
+
 #if HDT__TABLE
 static int hdt__mod(int a, int n)
 {
@@ -1271,7 +1293,6 @@ static void hdt__table_update(hdt_controller *c, hdt_real gain, int lead)
 /* kernels.py: _table_steady. After a revolution's update: table_steady <- table when the
  * revolution was at a steady speed, within HDT__TABLE_MAX_DSPEED of the one before (the first
  * one too; S_TABLE_DIR set then): on a reversal the direction's table kept is this snapshot. */
-#define HDT__TABLE_MAX_DSPEED R(0.05)
 static void hdt__table_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
 {
     int j;
@@ -1334,6 +1355,79 @@ static void hdt__table_direction(hdt_controller *c, hdt_real signed_dq)
     S[HDT_S_ENTRY_VALID] = R(0.0);  /* the revolution in progress is not learned */
 }
 #endif
+#endif
+
+#if HDT_SAFE_RUNTIME && HDT_DIRW && HDT__FOURIER && HDT__PER_REVOLUTION
+/* kernels.py: _weights_steady. After a revolution's update: weights_steady <- weights when the
+ * revolution was at a steady speed (the first one too; S_TABLE_DIR set then). */
+static void hdt__weights_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
+{
+    int k;
+    if (S[HDT_S_TABLE_DIR] == R(0.0)) {
+        S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
+        S[HDT_S_TABLE_TURN] = R(0.0);
+    } else if (!hdt__steady(speed, prev)) {
+        return;
+    }
+    for (k = 0; k < 2 * HDT_NORD; ++k) {
+        S[HDT_OFF_WEIGHTS_STEADY + k] = S[HDT_OFF_WEIGHTS + k];
+    }
+}
+
+/* kernels.py: DIRW_TURN_RAD, _weights_direction. One set of Fourier weights per direction of
+ * rotation: when the motor angle came back HDT__DIRW_TURN_RAD from the furthest it reached along
+ * the weights' direction, weights and weights_other are exchanged, this direction's weights kept
+ * being its last steady ones (weights_steady; the first time weights_other is that one), the
+ * schedule's slopes restart and the revolution in progress and those until one at a steady
+ * speed (S_TABLE_SETTLE) are not learned. */
+#define HDT__DIRW_TURN_RAD (HDT__TWO_PI / R(64.0))
+static void hdt__weights_direction(hdt_controller *c, hdt_real signed_dq)
+{
+    const int n2 = 2 * HDT_NORD;
+    const int w = HDT_OFF_WEIGHTS;
+    const int oth = HDT_OFF_WEIGHTS_OTHER;
+    const int st = HDT_OFF_WEIGHTS_STEADY;
+    hdt_real have = S[HDT_S_TABLE_DIR];
+    hdt_real back;
+    int k;
+    if (have == R(0.0)) {
+        return;
+    }
+    back = have > R(0.0) ? S[HDT_S_TABLE_TURN] - signed_dq : S[HDT_S_TABLE_TURN] + signed_dq;
+    back = back > R(0.0) ? back : R(0.0);
+    S[HDT_S_TABLE_TURN] = back;
+    if (!(back > HDT__DIRW_TURN_RAD)) {
+        return;
+    }
+    if (HDT__FABS(have) < R(1.5)) { /* the other direction never learned: this one's weights */
+        for (k = 0; k < n2; ++k) {
+            S[oth + k] = S[st + k];
+        }
+    }
+    for (k = 0; k < n2; ++k) { /* this direction's steady weights kept, the other's in use */
+        S[w + k] = S[oth + k];
+        S[oth + k] = S[st + k];
+        S[st + k] = S[w + k];
+    }
+#if HDT_SCHED
+    { /* the slopes restart (as schedule_update does on a change of sign) */
+        const int so = HDT_OFF_SCHED_SPEED_SLOPES;
+        for (k = 0; k < HDT_OFF_SCHED_TORQUE_CROSS + HDT_LEN_SCHED_TORQUE_CROSS - so; ++k) {
+            S[so + k] = R(0.0);
+        }
+        S[HDT_S_SCHED_HAVE] = R(0.0);
+        S[HDT_S_R11] = R(0.0);
+        S[HDT_S_R12] = R(0.0);
+        S[HDT_S_R22] = R(0.0);
+        S[HDT_S_SCHED_SIGN] = R(0.0);
+    }
+#endif
+    S[HDT_S_EST_HAVE] = R(0.0); /* the online estimate pairs no revolution across the turn */
+    S[HDT_S_TABLE_DIR] = have > R(0.0) ? R(-2.0) : R(2.0);
+    S[HDT_S_TABLE_TURN] = R(0.0);
+    S[HDT_S_TABLE_SETTLE] = R(1.0); /* nor those until the speed is steady again */
+    S[HDT_S_ENTRY_VALID] = R(0.0);  /* the revolution in progress is not learned */
+}
 #endif
 
 /* kernels.py: controller_update. The stages compiled in are the program's flags
@@ -1452,6 +1546,8 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
         S[HDT_S_TABLE_BLEND] = S[HDT_S_TABLE_BLEND] > R(0.0) ? S[HDT_S_TABLE_BLEND] : R(0.0);
     }
     hdt__table_direction(c, signed_dq);
+#elif HDT_SAFE_RUNTIME && HDT_DIRW && HDT__FOURIER && HDT__PER_REVOLUTION
+    hdt__weights_direction(c, signed_dq);
 #endif
     dt = PF[HDT_P_DT];
 #if HDT_SIGNAL == HDT_SIGNAL_DHAT
@@ -1500,6 +1596,9 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #endif
     S[HDT_S_ACC_LEN] += dq;
     S[HDT_S_NSAMP] += gap + R(1.0);
+    if (S[HDT_S_HALF_N] == R(0.0) && S[HDT_S_ACC_LEN] >= HDT__PI) {
+        S[HDT_S_HALF_N] = S[HDT_S_NSAMP];
+    }
     S[HDT_S_QPREV] = q;
 #if HDT_WRAPPED_ANGLE
     prev_cell = c->cell;
@@ -1532,7 +1631,18 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
             hdt__map_jumped(c);
         } else
 #endif
+#if HDT_SAFE_RUNTIME && HDT_DIRW
+        if (S[HDT_S_TABLE_SETTLE] != R(0.0) && !hdt__settled(c, speed, S[HDT_S_PREV_SPEED])) {
+            /* after a reversal, not learned until the speed is steady again; the weights hold
+             * for this speed */
+            S[HDT_S_MAP_SPEED] = HDT__FABS(speed);
+            S[HDT_S_MAP_JUMP] = R(0.0);
+        } else
+#endif
         {
+#if HDT_SAFE_RUNTIME
+            S[HDT_S_TABLE_SETTLE] = R(0.0);
+#endif
             hdt__fourier_update(c, speed);
 #if HDT_SCHED
             hdt__schedule_update(c, speed);
@@ -1540,15 +1650,15 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #if HDT_NMAP > 0
             hdt__map_step(c, speed);
 #endif
+#if HDT_SAFE_RUNTIME && HDT_DIRW
+            hdt__weights_steady(c, speed, S[HDT_S_PREV_SPEED]);
+#endif
         }
 #elif HDT__TABLE
         /* the lead looks ahead along the direction of rotation */
 #if HDT_SAFE_RUNTIME
         /* after a reversal, not learned until the speed is steady again */
-        if (S[HDT_S_TABLE_SETTLE] == R(0.0)
-            || (S[HDT_S_PREV_SPEED] * speed > R(0.0)
-                && HDT__FABS(speed - S[HDT_S_PREV_SPEED])
-                   <= HDT__TABLE_MAX_DSPEED * HDT__FABS(S[HDT_S_PREV_SPEED]))) {
+        if (S[HDT_S_TABLE_SETTLE] == R(0.0) || hdt__settled(c, speed, S[HDT_S_PREV_SPEED])) {
             S[HDT_S_TABLE_SETTLE] = R(0.0);
             hdt__table_update(c, PF[HDT_P_GAIN], speed > R(0.0) ? HDT_LEAD : -HDT_LEAD);
             hdt__table_steady(c, speed, S[HDT_S_PREV_SPEED]);
@@ -1586,6 +1696,7 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     S[HDT_S_ACC_V] = R(0.0);
     S[HDT_S_ACC_R] = R(0.0);
     S[HDT_S_NSAMP] = R(0.0);
+    S[HDT_S_HALF_N] = R(0.0);
     W[HDT_W_EVENT] = (hdt_real)event;
     return event;
 #endif
