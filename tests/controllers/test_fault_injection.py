@@ -13,6 +13,8 @@ direction's last table at a steady speed). ``make test`` runs a short set;
 1e6 closed-loop steps in total.
 """
 
+import functools
+
 import pytest
 from faults import FAULTS, run_fault, run_second_reversal
 
@@ -83,30 +85,50 @@ def test_fault_is_survived(name, fault):
     _check(name, fault, out)
 
 
-@pytest.mark.parametrize("name", [n for n in registry.names()
-                                  if registry.kind(n).stages.store == "table"])
-def test_reversal_keeps_each_direction_table(name):
-    """A first reversal: the table of the direction before it is kept (within 10 %; it is the
-    direction's last steady table), the other direction's starts as its mirror."""
-    fault = next(f for f in FAULTS if f.name == "reversal")
-    out = run_fault(name, fault, warm_revolutions=12)
+def _per_direction(name) -> bool:
+    return registry.kind(name).stages.per_direction
+
+
+@functools.lru_cache(maxsize=None)
+def _reversal(name):
+    return run_fault(name, next(f for f in FAULTS if f.name == "reversal"), warm_revolutions=12)
+
+
+@pytest.mark.parametrize("name", [n for n in registry.names() if _per_direction(n)])
+def test_reversal_keeps_each_direction_store(name):
+    """A first reversal: the store (table, dob-rlc-pc's weights) of the direction before it is
+    kept (within 10 %; it is the direction's last steady one), the other direction's starts as
+    its mirror (a table: the mean negated; the weights: the same)."""
+    out = _reversal(name)
+    assert out.non_finite_commands == 0 and out.beyond_limit == 0
     assert out.weight_change <= 0.10, f"{name}: weights moved {out.weight_change:.1%}"
-    _check(name, fault, out)  # rms: dob-rlc-memory learns the other direction's ripple
 
 
-@pytest.mark.parametrize("name", [n for n in registry.names()
-                                  if registry.kind(n).stages.store == "table"])
+@pytest.mark.parametrize("name", [
+    pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=REVERSAL_MISSES[n]))
+    if n in REVERSAL_MISSES else n for n in registry.names()])
+def test_reversal_is_survived(name):
+    """A first reversal (-11.4 -> +11.4 rev/s, 0.4 s), the whole criterion: the second
+    revolution after it within 1.5x the one before, the learned weights within 10 %: for a
+    store per direction the one of the direction before the reversal, for dob-afc (adapted
+    every sample, its weights circle within a revolution) their mean over a revolution."""
+    out = _reversal(name)
+    assert out.non_finite_commands == 0 and out.beyond_limit == 0
+    weights = not registry.kind(name).stages.learns or out.weight_change <= 0.10
+    assert weights and out.rms_after <= 1.5 * out.rms_before, (
+        f"{name}: rms {out.rms_before:.4f} -> {out.rms_after:.4f} Nm, weights moved "
+        f"{out.weight_change:.1%}")
+
+
+@pytest.mark.parametrize("name", [n for n in registry.names() if _per_direction(n)])
 def test_second_reversal_is_survived(name):
     """Back to the first direction, 60 revolutions after a first reversal (rlc-error, learning
-    from the tracking error, converges in about that): that direction's table is in use
-    again and kept (within 10 %); the rms within 1.5x (rlc-error; dob-rlc-memory: see
-    REVERSAL_GAP)."""
+    from the tracking error, converges in about that): that direction's store is in use
+    again and kept (within 10 %); the rms within 1.5x."""
     before, after, moved = run_second_reversal(name, warm_revolutions=60,
                                                between_revolutions=60)
     msg = f"{name}: rms {before:.4f} -> {after:.4f} Nm, weights moved {moved:.1%}"
     assert moved <= 0.10, msg
-    if after > 1.5 * before and name == "dob-rlc-memory":
-        pytest.xfail(f"{msg} ({REVERSAL_GAP})")
     assert after <= 1.5 * before, msg
 
 

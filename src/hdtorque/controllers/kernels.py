@@ -571,8 +571,10 @@ def _settled(s, speed, prev):
 
 
 #: per-direction Fourier weights (``I_DIRW``): motor angle travelled back against the
-#: weights' direction that is a change of direction, rad
-DIRW_TURN_RAD = TWO_PI / 64.0
+#: weights' direction that is a change of direction, rad: a quarter revolution (a motor
+#: ringing against the gear's compliance travels back by up to 0.27 rad on the constant-speed
+#: bench at 12 rev/s with the stiffness x0.8, and is not reversing)
+DIRW_TURN_RAD = TWO_PI / 4.0
 
 
 @nb.njit(**COLD)  # per revolution

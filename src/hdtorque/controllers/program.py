@@ -18,7 +18,6 @@ from . import kind_table, schema
 from . import layout as _compiled_layout
 from .kernels import controller_step
 from .layout import (
-    I_DIRW,
     I_KIND,
     I_LEAD,
     I_NEST,
@@ -235,9 +234,6 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     ints[I_LEAD] = lead_cells
     ints[I_NMAP] = map_bins
     ints[I_SCHED] = schedule is not None
-    # weights per direction of rotation where the map and the schedule follow the signed speed
-    ints[I_DIRW] = int(stages.store == "fourier" and not stages.continuous
-                       and (stages.speed_map or stages.schedule))
     ints[I_NSUP] = nord if stages.store == "fourier" else int(stages.store == "table")
     bank = make_bank(list(realizations))
     ints[I_NX] = bank[1].shape[1]

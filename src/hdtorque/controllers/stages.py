@@ -92,7 +92,16 @@ class Stages:
         """True when the learning is updated once per complete motor revolution."""
         return self.learns and not self.continuous
 
+    @property
+    def per_direction(self) -> bool:
+        """True when the learned store is kept per direction of rotation: a table, and Fourier
+        weights updated per revolution whose map or schedule follows the signed speed
+        (``DIRW``, ``dob-rlc-pc``)."""
+        return self.store == "table" or (self.revolution_learner
+                                         and (self.speed_map or self.schedule))
+
     def flags(self) -> dict:
         """The ints entries (names of :mod:`.schema`) these stages set."""
         return {"DOB": _DOB[self.dob], "SIGNAL": _SIGNAL[self.learns_from],
-                "STORE": _STORE[self.store], "CONTINUOUS": int(self.continuous)}
+                "STORE": _STORE[self.store], "CONTINUOUS": int(self.continuous),
+                "DIRW": int(self.store == "fourier" and self.per_direction)}

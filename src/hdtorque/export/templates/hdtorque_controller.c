@@ -1380,7 +1380,7 @@ static void hdt__weights_steady(hdt_controller *c, hdt_real speed, hdt_real prev
  * being its last steady ones (weights_steady; the first time weights_other is that one), the
  * schedule's slopes restart and the revolution in progress and those until one at a steady
  * speed (S_TABLE_SETTLE) are not learned. */
-#define HDT__DIRW_TURN_RAD (HDT__TWO_PI / R(64.0))
+#define HDT__DIRW_TURN_RAD (HDT__TWO_PI / R(4.0)) /* a quarter revolution */
 static void hdt__weights_direction(hdt_controller *c, hdt_real signed_dq)
 {
     const int n2 = 2 * HDT_NORD;
