@@ -6,9 +6,13 @@ revolution after the fault (the window [end of the fault + 1 revolution, + 2
 revolutions]) tracks within 1.5x the revolution before the fault (rms of
 r - y_true); the learned weights stay within 10 % of theirs, the learner having
 converged before the fault. The table kinds (dob-rlc-memory, rlc-error) keep one
-table per direction of rotation: the weights compared are the table of the
-direction that ran before the fault (after a reversal, ``table_other``: the
-direction's last table at a steady speed). ``make test`` runs a short set;
+table per direction of rotation, and dob-rlc-pc one set of weights: the weights
+compared are those of the direction that ran before the fault (after a reversal,
+``table_other`` / ``weights_other``: the direction's last ones at a steady speed).
+dob-afc adapts its weights every sample and they circle within a revolution (by
+about +-2 Nm in steady state, following the residual): its weights compared are
+their mean over the revolution before the fault and over the last revolution (the
+learned Fourier coefficients; an instant's weights are not). ``make test`` runs a short set;
 ``make check-long`` (marker ``long``) every fault on every kind, more than
 1e6 closed-loop steps in total.
 """
@@ -39,23 +43,33 @@ SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump
 KNOWN_GAP = "not met after a fault entry, see the comment above"
 
 
-#: Not met on a first reversal (measured, ``pytest -m long ... -s``: from -11.4 to +11.4
-#: rev/s, the first the learner meets). The table kinds keep one table per direction
-#: (kernels._table_direction: the friction in the table's mean changes sign with the
-#: rotation): the direction's table is kept as at its last steady revolution, the other's
-#: blended in, learning held until the speed is steady again. rlc-error meets both (0.77x,
-#: 0.0 %; before 17 %); dob-rlc-memory keeps its weights (0.0 %; before 199 %) but tracks
-#: 7.2x in the second revolution (before 67x): the other direction's table starts as the
-#: mirror of this one (the mean negated) and its ripple is learned over a few revolutions. On
-#: the way back (test_second_reversal_is_survived, 60 revolutions before and between) both
-#: keep that direction's table (0.0-1.0 %); rlc-error tracks 1.20x, dob-rlc-memory 1.25x to
-#: 4.9x depending on where the reversals fall (revolutions before/between 40/40: 1.25x,
-#: 30/30: 1.42x, 30/60: 1.71x, 60/60: 4.9x; its 0.018-0.027 Nm pre-reversal rms leaves little
-#: to 1.5x), not understood yet. Not addressed: dob-afc (weights 33 %: it adapts every
-#: sample, through the reversal) and dob-rlc-pc (19 %, 3.8x: its map and schedule follow the
-#: signed speed); imc, dob-rlc (9.1 %, 1.12x), dob-feedback meet both criteria.
-REVERSAL_GAP = ("not met after a reversal (dob-rlc-memory, dob-afc, dob-rlc-pc), see the comment "
-                "above")
+#: Not met on a reversal (measured, ``pytest -m long ... -s`` and the short tests below: from
+#: -11.4 to +11.4 rev/s in 0.4 s). The table kinds and dob-rlc-pc keep their learned store per
+#: direction of rotation (Stages.per_direction; kernels._table_direction, _weights_direction:
+#: the converged weights of the two directions differ, dob-rlc-pc's by 17 %, dob-rlc's by
+#: 10 %): the direction's store is kept as at its last steady revolution, the other's comes in
+#: (the first time: a table's mirror, the mean negated; the same weights), learning held until
+#: a steady revolution (or one whose two halves ran at one speed), dob-rlc-pc's schedule
+#: slopes restarted at the turn. Met now: rlc-error (0.77x, 0.0 %), dob-rlc-pc (1.03x, 2.5 %;
+#: before 3.8x, 19 %), imc, dob-rlc (1.12x, 9.1 %), dob-feedback. Not met: dob-rlc-memory
+#: keeps its table (0.0 %) but tracks 5.4x in the second revolution (before 7.2x): the other
+#: direction's table starts as the mirror of this one and its ripple is learned over a few
+#: revolutions, against a 0.029 Nm pre-reversal rms; dob-afc tracks (0.93x) but its weights'
+#: mean over a revolution moves 32.6 % (it adapts every sample through the reversal and keeps
+#: one set of weights; not addressed). On the way back (test_second_reversal_is_survived)
+#: dob-rlc-pc tracks 1.03-1.06x (before 2.2x, 26 %), dob-rlc-memory 1.13-1.44x (revolutions
+#: before/between 40/40, 30/30, 60/60) but 2.28x at 30/60, rlc-error 1.18x at 60/60 (it
+#: converges in about 60 revolutions: 2.2x at 40/40). At other speeds (first reversal, 12
+#: revolutions of warm-up): dob-rlc-pc at 8 rev/s 3.6x, 2.1 % (before 19.6x, 17 %), at 20 rev/s
+#: 27x, 0.7 % (before 47x, 40 %): its other direction's weights differ far more there (order 2
+#: at 40 Hz, beside the 33 Hz resonance) and are learned over several revolutions; on the way
+#: back at 20 rev/s 4.1x (before 28x, 46 %), at 8 rev/s 1.30x.
+REVERSAL_GAP = ("not met after a reversal (dob-rlc-memory, dob-afc), see the comment above")
+#: The first reversal's strict misses (test_reversal_is_survived), with the numbers measured.
+REVERSAL_MISSES = {
+    "dob-afc": "first reversal: rms 0.93x but the weights' mean over a revolution moves 32.6 %",
+    "dob-rlc-memory": "first reversal: weights kept (0.0 %) but rms 5.4x (0.029 -> 0.156 Nm)",
+}
 
 
 def _check(name, fault, out):
@@ -89,7 +103,7 @@ def _per_direction(name) -> bool:
     return registry.kind(name).stages.per_direction
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _reversal(name):
     return run_fault(name, next(f for f in FAULTS if f.name == "reversal"), warm_revolutions=12)
 

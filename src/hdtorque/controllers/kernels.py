@@ -483,7 +483,7 @@ TABLE_MAX_DSPEED = 0.05
 @nb.njit(**COLD)  # per revolution
 def _table_steady(pi, s, speed, prev):
     """After a revolution's update: ``table_steady`` <- ``table`` when the revolution was at a
-    steady speed (the first one too; ``S_TABLE_DIR`` is set then).
+    steady speed (:func:`_kept_steady`; the first one too; ``S_TABLE_DIR`` is set then).
 
     A rotation that reverses slows down first: the revolutions then learn the
     acceleration's torque the DOB sees, which is not a function of the angle.
@@ -492,7 +492,7 @@ def _table_steady(pi, s, speed, prev):
     if s[S_TABLE_DIR] == 0.0:
         s[S_TABLE_DIR] = 1.0 if speed > 0.0 else -1.0
         s[S_TABLE_TURN] = 0.0
-    elif prev * speed > 0.0 and abs(speed - prev) > TABLE_MAX_DSPEED * abs(prev):
+    elif not _kept_steady(s, speed, prev):
         return
     n = pi[I_NGRID]
     off = off_table(pi)
@@ -558,6 +558,21 @@ def _steady(speed, prev):
     return prev * speed > 0.0 and abs(speed - prev) <= TABLE_MAX_DSPEED * abs(prev)
 
 
+#: table store and DIRW weights: a revolution whose table (weights) is kept as its direction's
+#: is within this fraction (or two samples) of the one before, in the same direction (the first
+#: revolution of a 0.4 s reversal from 20 rev/s is 3 % slower than the one before it, and has
+#: learned the deceleration's torque)
+TABLE_KEEP_DSPEED = 0.01
+
+
+@nb.njit(cache=True, inline="always")
+def _kept_steady(s, speed, prev):
+    """True when the revolution just completed (at ``speed``) is kept as its direction's:
+    within :data:`TABLE_KEEP_DSPEED` (or two of its samples) of the one before (``prev``)."""
+    tol = max(TABLE_KEEP_DSPEED, 2.0 / s[S_NSAMP])
+    return prev * speed > 0.0 and abs(speed - prev) <= tol * abs(prev)
+
+
 @nb.njit(cache=True, inline="always")
 def _settled(s, speed, prev):
     """After a change of direction: True when the revolution just completed ran at a steady
@@ -571,21 +586,26 @@ def _settled(s, speed, prev):
 
 
 #: per-direction Fourier weights (``I_DIRW``): motor angle travelled back against the
-#: weights' direction that is a change of direction, rad: a quarter revolution (a motor
-#: ringing against the gear's compliance travels back by up to 0.27 rad on the constant-speed
-#: bench at 12 rev/s with the stiffness x0.8, and is not reversing)
-DIRW_TURN_RAD = TWO_PI / 4.0
+#: weights' direction that is a change of direction, rad, when the low-passed speed
+#: (``S_SPEED_EST``) has changed sign too (a motor ringing against the gear's compliance on
+#: the constant-speed bench at 12 rev/s with the stiffness x0.8 travels back by up to 0.27 rad
+#: while its low-passed speed stays below -0.37 rev/s)...
+DIRW_TURN_RAD = TWO_PI / 64.0
+#: ... and without that (no speed estimate): an eighth of a revolution. Until the turn is
+#: seen the schedule's slopes fitted on the slowing revolutions act (the sooner the better:
+#: 1.03x on the first reversal's criterion at 11.4 rev/s, 1.49x with this bound alone)
+DIRW_TURN_LONG_RAD = TWO_PI / 8.0
 
 
 @nb.njit(**COLD)  # per revolution
 def _weights_steady(pi, s, speed, prev):
     """After a revolution's update (``I_DIRW``): ``weights_steady`` <- ``weights`` when the
-    revolution was at a steady speed (the first one too; ``S_TABLE_DIR`` is set then), as
-    :func:`_table_steady` does for a table."""
+    revolution was at a steady speed (:func:`_kept_steady`; the first one too;
+    ``S_TABLE_DIR`` is set then), as :func:`_table_steady` does for a table."""
     if s[S_TABLE_DIR] == 0.0:
         s[S_TABLE_DIR] = 1.0 if speed > 0.0 else -1.0
         s[S_TABLE_TURN] = 0.0
-    elif not _steady(speed, prev):
+    elif not _kept_steady(s, speed, prev):
         return
     w = off_weights(pi)
     st = off_weights_steady(pi)
@@ -602,7 +622,8 @@ def _weights_direction(pi, s, signed):
     converged weights of the two directions differ (by 17 % at 11.4 rev/s on the
     built-in actuator). As for the tables (:func:`_table_direction`): when the
     motor angle came back :data:`DIRW_TURN_RAD` from the furthest it reached
-    along the weights' direction, the other direction's weights come into use
+    along the weights' direction (with the low-passed speed's sign changed, or
+    :data:`DIRW_TURN_LONG_RAD`), the other direction's weights come into use
     (the first time: this direction's, the same angle-periodic disturbance), this
     direction's last steady ones (``weights_steady``: the revolutions that
     slowed down before the turn learned the deceleration's torque) are kept in
@@ -617,7 +638,7 @@ def _weights_direction(pi, s, signed):
         return
     back = max(s[S_TABLE_TURN] - signed if have > 0.0 else s[S_TABLE_TURN] + signed, 0.0)
     s[S_TABLE_TURN] = back
-    if not back > DIRW_TURN_RAD:
+    if not (back > DIRW_TURN_LONG_RAD or (back > DIRW_TURN_RAD and s[S_SPEED_EST] * have < 0.0)):
         return
     n2 = 2 * pi[I_NORD]
     w = off_weights(pi)

@@ -1203,6 +1203,17 @@ static int hdt__steady(hdt_real speed, hdt_real prev)
            && HDT__FABS(speed - prev) <= HDT__TABLE_MAX_DSPEED * HDT__FABS(prev);
 }
 
+/* kernels.py: TABLE_KEEP_DSPEED, _kept_steady. A revolution whose table (weights) is kept as its
+ * direction's is within HDT__TABLE_KEEP_DSPEED (or two of its samples) of the one before, in the
+ * same direction. */
+#define HDT__TABLE_KEEP_DSPEED R(0.01)
+static int hdt__kept_steady(const hdt_controller *c, hdt_real speed, hdt_real prev)
+{
+    hdt_real tol = R(2.0) / S[HDT_S_NSAMP];
+    tol = tol > HDT__TABLE_KEEP_DSPEED ? tol : HDT__TABLE_KEEP_DSPEED;
+    return prev * speed > R(0.0) && HDT__FABS(speed - prev) <= tol * HDT__FABS(prev);
+}
+
 static int hdt__settled(const hdt_controller *c, hdt_real speed, hdt_real prev)
 {
     hdt_real n = S[HDT_S_NSAMP];
@@ -1291,7 +1302,7 @@ static void hdt__table_update(hdt_controller *c, hdt_real gain, int lead)
 
 #if HDT_SAFE_RUNTIME
 /* kernels.py: _table_steady. After a revolution's update: table_steady <- table when the
- * revolution was at a steady speed, within HDT__TABLE_MAX_DSPEED of the one before (the first
+ * revolution was at a steady speed, hdt__kept_steady (the first
  * one too; S_TABLE_DIR set then): on a reversal the direction's table kept is this snapshot. */
 static void hdt__table_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
 {
@@ -1299,8 +1310,7 @@ static void hdt__table_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
     if (S[HDT_S_TABLE_DIR] == R(0.0)) {
         S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
         S[HDT_S_TABLE_TURN] = R(0.0);
-    } else if (prev * speed > R(0.0)
-               && HDT__FABS(speed - prev) > HDT__TABLE_MAX_DSPEED * HDT__FABS(prev)) {
+    } else if (!hdt__kept_steady(c, speed, prev)) {
         return;
     }
     for (j = 0; j < HDT_NGRID; ++j) {
@@ -1366,7 +1376,7 @@ static void hdt__weights_steady(hdt_controller *c, hdt_real speed, hdt_real prev
     if (S[HDT_S_TABLE_DIR] == R(0.0)) {
         S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
         S[HDT_S_TABLE_TURN] = R(0.0);
-    } else if (!hdt__steady(speed, prev)) {
+    } else if (!hdt__kept_steady(c, speed, prev)) {
         return;
     }
     for (k = 0; k < 2 * HDT_NORD; ++k) {
@@ -1376,11 +1386,13 @@ static void hdt__weights_steady(hdt_controller *c, hdt_real speed, hdt_real prev
 
 /* kernels.py: DIRW_TURN_RAD, _weights_direction. One set of Fourier weights per direction of
  * rotation: when the motor angle came back HDT__DIRW_TURN_RAD from the furthest it reached along
- * the weights' direction, weights and weights_other are exchanged, this direction's weights kept
+ * the weights' direction with the low-passed speed's sign changed (or HDT__DIRW_TURN_LONG_RAD),
+ * weights and weights_other are exchanged, this direction's weights kept
  * being its last steady ones (weights_steady; the first time weights_other is that one), the
  * schedule's slopes restart and the revolution in progress and those until one at a steady
  * speed (S_TABLE_SETTLE) are not learned. */
-#define HDT__DIRW_TURN_RAD (HDT__TWO_PI / R(4.0)) /* a quarter revolution */
+#define HDT__DIRW_TURN_RAD (HDT__TWO_PI / R(64.0))     /* with the speed's sign changed */
+#define HDT__DIRW_TURN_LONG_RAD (HDT__TWO_PI / R(8.0)) /* without */
 static void hdt__weights_direction(hdt_controller *c, hdt_real signed_dq)
 {
     const int n2 = 2 * HDT_NORD;
@@ -1396,7 +1408,8 @@ static void hdt__weights_direction(hdt_controller *c, hdt_real signed_dq)
     back = have > R(0.0) ? S[HDT_S_TABLE_TURN] - signed_dq : S[HDT_S_TABLE_TURN] + signed_dq;
     back = back > R(0.0) ? back : R(0.0);
     S[HDT_S_TABLE_TURN] = back;
-    if (!(back > HDT__DIRW_TURN_RAD)) {
+    if (!(back > HDT__DIRW_TURN_LONG_RAD
+          || (back > HDT__DIRW_TURN_RAD && S[HDT_S_SPEED_EST] * have < R(0.0)))) {
         return;
     }
     if (HDT__FABS(have) < R(1.5)) { /* the other direction never learned: this one's weights */
