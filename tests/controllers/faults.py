@@ -124,8 +124,9 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     start and at the end; for a learner that adapts every sample (``dob-afc``)
     it is the weights' mean over the revolution before the fault and over the
     last revolution (within a revolution its weights wobble with the residual
-    they follow). A table kind keeps a table per direction of rotation: the one
-    compared at the end is that of the direction before the fault.
+    they follow). A table kind, dob-rlc-pc and dob-afc keep their store per direction
+    of rotation: the one compared at the end is that of the direction before the fault
+    (for dob-afc its mean over the last steady revolution in that direction).
     """
     design, pp, x = _setup(name, **settings)
     ctrl = design.controller()
@@ -199,7 +200,9 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     before = float(np.sqrt(np.mean(err[n_warm - rev:n_warm] ** 2)))
     a = n_warm + n_fault + rev
     after = float(np.sqrt(np.mean(err[a:a + rev] ** 2)))
-    w_after = w_tail / rev if continuous else _weight_block(ctrl, direction)
+    # after a reversal a store per direction keeps the direction's (for dob-afc: its mean)
+    flipped = direction * float(ctrl.learned_state()[S_TABLE_DIR]) < 0.0
+    w_after = w_tail / rev if continuous and not flipped else _weight_block(ctrl, direction)
     change = _relative(w_after, w_before)
     return FaultOutcome(k, bad, beyond, before, after, change, ctrl.status())
 
@@ -217,8 +220,8 @@ def run_second_reversal(name, *, warm_revolutions=30, between_revolutions=30,
     At the second the learner has met both directions. Returns ``(rms_before,
     rms_after, weight_change)`` of the second reversal, as :func:`run_fault`
     measures them: the revolution before it, the second revolution after its
-    end, and the table (or weights) of the direction that ran before it, at
-    its start and at the end.
+    end, and the table (or weights; dob-afc: their mean over the revolution before
+    it) of the direction that ran before it, at its start and at the end.
     """
     design, pp, x = _setup(name, **settings)
     ctrl = design.controller()
@@ -230,10 +233,15 @@ def run_second_reversal(name, *, warm_revolutions=30, between_revolutions=30,
     n = k2 + n_fault + after_revolutions * rev
     w_load = x[X_WL]
     err = np.empty(n)
+    continuous = _continuous(ctrl)
+    w_before = 0.0
     for k in range(n):
+        if k2 - rev <= k < k2 and continuous:  # dob-afc: the weights' mean over a revolution
+            w_before = w_before + _weight_block(ctrl) / rev
         if k == k2:
             direction = float(ctrl.learned_state()[S_TABLE_DIR])
-            w_before = _weight_block(ctrl)
+            if not continuous:
+                w_before = _weight_block(ctrl)
         q, _, _ = physical_motion(pp, x)
         y = physical_measure(pp, x)
         if k1 <= k < k1 + n_fault:

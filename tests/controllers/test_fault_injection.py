@@ -44,30 +44,32 @@ KNOWN_GAP = "not met after a fault entry, see the comment above"
 
 
 #: Not met on a reversal (measured, ``pytest -m long ... -s`` and the short tests below: from
-#: -11.4 to +11.4 rev/s in 0.4 s). The table kinds and dob-rlc-pc keep their learned store per
-#: direction of rotation (Stages.per_direction; kernels._table_direction, _weights_direction:
-#: the converged weights of the two directions differ, dob-rlc-pc's by 17 %, dob-rlc's by
-#: 10 %): the direction's store is kept as at its last steady revolution, the other's comes in
-#: (the first time: a table's mirror, the mean negated; the same weights), learning held until
-#: a steady revolution (or one whose two halves ran at one speed), dob-rlc-pc's schedule
-#: slopes restarted at the turn. Met now: rlc-error (0.77x, 0.0 %), dob-rlc-pc (1.03x, 2.5 %;
-#: before 3.8x, 19 %), imc, dob-rlc (1.12x, 9.1 %), dob-feedback. Not met: dob-rlc-memory
-#: keeps its table (0.0 %) but tracks 5.4x in the second revolution (before 7.2x): the other
-#: direction's table starts as the mirror of this one and its ripple is learned over a few
-#: revolutions, against a 0.029 Nm pre-reversal rms; dob-afc tracks (0.93x) but its weights'
-#: mean over a revolution moves 32.6 % (it adapts every sample through the reversal and keeps
-#: one set of weights; not addressed). On the way back (test_second_reversal_is_survived)
-#: dob-rlc-pc tracks 1.03-1.06x (before 2.2x, 26 %), dob-rlc-memory 1.13-1.44x (revolutions
-#: before/between 40/40, 30/30, 60/60) but 2.28x at 30/60, rlc-error 1.18x at 60/60 (it
-#: converges in about 60 revolutions: 2.2x at 40/40). At other speeds (first reversal, 12
-#: revolutions of warm-up): dob-rlc-pc at 8 rev/s 3.6x, 2.1 % (before 19.6x, 17 %), at 20 rev/s
-#: 27x, 0.7 % (before 47x, 40 %): its other direction's weights differ far more there (order 2
-#: at 40 Hz, beside the 33 Hz resonance) and are learned over several revolutions; on the way
-#: back at 20 rev/s 4.1x (before 28x, 46 %), at 8 rev/s 1.30x.
-REVERSAL_GAP = ("not met after a reversal (dob-rlc-memory, dob-afc), see the comment above")
+#: -11.4 to +11.4 rev/s in 0.4 s). The table kinds, dob-rlc-pc and dob-afc keep their learned
+#: store per direction of rotation (Stages.per_direction; kernels._table_direction,
+#: _weights_direction): the converged weights of the two directions differ (dob-rlc-pc's by
+#: 17 %, dob-afc's mean by 33 %, dob-rlc's by 10 %), so one set of weights cannot stay within
+#: 10 % of its value and track in the other direction. The direction's store is kept as at its
+#: last revolution within 1 % of the one before, the other's comes in (the first time: a
+#: table's mirror, the mean negated; the same weights; dob-afc: its weights' mean moves to the
+#: other's, their motion within the revolution goes on), learning held (not dob-afc) until a
+#: steady revolution (or one whose two halves ran at one speed), dob-rlc-pc's schedule slopes
+#: restarted at the turn. Met now: rlc-error (0.77x, 0.0 %), dob-rlc-pc (1.03x, 2.5 %; before
+#: 3.8x, 19 %), dob-afc (0.93x, 2.7 %; before 0.93x, 33 %), imc, dob-rlc (1.12x, 9.1 %),
+#: dob-feedback. Not met: dob-rlc-memory keeps its table (0.0 %) but tracks 5.4x in the second
+#: revolution (before 7.2x): the other direction's table starts as the mirror of this one and
+#: its ripple is learned over a few revolutions, against a 0.029 Nm pre-reversal rms. On the way
+#: back (test_second_reversal_is_survived) dob-rlc-pc tracks 1.03-1.06x (before 2.2x, 26 %),
+#: dob-afc 0.98x (2.7 %), dob-rlc-memory 1.13-1.44x (revolutions before/between 40/40, 30/30,
+#: 60/60) but 2.28x at 30/60, rlc-error 1.18x at 60/60 (it converges in about 60 revolutions:
+#: 2.2x at 40/40). At other speeds (first reversal, 12 revolutions of warm-up): dob-rlc-pc at
+#: 8 rev/s 3.6x, 2.1 % (before 19.6x, 17 %), at 20 rev/s 27x, 0.7 % (before 47x, 40 %): its other
+#: direction's weights differ far more there (order 2 at 40 Hz, beside the 33 Hz resonance) and
+#: are learned over several revolutions; on the way back at 20 rev/s 4.1x (before 28x, 46 %),
+#: at 8 rev/s 1.30x; dob-afc 0.96x, 5.7 % at 8 rev/s, 1.07x, 0.7 % at 20 rev/s (back: 1.04x,
+#: 1.49x).
+REVERSAL_GAP = "not met after a reversal (dob-rlc-memory), see the comment above"
 #: The first reversal's strict misses (test_reversal_is_survived), with the numbers measured.
 REVERSAL_MISSES = {
-    "dob-afc": "first reversal: rms 0.93x but the weights' mean over a revolution moves 32.6 %",
     "dob-rlc-memory": "first reversal: weights kept (0.0 %) but rms 5.4x (0.029 -> 0.156 Nm)",
 }
 
@@ -110,9 +112,9 @@ def _reversal(name):
 
 @pytest.mark.parametrize("name", [n for n in registry.names() if _per_direction(n)])
 def test_reversal_keeps_each_direction_store(name):
-    """A first reversal: the store (table, dob-rlc-pc's weights) of the direction before it is
-    kept (within 10 %; it is the direction's last steady one), the other direction's starts as
-    its mirror (a table: the mean negated; the weights: the same)."""
+    """A first reversal: the store (table, dob-rlc-pc's weights, dob-afc's weights' mean) of the
+    direction before it is kept (within 10 %; it is the direction's last steady one), the other
+    direction's starts as its mirror (a table: the mean negated; the weights: the same)."""
     out = _reversal(name)
     assert out.non_finite_commands == 0 and out.beyond_limit == 0
     assert out.weight_change <= 0.10, f"{name}: weights moved {out.weight_change:.1%}"

@@ -155,11 +155,13 @@ def test_header_says_the_safe_runtime_is_compiled():
 
 
 @pytest.mark.parametrize("kind", [k for k in KINDS
-                                  if k in ("dob-rlc-memory", "rlc-error", "dob-rlc-pc")])
+                                  if k in ("dob-rlc-memory", "rlc-error", "dob-rlc-pc",
+                                           "dob-afc")])
 def test_reversal_back_to_back(kind, c_controller):
     """A reversal of the rotation two thirds in: the table kinds exchange their table for the
-    other direction's (the first time its mirror: the mean negated) and blend it in, and
-    dob-rlc-pc its weights (the first time this direction's last steady ones), alike."""
+    other direction's (the first time its mirror: the mean negated) and blend it in,
+    dob-rlc-pc its weights (the first time this direction's last steady ones) and dob-afc
+    its weights' mean, alike."""
     r, y, q = golden_trace(kind, "quasi-constant")
     k = 2 * q.size // 3
     q = q.copy()

@@ -109,6 +109,7 @@ from .layout import (
     W_Y,
     W_YM,
     len_sched_torque_cross,
+    len_weights_mean_acc,
     off_alpha,
     off_gain_im,
     off_gain_re,
@@ -124,6 +125,7 @@ from .layout import (
     off_table_steady,
     off_weight_acc,
     off_weights,
+    off_weights_mean_acc,
     off_weights_other,
     off_weights_steady,
 )
@@ -421,6 +423,9 @@ def _fourier_reset_acc(pi, s):
     nord, _, acc = _fourier_offsets(pi)
     for j in range(2 * nord):
         s[acc + j] = 0.0
+    macc = off_weights_mean_acc(pi)
+    for j in range(len_weights_mean_acc(pi)):  # dob-afc's weights' integral (DIRW)
+        s[macc + j] = 0.0
 
 
 @nb.njit(**HOT)
@@ -613,9 +618,27 @@ def _weights_steady(pi, s, speed, prev):
         s[st + k] = s[w + k]
 
 
+@nb.njit(**COLD)  # per revolution
+def _weights_mean_steady(pi, s, speed, prev):
+    """``dob-afc`` after a complete revolution (``I_DIRW``): ``weights_steady`` <- the
+    weights' mean over it (their integral over the angle / its length) when it was at a
+    steady speed (:func:`_kept_steady`; the first one too; ``S_TABLE_DIR`` is set then)."""
+    if s[S_TABLE_DIR] == 0.0:
+        s[S_TABLE_DIR] = 1.0 if speed > 0.0 else -1.0
+        s[S_TABLE_TURN] = 0.0
+    elif not _kept_steady(s, speed, prev):
+        return
+    st = off_weights_steady(pi)
+    macc = off_weights_mean_acc(pi)
+    length = s[S_ACC_LEN]
+    for k in range(2 * pi[I_NORD]):
+        s[st + k] = s[macc + k] / length
+
+
 @nb.njit(**HOT)
-def _weights_direction(pi, s, signed):
-    """One set of Fourier weights per direction of rotation (``I_DIRW``: ``dob-rlc-pc``).
+def _weights_direction(pf, pi, s, signed):
+    """One set of Fourier weights per direction of rotation (``I_DIRW``: ``dob-rlc-pc``;
+    ``dob-afc``: their mean over a revolution).
 
     The drive's response to the angle-periodic ripple differs with the
     direction (its phase and the damping's part change sign with the speed): the
@@ -647,10 +670,21 @@ def _weights_direction(pi, s, signed):
     if abs(have) < 1.5:  # the other direction never learned: this one's weights
         for k in range(n2):
             s[oth + k] = s[st + k]
-    for k in range(n2):  # this direction's steady weights kept, the other's in use
-        s[w + k] = s[oth + k]
-        s[oth + k] = s[st + k]
-        s[st + k] = s[w + k]
+    if pi[I_CONTINUOUS]:
+        # dob-afc: the weights' mean moves from this direction's (its last steady one) to the
+        # other's; their motion within the revolution goes on
+        for k in range(n2):
+            m = s[oth + k]
+            s[w + k] += m - s[st + k]
+            s[oth + k] = s[st + k]
+            s[st + k] = m
+        for j in range(pi[I_NORD]):
+            bound_pair(pf, s, w + 2 * j)
+    else:
+        for k in range(n2):  # this direction's steady weights kept, the other's in use
+            s[w + k] = s[oth + k]
+            s[oth + k] = s[st + k]
+            s[st + k] = s[w + k]
     if pi[I_SCHED]:  # the slopes restart (as schedule_update does on a change of sign)
         so = off_sched_speed_slopes(pi)
         for k in range(off_sched_torque_cross(pi) + len_sched_torque_cross(pi) - so):
@@ -663,7 +697,8 @@ def _weights_direction(pi, s, signed):
     s[S_EST_HAVE] = 0.0  # the online estimate pairs no revolution across the turn
     s[S_TABLE_DIR] = -2.0 if have > 0.0 else 2.0
     s[S_TABLE_TURN] = 0.0
-    s[S_TABLE_SETTLE] = 1.0  # nor those until the speed is steady again
+    # nor those until the speed is steady again (dob-afc adapts on: it holds no revolution)
+    s[S_TABLE_SETTLE] = 0.0 if pi[I_CONTINUOUS] else 1.0
     s[S_ENTRY_VALID] = 0.0  # the revolution in progress is not learned
 
 
@@ -755,7 +790,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
             s[S_TABLE_BLEND] = max(s[S_TABLE_BLEND] - pf[P_RAMP_IN_STEP], 0.0)
         _table_direction(pf, pi, s, q - s[S_QPREV])
     elif pi[I_DIRW]:
-        _weights_direction(pi, s, q - s[S_QPREV])
+        _weights_direction(pf, pi, s, q - s[S_QPREV])
     dq = abs(q - s[S_QPREV])
     dt = pf[P_DT]
     steps = gap + 1.0  # samples since the last valid one
@@ -786,6 +821,10 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
             bound_pair(pf, s, w + 2 * j)
             s[acc + 2 * j] += sig * c * dq  # for the supervisor
             s[acc + 2 * j + 1] += sig * sn * dq
+        if pi[I_DIRW]:  # the weights' mean over the revolution, kept per direction
+            macc = off_weights_mean_acc(pi)
+            for k in range(2 * nord):
+                s[macc + k] += s[w + k] * dq
     elif store == STORE_FOURIER:
         _fourier_accumulate(pf, pi, s, sig, q, dq)
     else:
@@ -836,6 +875,8 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
                 _table_steady(pi, s, speed, prev)
         else:
             _supervise_continuous(pf, pi, s)
+            if pi[I_DIRW]:
+                _weights_mean_steady(pi, s, speed, s[S_PREV_SPEED])
         s[S_NUPD] += 1.0
         event = 1
     if store == STORE_FOURIER:

@@ -162,6 +162,8 @@ __all__ = [
     "len_weights_other",
     "off_weights_steady",
     "len_weights_steady",
+    "off_weights_mean_acc",
+    "len_weights_mean_acc",
     "off_table",
     "len_table",
     "off_table_signal",
@@ -250,7 +252,7 @@ I_NX = 12
 I_ONLINE = 13
 #: speed bins of the online loop-gain estimate (NMAP, at least 1; 0: off)
 I_NEST = 14
-#: 1: Fourier weights kept per direction of rotation (weights_other, weights_steady; the kinds whose map and schedule follow the signed speed)
+#: 1: Fourier weights kept per direction of rotation (weights_other, weights_steady; the kinds whose map and schedule follow the signed speed, and with CONTINUOUS their mean over a revolution)
 I_DIRW = 15
 #: length of the fixed part of ints
 N_INTS = 16
@@ -613,9 +615,21 @@ def len_weights_steady(pi):
 
 
 @nb.njit(cache=True, inline="always")
+def off_weights_mean_acc(pi):
+    """Start of weights_mean_acc in state: weights adapted every sample: their integral over the revolution's angle, Nm rad."""
+    return N_FIXED_STATES + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
+def len_weights_mean_acc(pi):
+    """Length of weights_mean_acc in state (DIRW*CONTINUOUS*2*NORD)."""
+    return 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
+
+
+@nb.njit(cache=True, inline="always")
 def off_table(pi):
     """Start of table in state: angle table of the learned feedforward, Nm."""
-    return N_FIXED_STATES + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
+    return N_FIXED_STATES + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -627,7 +641,7 @@ def len_table(pi):
 @nb.njit(cache=True, inline="always")
 def off_table_signal(pi):
     """Start of table_signal in state: accumulated signal |dq| per cell."""
-    return N_FIXED_STATES + pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
+    return N_FIXED_STATES + pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -639,7 +653,7 @@ def len_table_signal(pi):
 @nb.njit(cache=True, inline="always")
 def off_table_angle(pi):
     """Start of table_angle in state: accumulated angle |dq| per cell, rad."""
-    return N_FIXED_STATES + 2 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
+    return N_FIXED_STATES + 2 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -651,7 +665,7 @@ def len_table_angle(pi):
 @nb.njit(cache=True, inline="always")
 def off_table_scratch(pi):
     """Start of table_scratch in state: scratch row of the alpha convolution."""
-    return N_FIXED_STATES + 3 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
+    return N_FIXED_STATES + 3 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -663,7 +677,7 @@ def len_table_scratch(pi):
 @nb.njit(cache=True, inline="always")
 def off_table_other(pi):
     """Start of table_other in state: the angle table of the other direction of rotation, Nm."""
-    return N_FIXED_STATES + 4 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
+    return N_FIXED_STATES + 4 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -675,7 +689,7 @@ def len_table_other(pi):
 @nb.njit(cache=True, inline="always")
 def off_table_steady(pi):
     """Start of table_steady in state: the table after its last revolution at a steady speed (kept as this direction's on a reversal), Nm."""
-    return N_FIXED_STATES + 5 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
+    return N_FIXED_STATES + 5 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -687,7 +701,7 @@ def len_table_steady(pi):
 @nb.njit(cache=True, inline="always")
 def off_map_weights(pi):
     """Start of map_weights in state: speed map: 2M weights per bin."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -699,7 +713,7 @@ def len_map_weights(pi):
 @nb.njit(cache=True, inline="always")
 def off_map_flags(pi):
     """Start of map_flags in state: speed map: 1 where a bin holds weights."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -711,7 +725,7 @@ def len_map_flags(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_speed_slopes(pi):
     """Start of sched_speed_slopes in state: schedule: speed slopes b_v."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -723,7 +737,7 @@ def len_sched_speed_slopes(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_torque_slopes(pi):
     """Start of sched_torque_slopes in state: schedule: torque slopes b_x."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -735,7 +749,7 @@ def len_sched_torque_slopes(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_targets(pi):
     """Start of sched_targets in state: schedule: last revolution's target."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -747,7 +761,7 @@ def len_sched_targets(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_speed_cross(pi):
     """Start of sched_speed_cross in state: schedule: cross terms of b_v's LSQ."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 6 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 6 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -759,7 +773,7 @@ def len_sched_speed_cross(pi):
 @nb.njit(cache=True, inline="always")
 def off_sched_torque_cross(pi):
     """Start of sched_torque_cross in state: schedule: cross terms of b_x's LSQ."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 8 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 8 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -771,7 +785,7 @@ def len_sched_torque_cross(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_gain(pi):
     """Start of est_gain in state: online gain: estimated learning-loop gain K G per (bin, order), re/im."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -783,7 +797,7 @@ def len_est_gain(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_cov(pi):
     """Start of est_cov in state: online gain: RLS covariance per (bin, order), 1/Nm^2."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -795,7 +809,7 @@ def len_est_cov(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_conf(pi):
     """Start of est_conf in state: online gain: 1 once confident (latched), per (bin, order)."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 3 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 3 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -807,7 +821,7 @@ def len_est_conf(pi):
 @nb.njit(cache=True, inline="always")
 def off_est_prev(pi):
     """Start of est_prev in state: online gain: last revolution's theta and applied weights per order, re/im."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 10 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -819,7 +833,7 @@ def len_est_prev(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_prev(pi):
     """Start of sup_prev in state: supervisor: compensation error of the last revolution."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -831,7 +845,7 @@ def len_sup_prev(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_count(pi):
     """Start of sup_count in state: supervisor: consecutive bad revolutions."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -843,7 +857,7 @@ def len_sup_count(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_gain(pi):
     """Start of sup_gain in state: supervisor: factor on the learning gain (1, 1/2, 0)."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 2 * pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -855,7 +869,7 @@ def len_sup_gain(pi):
 @nb.njit(cache=True, inline="always")
 def off_sup_events(pi):
     """Start of sup_events in state: supervisor: (revolution, unit, action) of each event (at most two per unit)."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 3 * pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]
 
 
 @nb.njit(cache=True, inline="always")
@@ -867,4 +881,4 @@ def len_sup_events(pi):
 @nb.njit(cache=True, inline="always")
 def state_size(pi):
     """Length of the state array of a program with these ints."""
-    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED]
+    return N_FIXED_STATES + 6 * pi[I_NGRID] + pi[I_NMAP] + 4 * pi[I_NORD] + 9 * pi[I_NSUP] + 4 * pi[I_DIRW] * pi[I_NORD] + 4 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NMAP] * pi[I_NORD] + 4 * pi[I_NORD] * pi[I_ONLINE] + 10 * pi[I_NORD] * pi[I_SCHED] + 2 * pi[I_CONTINUOUS] * pi[I_DIRW] * pi[I_NORD]

@@ -85,7 +85,8 @@ INTS = FixedArray("ints", "I_", "N_INTS", 16, (
     ("ONLINE", "1: the learning-loop gain per order is estimated online (gain_est_kernel)"),
     ("NEST", "speed bins of the online loop-gain estimate (NMAP, at least 1; 0: off)"),
     ("DIRW", "1: Fourier weights kept per direction of rotation (weights_other, "
-             "weights_steady; the kinds whose map and schedule follow the signed speed)"),
+             "weights_steady; the kinds whose map and schedule follow the signed speed, and "
+             "with CONTINUOUS their mean over a revolution)"),
 ))
 
 FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 40, (
@@ -244,6 +245,9 @@ BLOCKS = (
     Block("state", "weights_steady", "DIRW*2*NORD", "the weights after their last revolution at "
                                                     "a steady speed (kept as this direction's "
                                                     "on a reversal), Nm"),
+    Block("state", "weights_mean_acc", "DIRW*CONTINUOUS*2*NORD", "weights adapted every "
+                                                                 "sample: their integral over "
+                                                                 "the revolution's angle, Nm rad"),
     Block("state", "table", "NGRID", "angle table of the learned feedforward, Nm"),
     Block("state", "table_signal", "NGRID", "accumulated signal |dq| per cell"),
     Block("state", "table_angle", "NGRID", "accumulated angle |dq| per cell, rad"),

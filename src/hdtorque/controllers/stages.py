@@ -94,11 +94,12 @@ class Stages:
 
     @property
     def per_direction(self) -> bool:
-        """True when the learned store is kept per direction of rotation: a table, and Fourier
+        """True when the learned store is kept per direction of rotation: a table, Fourier
         weights updated per revolution whose map or schedule follows the signed speed
-        (``DIRW``, ``dob-rlc-pc``)."""
-        return self.store == "table" or (self.revolution_learner
-                                         and (self.speed_map or self.schedule))
+        (``DIRW``, ``dob-rlc-pc``) and weights adapted every sample (``dob-afc``: their mean
+        over a revolution)."""
+        return self.store == "table" or self.continuous or (
+            self.revolution_learner and (self.speed_map or self.schedule))
 
     def flags(self) -> dict:
         """The ints entries (names of :mod:`.schema`) these stages set."""

@@ -645,6 +645,9 @@ static void hdt__fourier_reset_acc(hdt_controller *c)
     for (j = 0; j < 2 * HDT_NORD; ++j) {
         S[HDT_OFF_WEIGHT_ACC + j] = R(0.0);
     }
+    for (j = 0; j < HDT_LEN_WEIGHTS_MEAN_ACC; ++j) { /* dob-afc's weights' integral (DIRW) */
+        S[HDT_OFF_WEIGHTS_MEAN_ACC + j] = R(0.0);
+    }
 }
 #endif
 
@@ -1191,18 +1194,8 @@ static void hdt__map_step(hdt_controller *c, hdt_real speed)
 }
 #endif
 
-#if HDT_SAFE_RUNTIME && (HDT__TABLE || (HDT_DIRW && HDT__FOURIER && HDT__PER_REVOLUTION))
-/* kernels.py: TABLE_MAX_DSPEED, _steady, _settled. A revolution ran at a steady speed when it
- * is within HDT__TABLE_MAX_DSPEED of the one before, in the same direction; after a change of
- * direction it is learned again when steady or when its two halves (S_HALF_N) ran within
- * HDT__TABLE_MAX_DSPEED of each other. */
 #define HDT__TABLE_MAX_DSPEED R(0.05)
-static int hdt__steady(hdt_real speed, hdt_real prev)
-{
-    return prev * speed > R(0.0)
-           && HDT__FABS(speed - prev) <= HDT__TABLE_MAX_DSPEED * HDT__FABS(prev);
-}
-
+#if HDT_SAFE_RUNTIME && (HDT__TABLE || (HDT_DIRW && HDT__FOURIER))
 /* kernels.py: TABLE_KEEP_DSPEED, _kept_steady. A revolution whose table (weights) is kept as its
  * direction's is within HDT__TABLE_KEEP_DSPEED (or two of its samples) of the one before, in the
  * same direction. */
@@ -1212,6 +1205,18 @@ static int hdt__kept_steady(const hdt_controller *c, hdt_real speed, hdt_real pr
     hdt_real tol = R(2.0) / S[HDT_S_NSAMP];
     tol = tol > HDT__TABLE_KEEP_DSPEED ? tol : HDT__TABLE_KEEP_DSPEED;
     return prev * speed > R(0.0) && HDT__FABS(speed - prev) <= tol * HDT__FABS(prev);
+}
+#endif
+
+#if HDT_SAFE_RUNTIME && (HDT__TABLE || (HDT_DIRW && HDT__FOURIER && HDT__PER_REVOLUTION))
+/* kernels.py: TABLE_MAX_DSPEED, _steady, _settled. A revolution ran at a steady speed when it
+ * is within HDT__TABLE_MAX_DSPEED of the one before, in the same direction; after a change of
+ * direction it is learned again when steady or when its two halves (S_HALF_N) ran within
+ * HDT__TABLE_MAX_DSPEED of each other. */
+static int hdt__steady(hdt_real speed, hdt_real prev)
+{
+    return prev * speed > R(0.0)
+           && HDT__FABS(speed - prev) <= HDT__TABLE_MAX_DSPEED * HDT__FABS(prev);
 }
 
 static int hdt__settled(const hdt_controller *c, hdt_real speed, hdt_real prev)
@@ -1384,6 +1389,27 @@ static void hdt__weights_steady(hdt_controller *c, hdt_real speed, hdt_real prev
     }
 }
 
+#endif
+
+#if HDT_SAFE_RUNTIME && HDT_DIRW && HDT__FOURIER && !HDT__PER_REVOLUTION
+/* kernels.py: _weights_mean_steady. dob-afc after a complete revolution: weights_steady <- the
+ * weights' mean over it when it was at a steady speed (the first one too; S_TABLE_DIR set). */
+static void hdt__weights_mean_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
+{
+    int k;
+    if (S[HDT_S_TABLE_DIR] == R(0.0)) {
+        S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
+        S[HDT_S_TABLE_TURN] = R(0.0);
+    } else if (!hdt__kept_steady(c, speed, prev)) {
+        return;
+    }
+    for (k = 0; k < 2 * HDT_NORD; ++k) {
+        S[HDT_OFF_WEIGHTS_STEADY + k] = S[HDT_OFF_WEIGHTS_MEAN_ACC + k] / S[HDT_S_ACC_LEN];
+    }
+}
+#endif
+
+#if HDT_SAFE_RUNTIME && HDT_DIRW && HDT__FOURIER
 /* kernels.py: DIRW_TURN_RAD, _weights_direction. One set of Fourier weights per direction of
  * rotation: when the motor angle came back HDT__DIRW_TURN_RAD from the furthest it reached along
  * the weights' direction with the low-passed speed's sign changed (or HDT__DIRW_TURN_LONG_RAD),
@@ -1417,11 +1443,25 @@ static void hdt__weights_direction(hdt_controller *c, hdt_real signed_dq)
             S[oth + k] = S[st + k];
         }
     }
+#if HDT__PER_REVOLUTION
     for (k = 0; k < n2; ++k) { /* this direction's steady weights kept, the other's in use */
         S[w + k] = S[oth + k];
         S[oth + k] = S[st + k];
         S[st + k] = S[w + k];
     }
+#else
+    /* dob-afc: the weights' mean moves from this direction's (its last steady one) to the
+     * other's; their motion within the revolution goes on */
+    for (k = 0; k < n2; ++k) {
+        hdt_real m = S[oth + k];
+        S[w + k] += m - S[st + k];
+        S[oth + k] = S[st + k];
+        S[st + k] = m;
+    }
+    for (k = 0; k < HDT_NORD; ++k) {
+        hdt__bound_pair(S, w + 2 * k);
+    }
+#endif
 #if HDT_SCHED
     { /* the slopes restart (as schedule_update does on a change of sign) */
         const int so = HDT_OFF_SCHED_SPEED_SLOPES;
@@ -1438,8 +1478,9 @@ static void hdt__weights_direction(hdt_controller *c, hdt_real signed_dq)
     S[HDT_S_EST_HAVE] = R(0.0); /* the online estimate pairs no revolution across the turn */
     S[HDT_S_TABLE_DIR] = have > R(0.0) ? R(-2.0) : R(2.0);
     S[HDT_S_TABLE_TURN] = R(0.0);
-    S[HDT_S_TABLE_SETTLE] = R(1.0); /* nor those until the speed is steady again */
-    S[HDT_S_ENTRY_VALID] = R(0.0);  /* the revolution in progress is not learned */
+    /* nor those until the speed is steady again (dob-afc adapts on: it holds no revolution) */
+    S[HDT_S_TABLE_SETTLE] = HDT__PER_REVOLUTION ? R(1.0) : R(0.0);
+    S[HDT_S_ENTRY_VALID] = R(0.0); /* the revolution in progress is not learned */
 }
 #endif
 
@@ -1559,7 +1600,7 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
         S[HDT_S_TABLE_BLEND] = S[HDT_S_TABLE_BLEND] > R(0.0) ? S[HDT_S_TABLE_BLEND] : R(0.0);
     }
     hdt__table_direction(c, signed_dq);
-#elif HDT_SAFE_RUNTIME && HDT_DIRW && HDT__FOURIER && HDT__PER_REVOLUTION
+#elif HDT_SAFE_RUNTIME && HDT_DIRW && HDT__FOURIER
     hdt__weights_direction(c, signed_dq);
 #endif
     dt = PF[HDT_P_DT];
@@ -1595,6 +1636,10 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
                 S[HDT_OFF_WEIGHT_ACC + 2 * j] += sig * cq * dq; /* for the supervisor */
                 S[HDT_OFF_WEIGHT_ACC + 2 * j + 1] += sig * sq * dq;
             }
+#if HDT_DIRW /* the weights' mean over the revolution, kept per direction */
+            S[HDT_OFF_WEIGHTS_MEAN_ACC + 2 * j] += S[HDT_OFF_WEIGHTS + 2 * j] * dq;
+            S[HDT_OFF_WEIGHTS_MEAN_ACC + 2 * j + 1] += S[HDT_OFF_WEIGHTS + 2 * j + 1] * dq;
+#endif
 #else
             S[HDT_OFF_WEIGHTS + 2 * j] += g * sig * cq;
             S[HDT_OFF_WEIGHTS + 2 * j + 1] += g * sig * sq;
@@ -1680,8 +1725,12 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
         hdt__table_update(c, PF[HDT_P_GAIN], speed > R(0.0) ? HDT_LEAD : -HDT_LEAD);
 #endif
 #elif HDT_SAFE_RUNTIME
-        (void)speed;
         hdt__supervise_continuous(c);
+#if HDT_DIRW
+        hdt__weights_mean_steady(c, speed, S[HDT_S_PREV_SPEED]);
+#else
+        (void)speed;
+#endif
 #else
         (void)speed;
 #endif
