@@ -645,6 +645,9 @@ static void hdt__fourier_reset_acc(hdt_controller *c)
     for (j = 0; j < 2 * HDT_NORD; ++j) {
         S[HDT_OFF_WEIGHT_ACC + j] = R(0.0);
     }
+    for (j = 0; j < HDT_LEN_WEIGHTS_MEAN_ACC; ++j) { /* dob-afc's weights' integral (DIRW) */
+        S[HDT_OFF_WEIGHTS_MEAN_ACC + j] = R(0.0);
+    }
 }
 #endif
 
@@ -1191,6 +1194,41 @@ static void hdt__map_step(hdt_controller *c, hdt_real speed)
 }
 #endif
 
+#define HDT__TABLE_MAX_DSPEED R(0.05)
+#if HDT_SAFE_RUNTIME && (HDT__TABLE || (HDT_DIRW && HDT__FOURIER))
+/* kernels.py: TABLE_KEEP_DSPEED, _kept_steady. A revolution whose table (weights) is kept as its
+ * direction's is within HDT__TABLE_KEEP_DSPEED (or two of its samples) of the one before, in the
+ * same direction. */
+#define HDT__TABLE_KEEP_DSPEED R(0.01)
+static int hdt__kept_steady(const hdt_controller *c, hdt_real speed, hdt_real prev)
+{
+    hdt_real tol = R(2.0) / S[HDT_S_NSAMP];
+    tol = tol > HDT__TABLE_KEEP_DSPEED ? tol : HDT__TABLE_KEEP_DSPEED;
+    return prev * speed > R(0.0) && HDT__FABS(speed - prev) <= tol * HDT__FABS(prev);
+}
+#endif
+
+#if HDT_SAFE_RUNTIME && (HDT__TABLE || (HDT_DIRW && HDT__FOURIER && HDT__PER_REVOLUTION))
+/* kernels.py: TABLE_MAX_DSPEED, _steady, _settled. A revolution ran at a steady speed when it
+ * is within HDT__TABLE_MAX_DSPEED of the one before, in the same direction; after a change of
+ * direction it is learned again when steady or when its two halves (S_HALF_N) ran within
+ * HDT__TABLE_MAX_DSPEED of each other. */
+static int hdt__steady(hdt_real speed, hdt_real prev)
+{
+    return prev * speed > R(0.0)
+           && HDT__FABS(speed - prev) <= HDT__TABLE_MAX_DSPEED * HDT__FABS(prev);
+}
+
+static int hdt__settled(const hdt_controller *c, hdt_real speed, hdt_real prev)
+{
+    hdt_real n = S[HDT_S_NSAMP];
+    hdt_real half = S[HDT_S_HALF_N];
+    return hdt__steady(speed, prev)
+           || (half > R(0.0)
+               && HDT__FABS(n - R(2.0) * half) <= R(0.5) * HDT__TABLE_MAX_DSPEED * n);
+}
+#endif
+
 #if HDT__TABLE
 static int hdt__mod(int a, int n)
 {
@@ -1269,17 +1307,15 @@ static void hdt__table_update(hdt_controller *c, hdt_real gain, int lead)
 
 #if HDT_SAFE_RUNTIME
 /* kernels.py: _table_steady. After a revolution's update: table_steady <- table when the
- * revolution was at a steady speed, within HDT__TABLE_MAX_DSPEED of the one before (the first
+ * revolution was at a steady speed, hdt__kept_steady (the first
  * one too; S_TABLE_DIR set then): on a reversal the direction's table kept is this snapshot. */
-#define HDT__TABLE_MAX_DSPEED R(0.05)
 static void hdt__table_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
 {
     int j;
     if (S[HDT_S_TABLE_DIR] == R(0.0)) {
         S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
         S[HDT_S_TABLE_TURN] = R(0.0);
-    } else if (prev * speed > R(0.0)
-               && HDT__FABS(speed - prev) > HDT__TABLE_MAX_DSPEED * HDT__FABS(prev)) {
+    } else if (!hdt__kept_steady(c, speed, prev)) {
         return;
     }
     for (j = 0; j < HDT_NGRID; ++j) {
@@ -1334,6 +1370,118 @@ static void hdt__table_direction(hdt_controller *c, hdt_real signed_dq)
     S[HDT_S_ENTRY_VALID] = R(0.0);  /* the revolution in progress is not learned */
 }
 #endif
+#endif
+
+#if HDT_SAFE_RUNTIME && HDT_DIRW && HDT__FOURIER && HDT__PER_REVOLUTION
+/* kernels.py: _weights_steady. After a revolution's update: weights_steady <- weights when the
+ * revolution was at a steady speed (the first one too; S_TABLE_DIR set then). */
+static void hdt__weights_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
+{
+    int k;
+    if (S[HDT_S_TABLE_DIR] == R(0.0)) {
+        S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
+        S[HDT_S_TABLE_TURN] = R(0.0);
+    } else if (!hdt__kept_steady(c, speed, prev)) {
+        return;
+    }
+    for (k = 0; k < 2 * HDT_NORD; ++k) {
+        S[HDT_OFF_WEIGHTS_STEADY + k] = S[HDT_OFF_WEIGHTS + k];
+    }
+}
+
+#endif
+
+#if HDT_SAFE_RUNTIME && HDT_DIRW && HDT__FOURIER && !HDT__PER_REVOLUTION
+/* kernels.py: _weights_mean_steady. dob-afc after a complete revolution: weights_steady <- the
+ * weights' mean over it when it was at a steady speed (the first one too; S_TABLE_DIR set). */
+static void hdt__weights_mean_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
+{
+    int k;
+    if (S[HDT_S_TABLE_DIR] == R(0.0)) {
+        S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
+        S[HDT_S_TABLE_TURN] = R(0.0);
+    } else if (!hdt__kept_steady(c, speed, prev)) {
+        return;
+    }
+    for (k = 0; k < 2 * HDT_NORD; ++k) {
+        S[HDT_OFF_WEIGHTS_STEADY + k] = S[HDT_OFF_WEIGHTS_MEAN_ACC + k] / S[HDT_S_ACC_LEN];
+    }
+}
+#endif
+
+#if HDT_SAFE_RUNTIME && HDT_DIRW && HDT__FOURIER
+/* kernels.py: DIRW_TURN_RAD, _weights_direction. One set of Fourier weights per direction of
+ * rotation: when the motor angle came back HDT__DIRW_TURN_RAD from the furthest it reached along
+ * the weights' direction with the low-passed speed's sign changed (or HDT__DIRW_TURN_LONG_RAD),
+ * weights and weights_other are exchanged, this direction's weights kept
+ * being its last steady ones (weights_steady; the first time weights_other is that one), the
+ * schedule's slopes restart and the revolution in progress and those until one at a steady
+ * speed (S_TABLE_SETTLE) are not learned. */
+#define HDT__DIRW_TURN_RAD (HDT__TWO_PI / R(64.0))     /* with the speed's sign changed */
+#define HDT__DIRW_TURN_LONG_RAD (HDT__TWO_PI / R(8.0)) /* without */
+static void hdt__weights_direction(hdt_controller *c, hdt_real signed_dq)
+{
+    const int n2 = 2 * HDT_NORD;
+    const int w = HDT_OFF_WEIGHTS;
+    const int oth = HDT_OFF_WEIGHTS_OTHER;
+    const int st = HDT_OFF_WEIGHTS_STEADY;
+    hdt_real have = S[HDT_S_TABLE_DIR];
+    hdt_real back;
+    int k;
+    if (have == R(0.0)) {
+        return;
+    }
+    back = have > R(0.0) ? S[HDT_S_TABLE_TURN] - signed_dq : S[HDT_S_TABLE_TURN] + signed_dq;
+    back = back > R(0.0) ? back : R(0.0);
+    S[HDT_S_TABLE_TURN] = back;
+    if (!(back > HDT__DIRW_TURN_LONG_RAD
+          || (back > HDT__DIRW_TURN_RAD && S[HDT_S_SPEED_EST] * have < R(0.0)))) {
+        return;
+    }
+    if (HDT__FABS(have) < R(1.5)) { /* the other direction never learned: this one's weights */
+        for (k = 0; k < n2; ++k) {
+            S[oth + k] = S[st + k];
+        }
+    }
+#if HDT__PER_REVOLUTION
+    for (k = 0; k < n2; ++k) { /* this direction's steady weights kept, the other's in use */
+        S[w + k] = S[oth + k];
+        S[oth + k] = S[st + k];
+        S[st + k] = S[w + k];
+    }
+#else
+    /* dob-afc: the weights' mean moves from this direction's (its last steady one) to the
+     * other's; their motion within the revolution goes on */
+    for (k = 0; k < n2; ++k) {
+        hdt_real m = S[oth + k];
+        S[w + k] += m - S[st + k];
+        S[oth + k] = S[st + k];
+        S[st + k] = m;
+    }
+    for (k = 0; k < HDT_NORD; ++k) {
+        hdt__bound_pair(S, w + 2 * k);
+    }
+#endif
+#if HDT_SCHED
+    { /* the slopes restart (as schedule_update does on a change of sign) */
+        const int so = HDT_OFF_SCHED_SPEED_SLOPES;
+        for (k = 0; k < HDT_OFF_SCHED_TORQUE_CROSS + HDT_LEN_SCHED_TORQUE_CROSS - so; ++k) {
+            S[so + k] = R(0.0);
+        }
+        S[HDT_S_SCHED_HAVE] = R(0.0);
+        S[HDT_S_R11] = R(0.0);
+        S[HDT_S_R12] = R(0.0);
+        S[HDT_S_R22] = R(0.0);
+        S[HDT_S_SCHED_SIGN] = R(0.0);
+    }
+#endif
+    S[HDT_S_EST_HAVE] = R(0.0); /* the online estimate pairs no revolution across the turn */
+    S[HDT_S_TABLE_DIR] = have > R(0.0) ? R(-2.0) : R(2.0);
+    S[HDT_S_TABLE_TURN] = R(0.0);
+    /* nor those until the speed is steady again (dob-afc adapts on: it holds no revolution) */
+    S[HDT_S_TABLE_SETTLE] = HDT__PER_REVOLUTION ? R(1.0) : R(0.0);
+    S[HDT_S_ENTRY_VALID] = R(0.0); /* the revolution in progress is not learned */
+}
 #endif
 
 /* kernels.py: controller_update. The stages compiled in are the program's flags
@@ -1452,6 +1600,8 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
         S[HDT_S_TABLE_BLEND] = S[HDT_S_TABLE_BLEND] > R(0.0) ? S[HDT_S_TABLE_BLEND] : R(0.0);
     }
     hdt__table_direction(c, signed_dq);
+#elif HDT_SAFE_RUNTIME && HDT_DIRW && HDT__FOURIER
+    hdt__weights_direction(c, signed_dq);
 #endif
     dt = PF[HDT_P_DT];
 #if HDT_SIGNAL == HDT_SIGNAL_DHAT
@@ -1486,6 +1636,10 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
                 S[HDT_OFF_WEIGHT_ACC + 2 * j] += sig * cq * dq; /* for the supervisor */
                 S[HDT_OFF_WEIGHT_ACC + 2 * j + 1] += sig * sq * dq;
             }
+#if HDT_DIRW /* the weights' mean over the revolution, kept per direction */
+            S[HDT_OFF_WEIGHTS_MEAN_ACC + 2 * j] += S[HDT_OFF_WEIGHTS + 2 * j] * dq;
+            S[HDT_OFF_WEIGHTS_MEAN_ACC + 2 * j + 1] += S[HDT_OFF_WEIGHTS + 2 * j + 1] * dq;
+#endif
 #else
             S[HDT_OFF_WEIGHTS + 2 * j] += g * sig * cq;
             S[HDT_OFF_WEIGHTS + 2 * j + 1] += g * sig * sq;
@@ -1500,6 +1654,9 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #endif
     S[HDT_S_ACC_LEN] += dq;
     S[HDT_S_NSAMP] += gap + R(1.0);
+    if (S[HDT_S_HALF_N] == R(0.0) && S[HDT_S_ACC_LEN] >= HDT__PI) {
+        S[HDT_S_HALF_N] = S[HDT_S_NSAMP];
+    }
     S[HDT_S_QPREV] = q;
 #if HDT_WRAPPED_ANGLE
     prev_cell = c->cell;
@@ -1532,7 +1689,18 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
             hdt__map_jumped(c);
         } else
 #endif
+#if HDT_SAFE_RUNTIME && HDT_DIRW
+        if (S[HDT_S_TABLE_SETTLE] != R(0.0) && !hdt__settled(c, speed, S[HDT_S_PREV_SPEED])) {
+            /* after a reversal, not learned until the speed is steady again; the weights hold
+             * for this speed */
+            S[HDT_S_MAP_SPEED] = HDT__FABS(speed);
+            S[HDT_S_MAP_JUMP] = R(0.0);
+        } else
+#endif
         {
+#if HDT_SAFE_RUNTIME
+            S[HDT_S_TABLE_SETTLE] = R(0.0);
+#endif
             hdt__fourier_update(c, speed);
 #if HDT_SCHED
             hdt__schedule_update(c, speed);
@@ -1540,15 +1708,15 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
 #if HDT_NMAP > 0
             hdt__map_step(c, speed);
 #endif
+#if HDT_SAFE_RUNTIME && HDT_DIRW
+            hdt__weights_steady(c, speed, S[HDT_S_PREV_SPEED]);
+#endif
         }
 #elif HDT__TABLE
         /* the lead looks ahead along the direction of rotation */
 #if HDT_SAFE_RUNTIME
         /* after a reversal, not learned until the speed is steady again */
-        if (S[HDT_S_TABLE_SETTLE] == R(0.0)
-            || (S[HDT_S_PREV_SPEED] * speed > R(0.0)
-                && HDT__FABS(speed - S[HDT_S_PREV_SPEED])
-                   <= HDT__TABLE_MAX_DSPEED * HDT__FABS(S[HDT_S_PREV_SPEED]))) {
+        if (S[HDT_S_TABLE_SETTLE] == R(0.0) || hdt__settled(c, speed, S[HDT_S_PREV_SPEED])) {
             S[HDT_S_TABLE_SETTLE] = R(0.0);
             hdt__table_update(c, PF[HDT_P_GAIN], speed > R(0.0) ? HDT_LEAD : -HDT_LEAD);
             hdt__table_steady(c, speed, S[HDT_S_PREV_SPEED]);
@@ -1557,8 +1725,12 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
         hdt__table_update(c, PF[HDT_P_GAIN], speed > R(0.0) ? HDT_LEAD : -HDT_LEAD);
 #endif
 #elif HDT_SAFE_RUNTIME
-        (void)speed;
         hdt__supervise_continuous(c);
+#if HDT_DIRW
+        hdt__weights_mean_steady(c, speed, S[HDT_S_PREV_SPEED]);
+#else
+        (void)speed;
+#endif
 #else
         (void)speed;
 #endif
@@ -1586,6 +1758,7 @@ static int hdt__update(hdt_controller *c, hdt_real r, hdt_real y, hdt_real q)
     S[HDT_S_ACC_V] = R(0.0);
     S[HDT_S_ACC_R] = R(0.0);
     S[HDT_S_NSAMP] = R(0.0);
+    S[HDT_S_HALF_N] = R(0.0);
     W[HDT_W_EVENT] = (hdt_real)event;
     return event;
 #endif
