@@ -34,6 +34,20 @@ SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump
 #: input ramped along a 61 ms raised cosine, 0.094 along 92 ms), above the 0.037 Nm that 1.5x
 #: of 0.029 Nm leaves beside the learner's own 0.022 Nm. dob-afc (1.6-2.1x before) now adapts
 #: on the prediction through a gap and is within 1.09x; every other kind within 1.15x.
+#: Session 6 (measured, not fixed): dob-rlc-memory's ratio depends on where in the revolution
+#: the fault falls (the same faults started 300 / 600 samples later: y-inf-burst-fault 2.68x ->
+#: 11.7x / 13.4x, y-stuck-1s 2.25x -> 7.8x / 1.9x, q-nan-100 2.46x -> 1.9x / 1.7x). The ring is
+#: P_n's 32.5 Hz pair (fit: 72 ms decay); K -> P_n leaves that pair uncontrollable from K's
+#: input, so a ring in the internal model's state is kept. Re-initializing K's state so the
+#: cascade holds none of it (u_fb continuous) takes imc's ring after y-inf-burst-fault from
+#: 0.47 to 0.07 Nm and dob-rlc-memory's q-nan-100 to 1.16x, but dob-rlc-memory's long faults
+#: to 23-35x: after zero torque its internal model no longer predicts the plant (the ripple at
+#: zero torque is not the one learned at 10 Nm: y - y_m +-0.15 Nm through a y fault; +-3 Nm
+#: with the angle predicted at the last speed, 1.3 rad off after 1 s). A fault of 2 samples
+#: (q-nan-100) fails through K's state scaled by 0.98 at resume (u_fb steps by 0.29 Nm):
+#: unscaled, 1.00-1.84x over five fault instants. The raised cosine leaves 11 % of a step's
+#: ringing on the damped pair (a Hann weighted by exp(-sigma t) leaves 0.04 %) without making
+#: the window better.
 KNOWN_GAP = "not met after a fault entry, see the comment above"
 
 
