@@ -4,12 +4,13 @@ Issue 12 ("Must show"): the paper's dob-rlc on quasi-constant at 40 and 50
 rev/s (condition (15) fails there), dob-rlc-pc on the constant-speed bench with
 the inertias x0.7, and dob-rlc-pc learning at an over-inverting gain
 (``controller.pc_gamma`` 2.2 and 3, the latter diverging on purpose whatever
-the learning gains become) diverge without the supervisor; with it, the
-order-2 error over the last 5 of 30 revolutions is within IMC's + 1 dB and the
-events are reported. The fast ones (growing 1.5x or more per revolution) need
-the supervisor's jump rule, ``controller.supervisor_jump = 1.5`` (off by
-default: it also trips on converging learners' first transients). The paper's
-demo runs report no event.
+the learning gains become) diverge without the supervisor; with it (its
+defaults), the order-2 error over the last 5 of 30 revolutions is within IMC's
++ 1 dB and the events are reported. The fast ones (2-10x per revolution, the
+phase turning) diverge before three growing revolutions accumulate; the
+default's far rule stops them (an error that grew beyond 3x the first
+update's, the disturbance before anything was learned; measured: g3 -0.00 dB,
+g2.2 -0.27 dB, inertias x0.7 -24.2 dB). The paper's demo runs report no event.
 """
 
 import math
@@ -25,20 +26,16 @@ pytestmark = pytest.mark.slow
 
 #: A case that diverges on purpose (an over-inverting gain), whatever the learning gains become.
 DELIBERATE = "dob-rlc-pc-gamma3"
-#: The jump rule the fast-diverging cases need (a trip within the revolution the error jumps).
-JUMP = "controller.supervisor_jump=1.5"
-
 CASES = {
     "dob-rlc-40rps": ("quasi-constant", "dob-rlc", ["scenario.initial_speed_rps=40"]),
     "dob-rlc-50rps": ("quasi-constant", "dob-rlc", ["scenario.initial_speed_rps=50"]),
     DELIBERATE: ("constant-speed", "dob-rlc-pc", ["scenario.initial_speed_rps=11.4",
-                                                  "controller.pc_gamma=3", JUMP]),
+                                                  "controller.pc_gamma=3"]),
     "dob-rlc-pc-gamma2.2": ("constant-speed", "dob-rlc-pc", ["scenario.initial_speed_rps=11.4",
-                                                             "controller.pc_gamma=2.2", JUMP]),
+                                                             "controller.pc_gamma=2.2"]),
     # the issue's case: inertias x0.7
     "dob-rlc-pc-inertia0.7": ("constant-speed", "dob-rlc-pc", [
-        "scenario.initial_speed_rps=11.4", "plant.motor_inertia=0.21", "plant.load_inertia=2.1",
-        JUMP]),
+        "scenario.initial_speed_rps=11.4", "plant.motor_inertia=0.21", "plant.load_inertia=2.1"]),
 }
 
 

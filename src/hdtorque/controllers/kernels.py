@@ -297,6 +297,7 @@ def _fourier_update(pf, pi, s, speed):
     scale = 2.0 / s[S_ACC_LEN]
     leak = pf[P_LEAK]
     online = pi[I_ONLINE] != 0
+    total = _theta_rms(pi, s, scale)
     paired = online and est_consistent(pf, pi, s, speed)
     max_step = est_max_step(pi, s, speed) if online else 0.0
     for j in range(nord):
@@ -317,9 +318,21 @@ def _fourier_update(pf, pi, s, speed):
             est_dither(pf, pi, s, j, da, db)
         bound_pair(pf, s, w + 2 * j)
         supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j),
-                  pi[I_STORE] == STORE_TABLE)  # False, as a runtime value (see _table_update)
+                  pi[I_STORE] == STORE_TABLE, total)  # False, as a runtime value (see below)
     if online:
         est_done(s, speed)
+
+
+@nb.njit(cache=True, inline="always")
+def _theta_rms(pi, s, scale):
+    """rms over the orders of |theta| of the revolution accumulated (the supervisor's total)."""
+    nord, _, acc = _fourier_offsets(pi)
+    tot = 0.0
+    for j in range(nord):
+        a = s[acc + 2 * j] * scale
+        b = s[acc + 2 * j + 1] * scale
+        tot += a * a + b * b
+    return math.sqrt(tot)
 
 
 @nb.njit(cache=True, inline="always")
@@ -333,11 +346,12 @@ def _supervise_continuous(pf, pi, s):
     """dob-afc after a complete revolution: its orders' |theta| over the revolution."""
     nord, w, acc = _fourier_offsets(pi)
     scale = 2.0 / s[S_ACC_LEN]
+    total = _theta_rms(pi, s, scale)
     for j in range(nord):
         a = s[acc + 2 * j] * scale
         b = s[acc + 2 * j + 1] * scale
         supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j),
-                  pi[I_STORE] == STORE_TABLE)  # False, as a runtime value (see _table_update)
+                  pi[I_STORE] == STORE_TABLE, total)  # False, as a runtime value (see below)
 
 
 @nb.njit(**COLD)  # on a speed jump
@@ -459,8 +473,8 @@ def _table_update(pf, pi, s, gain, lead):
     # follows the load torque)
     # the table is the supervisor's one unit (0); unit and flag passed as runtime values, as a
     # literal argument would compile a specialization of supervise of its own
-    supervise(pf, pi, s, pi[I_NSUP] - 1, math.sqrt(max(err2 / n - (err1 / n) ** 2, 0.0)),
-              at_bound, pi[I_STORE] == STORE_TABLE)
+    err = math.sqrt(max(err2 / n - (err1 / n) ** 2, 0.0))
+    supervise(pf, pi, s, pi[I_NSUP] - 1, err, at_bound, pi[I_STORE] == STORE_TABLE, err)
 
 
 #: table store: a revolution whose mean speed is within this fraction of the one before (in

@@ -66,6 +66,7 @@ __all__ = [
     "P_SUP_JUMP",
     "P_RAMP_IN_STEP",
     "P_SETTLE_N",
+    "P_SUP_FAR",
     "N_FIXED_FLOATS",
     "S_ENTRY",
     "S_ENTRY_VALID",
@@ -122,6 +123,7 @@ __all__ = [
     "S_TABLE_TURN",
     "S_TABLE_SETTLE",
     "S_TABLE_BLEND",
+    "S_SUP_REF",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -316,6 +318,8 @@ P_SUP_JUMP = 31
 P_RAMP_IN_STEP = 32
 #: guard: samples after the resume's ramp before the learning trusts the filters again
 P_SETTLE_N = 33
+#: supervisor: an error above this many times S_SUP_REF that grew trips at once (0: off)
+P_SUP_FAR = 34
 #: length of the fixed part of floats
 N_FIXED_FLOATS = 40
 
@@ -430,6 +434,8 @@ S_TABLE_TURN = 52
 S_TABLE_SETTLE = 53
 #: table store: phase left, in [0, 1], of the raised-cosine blend from table_other to table after a change of direction (0: none)
 S_TABLE_BLEND = 54
+#: supervisor: rms over its units of the first learning update's errors, Nm (the disturbance before anything was learned; 0: not yet)
+S_SUP_REF = 55
 #: length of the fixed part of state
 N_FIXED_STATES = 56
 

@@ -62,6 +62,7 @@ from .layout import (
     P_SPEED_ALPHA,
     P_STUCK_DU,
     P_STUCK_N,
+    P_SUP_FAR,
     P_SUP_FLOOR,
     P_SUP_GROWTH,
     P_SUP_JUMP,
@@ -92,7 +93,7 @@ state_size = layout.state_size
 __all__ = ["ControllerProgram", "Controller", "Schedule", "Safety", "OnlineGain",
            "build_program", "runtime_status", "fault_counters", "online_gain_status",
            "SUPERVISOR_GROWTH", "SUPERVISOR_FLOOR", "SUPERVISOR_FLOOR_TABLE",
-           "SUPERVISOR_JUMP", "RAMP_S", "RAMP_IN_S", "RESUME_PERIODS",
+           "SUPERVISOR_JUMP", "SUPERVISOR_FAR", "RAMP_S", "RAMP_IN_S", "RESUME_PERIODS",
            "RESUME_DAMPING", "SETTLE_S", "resume_ramp_s"]
 
 #: Supervisor: relative growth of a revolution's compensation error over the last one's that
@@ -108,6 +109,10 @@ SUPERVISOR_FLOOR_TABLE = 0.1
 #: with the inertias x0.7): 1.5 stops it; but converging learners' first transients grow as much
 #: (dob-rlc-pc at constant speed 50 rev/s: 3.7, 4.3, 9.65 Nm, then 0.05 Nm without a trip).
 SUPERVISOR_JUMP = 1.5
+#: Supervisor: a revolution whose error grew and exceeds this many times the rms over the units
+#: of the first update's errors trips at once (P_SUP_FAR; measured: the over-inverting learners
+#: reach 3.7-5.7x in their third or fourth revolution, converging ones stay within 2.2x).
+SUPERVISOR_FAR = 3.0
 #: Periods of P_n's least-damped pole pair that the learned feedforward's raised-cosine ramp
 #: back in after a fault lasts (:func:`resume_ramp_s`): the ramp's spectrum has a zero there,
 #: so it leaves little of the actuator's resonance ringing (measured in
@@ -420,6 +425,7 @@ class Safety:
         fixed[P_SUP_GROWTH] = SUPERVISOR_GROWTH
         fixed[P_SUP_FLOOR] = SUPERVISOR_FLOOR * bound
         fixed[P_SUP_JUMP] = self.supervisor_jump
+        fixed[P_SUP_FAR] = SUPERVISOR_FAR
         fixed[P_RAMP_IN_STEP] = min(dt / ramp_in_s, 1.0)
         fixed[P_SETTLE_N] = round(SETTLE_S / dt)
 

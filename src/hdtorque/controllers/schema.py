@@ -125,6 +125,8 @@ FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 40, (
                      "input and the learned feedforward) after a fault (dt / ramp time)"),
     ("SETTLE_N", "guard: samples after the resume's ramp before the learning trusts the "
                  "filters again"),
+    ("SUP_FAR", "supervisor: an error above this many times S_SUP_REF that grew trips at once "
+                "(0: off)"),
 ))
 
 STATE = FixedArray("state", "S_", "N_FIXED_STATES", 56, (
@@ -193,6 +195,8 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 56, (
                      "steady speed: the revolutions before it are not learned"),
     ("TABLE_BLEND", "table store: phase left, in [0, 1], of the raised-cosine blend from "
                     "table_other to table after a change of direction (0: none)"),
+    ("SUP_REF", "supervisor: rms over its units of the first learning update's errors, Nm (the "
+                "disturbance before anything was learned; 0: not yet)"),
 ))
 
 WORK = FixedArray("work", "W_", "N_WORK", 16, (

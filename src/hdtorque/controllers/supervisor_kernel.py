@@ -11,11 +11,24 @@ revolution is **bad** when
 * its weights sit at their bound ``max_feedforward_nm``.
 
 ``supervisor_revolutions`` (``P_SUP_REVS``) consecutive bad revolutions
-trip the unit: the first trip halves its learning gain ("halve"), the second
+trip the unit; so does at once a revolution whose error grew and exceeds
+``P_SUP_FAR`` (3) times the reference ``S_SUP_REF``: the rms over every unit
+of the first learning update's errors, the disturbance before anything was
+learned. A learner that over-inverts (dob-rlc-pc at ``pc_gamma`` 3 or 2.2, or
+with the inertias x0.7) grows 2-10x per revolution, its phase turning, and
+diverges before three bad revolutions accumulate; converging learners' early
+transients stay within 2.2x of it (measured on the constant-speed bench at
+5-60 rev/s, the pendulum at 5-59 rev/s, the box's corners at 12 / 30 rev/s and
+the demo's runs). A reset also restarts the schedule's slope fit of every
+order (``dob-rlc-pc``: slopes fitted on a runaway's weight changes, times the
+speed's ripple, feed the other orders: pc_gamma 3 ended +9.3 dB above IMC
+with them, 0.0 dB without). Any trip: the first trip halves its learning gain ("halve"), the second
 resets its learned feedforward to zero and freezes it ("reset"). Each event
 is recorded as (revolution, unit, action) in the ``sup_events`` block; the
 revolution is the 1-based index of the learning update.
 """
+
+import math
 
 import numba as nb
 
@@ -25,6 +38,7 @@ from .layout import (
     I_NORD,
     I_NSUP,
     I_SCHED,
+    P_SUP_FAR,
     P_SUP_FLOOR,
     P_SUP_GROWTH,
     P_SUP_JUMP,
@@ -32,6 +46,12 @@ from .layout import (
     S_N_EVENTS,
     S_N_TRIPS,
     S_NUPD,
+    S_R11,
+    S_R12,
+    S_R22,
+    S_SCHED_HAVE,
+    S_SUP_REF,
+    len_sched_torque_cross,
     len_table,
     off_map_weights,
     off_sched_speed_cross,
@@ -77,11 +97,32 @@ def _zero_order(pi, s, j):
         s[mo + b * nw + 2 * j + 1] = 0.0
 
 
+@nb.njit(cache=True, inline="always")
+def _restart_schedule(pi, s):
+    """Every order's schedule slopes and their fit restarted after a reset (they were fitted
+    on the weight changes of the learner that tripped: an order still learning keeps them)."""
+    so = off_sched_speed_slopes(pi)
+    for k in range(off_sched_torque_cross(pi) + len_sched_torque_cross(pi) - so):
+        s[so + k] = 0.0
+    s[S_SCHED_HAVE] = 0.0
+    s[S_R11] = 0.0
+    s[S_R12] = 0.0
+    s[S_R22] = 0.0
+
+
 @nb.njit(**COLD)  # per revolution
-def supervise(pf, pi, s, unit, error, at_bound, table):
-    """One unit after a learning update; returns 0, :data:`ACTION_HALVE` or :data:`ACTION_RESET`."""
+def supervise(pf, pi, s, unit, error, at_bound, table, total):
+    """One unit after a learning update; returns 0, :data:`ACTION_HALVE` or :data:`ACTION_RESET`.
+
+    ``total`` is the rms over every unit of this update's errors; the first
+    update's is the reference ``S_SUP_REF``.
+    """
     if pf[P_SUP_REVS] <= 0.0 or unit >= pi[I_NSUP]:
         return 0.0
+    ref = s[S_SUP_REF]
+    if not ref > 0.0:  # the first update (or a state from before the reference)
+        ref = total if total < math.inf else 0.0
+        s[S_SUP_REF] = ref
     g = off_sup_gain(pi) + unit
     if s[g] == 0.0:
         return 0.0
@@ -96,6 +137,8 @@ def supervise(pf, pi, s, unit, error, at_bound, table):
         s[c] = 0.0
     if grew and pf[P_SUP_JUMP] > 0.0 and error > prev * pf[P_SUP_JUMP]:
         s[c] = max(s[c], pf[P_SUP_REVS])  # a learner that runs away trips at once
+    if grew and pf[P_SUP_FAR] > 0.0 and ref > 0.0 and error > pf[P_SUP_FAR] * ref:
+        s[c] = max(s[c], pf[P_SUP_REVS])  # far beyond the disturbance it started from
     if s[c] < pf[P_SUP_REVS]:
         return 0.0
     s[c] = 0.0
@@ -111,6 +154,8 @@ def supervise(pf, pi, s, unit, error, at_bound, table):
                 s[t + k] = 0.0
         else:
             _zero_order(pi, s, unit)
+        if pi[I_SCHED]:
+            _restart_schedule(pi, s)
     s[S_N_TRIPS] += 1.0
     n = int(s[S_N_EVENTS])
     if n < 2 * pi[I_NSUP]:

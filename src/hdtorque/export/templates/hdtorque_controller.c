@@ -395,19 +395,57 @@ static int hdt__at_bound(const hdt_controller *c, int i)
     hdt_real b = PF[HDT_P_WMAX] * (R(1.0) - R(1e-9));
     return S[i] * S[i] + S[i + 1] * S[i + 1] >= b * b;
 }
+
+/* kernels.py: _theta_rms, the rms over the orders of the revolution's |theta| */
+static hdt_real hdt__theta_rms(const hdt_controller *c, hdt_real scale)
+{
+    hdt_real tot = R(0.0);
+    int j;
+    for (j = 0; j < HDT_NORD; ++j) {
+        hdt_real a = S[HDT_OFF_WEIGHT_ACC + 2 * j] * scale;
+        hdt_real b = S[HDT_OFF_WEIGHT_ACC + 2 * j + 1] * scale;
+        tot += a * a + b * b;
+    }
+    return HDT__SQRT(tot);
+}
 #endif
 
-/* One unit after a learning update; returns 0, HDT__ACTION_HALVE or HDT__ACTION_RESET. */
+#if HDT_SCHED
+/* every order's schedule slopes and their fit restarted after a reset (supervisor_kernel.py:
+ * _restart_schedule) */
+static void hdt__restart_schedule(hdt_controller *c)
+{
+    const int so = HDT_OFF_SCHED_SPEED_SLOPES;
+    int k;
+    for (k = 0; k < HDT_OFF_SCHED_TORQUE_CROSS + HDT_LEN_SCHED_TORQUE_CROSS - so; ++k) {
+        S[so + k] = R(0.0);
+    }
+    S[HDT_S_SCHED_HAVE] = R(0.0);
+    S[HDT_S_R11] = R(0.0);
+    S[HDT_S_R12] = R(0.0);
+    S[HDT_S_R22] = R(0.0);
+}
+#endif
+
+/* One unit after a learning update; returns 0, HDT__ACTION_HALVE or HDT__ACTION_RESET.
+ * total is the rms over every unit of this update's errors; the first update's is the
+ * reference S_SUP_REF: an error that grew beyond P_SUP_FAR times it trips at once. */
 static hdt_real hdt__supervise(hdt_controller *c, int unit, hdt_real error, int at_bound,
-                               int table)
+                               int table, hdt_real total)
 {
     int g = HDT_OFF_SUP_GAIN + unit;
     int p = HDT_OFF_SUP_PREV + unit;
     int k = HDT_OFF_SUP_COUNT + unit;
     hdt_real prev, action;
     int grew, n;
+    hdt_real ref;
     if (PF[HDT_P_SUP_REVS] <= R(0.0) || unit >= HDT_NSUP) {
         return R(0.0);
+    }
+    ref = S[HDT_S_SUP_REF];
+    if (!(ref > R(0.0))) { /* the first update (or a state from before the reference) */
+        ref = total < HDT__INF ? total : R(0.0);
+        S[HDT_S_SUP_REF] = ref;
     }
     if (S[g] == R(0.0)) {
         return R(0.0);
@@ -424,6 +462,10 @@ static hdt_real hdt__supervise(hdt_controller *c, int unit, hdt_real error, int 
     if (grew && PF[HDT_P_SUP_JUMP] > R(0.0) && error > prev * PF[HDT_P_SUP_JUMP]
         && S[k] < PF[HDT_P_SUP_REVS]) {
         S[k] = PF[HDT_P_SUP_REVS]; /* a learner that runs away trips at once */
+    }
+    if (grew && PF[HDT_P_SUP_FAR] > R(0.0) && ref > R(0.0) && error > PF[HDT_P_SUP_FAR] * ref
+        && S[k] < PF[HDT_P_SUP_REVS]) {
+        S[k] = PF[HDT_P_SUP_REVS]; /* far beyond the disturbance it started from */
     }
     if (S[k] < PF[HDT_P_SUP_REVS]) {
         return R(0.0);
@@ -445,6 +487,9 @@ static hdt_real hdt__supervise(hdt_controller *c, int unit, hdt_real error, int 
             hdt__zero_order(c, unit);
 #endif
         }
+#if HDT_SCHED
+        hdt__restart_schedule(c);
+#endif
     }
     S[HDT_S_N_TRIPS] += R(1.0);
     n = (int)S[HDT_S_N_EVENTS];
@@ -654,12 +699,13 @@ static void hdt__fourier_reset_acc(hdt_controller *c)
 static void hdt__supervise_continuous(hdt_controller *c)
 {
     hdt_real scale = R(2.0) / S[HDT_S_ACC_LEN];
+    hdt_real total = hdt__theta_rms(c, scale);
     int j;
     for (j = 0; j < HDT_NORD; ++j) {
         hdt_real a = S[HDT_OFF_WEIGHT_ACC + 2 * j] * scale;
         hdt_real b = S[HDT_OFF_WEIGHT_ACC + 2 * j + 1] * scale;
         hdt__supervise(c, j, HDT__SQRT(a * a + b * b), hdt__at_bound(c, HDT_OFF_WEIGHTS + 2 * j),
-                       0);
+                       0, total);
     }
 }
 #endif
@@ -867,6 +913,9 @@ static void hdt__fourier_update(hdt_controller *c, hdt_real speed)
 {
     hdt_real scale = R(2.0) / S[HDT_S_ACC_LEN];
     hdt_real leak = PF[HDT_P_LEAK];
+#if HDT_SAFE_RUNTIME
+    hdt_real total = hdt__theta_rms(c, scale);
+#endif
     int j;
 #if HDT_ONLINE
     int paired = hdt__est_consistent(c, speed);
@@ -904,7 +953,7 @@ static void hdt__fourier_update(hdt_controller *c, hdt_real speed)
         hdt__bound_pair(S, HDT_OFF_WEIGHTS + 2 * j);
 #if HDT_SAFE_RUNTIME
         hdt__supervise(c, j, HDT__SQRT(a * a + b * b), hdt__at_bound(c, HDT_OFF_WEIGHTS + 2 * j),
-                       0);
+                       0, total);
 #endif
     }
 #if HDT_ONLINE
@@ -1263,7 +1312,8 @@ static void hdt__table_update(hdt_controller *c, hdt_real gain, int lead)
 #if HDT_SAFE_RUNTIME
     /* the supervisor watches the ripple: the rms about the revolution's mean */
     var = err2 / R(HDT_NGRID) - (err1 / R(HDT_NGRID)) * (err1 / R(HDT_NGRID));
-    hdt__supervise(c, 0, HDT__SQRT(var > R(0.0) ? var : R(0.0)), at_bound, 1);
+    var = HDT__SQRT(var > R(0.0) ? var : R(0.0));
+    hdt__supervise(c, 0, var, at_bound, 1, var);
 #endif
 }
 
