@@ -80,9 +80,12 @@ ROBUST_WARNS = pytest.mark.filterwarnings(
 def test_the_robust_box_gain_holds_the_corner_the_nominal_prior_diverges_on():
     """30 rps, stiffness x1.2 / inertias x0.7: the nominal gain's order-2 loop gain is 2.7x
     the design's (phase +3 deg: |1 - L| = 1.7 per revolution), the online estimate is not
-    confident before the run diverges; the robust-box gain contracts there."""
+    confident before the run diverges (the learning law: supervisor off; the default
+    supervisor's far rule stops it, measured +3.8 dB vs IMC over revolutions 21-30); the
+    robust-box gain contracts there."""
     imc, _ = _order2("imc", 1.2, 0.7, 30, 30)
-    nominal, run_nom = _order2("dob-rlc-pc", 1.2, 0.7, 30, 30, "controller.pc_online_gain=true")
+    nominal, run_nom = _order2("dob-rlc-pc", 1.2, 0.7, 30, 30, "controller.pc_online_gain=true",
+                               NO_SUPERVISOR)
     assert run_nom.result.diverged
     for online in ("false", "true"):
         pc, run = _order2("dob-rlc-pc", 1.2, 0.7, 30, 30, f"controller.pc_online_gain={online}",
