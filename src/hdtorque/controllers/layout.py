@@ -67,6 +67,7 @@ __all__ = [
     "P_SUP_JUMP",
     "P_RAMP_IN_STEP",
     "P_SETTLE_N",
+    "P_SUP_FAR",
     "N_FIXED_FLOATS",
     "S_ENTRY",
     "S_ENTRY_VALID",
@@ -124,6 +125,7 @@ __all__ = [
     "S_TABLE_SETTLE",
     "S_TABLE_BLEND",
     "S_HALF_N",
+    "S_SUP_REF",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -326,6 +328,8 @@ P_SUP_JUMP = 31
 P_RAMP_IN_STEP = 32
 #: guard: samples after the resume's ramp before the learning trusts the filters again
 P_SETTLE_N = 33
+#: supervisor: an error above this many times S_SUP_REF that grew trips at once (0: off)
+P_SUP_FAR = 34
 #: length of the fixed part of floats
 N_FIXED_FLOATS = 40
 
@@ -442,8 +446,10 @@ S_TABLE_SETTLE = 53
 S_TABLE_BLEND = 54
 #: samples of the current revolution when it had travelled half a revolution (0: not yet)
 S_HALF_N = 55
+#: supervisor: rms over its units of the first learning update's errors, Nm (the disturbance before anything was learned; 0: not yet)
+S_SUP_REF = 56
 #: length of the fixed part of state
-N_FIXED_STATES = 56
+N_FIXED_STATES = 64
 
 # work
 #: IMC feedback command u_fb, Nm

@@ -128,9 +128,11 @@ FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 40, (
                      "input and the learned feedforward) after a fault (dt / ramp time)"),
     ("SETTLE_N", "guard: samples after the resume's ramp before the learning trusts the "
                  "filters again"),
+    ("SUP_FAR", "supervisor: an error above this many times S_SUP_REF that grew trips at once "
+                "(0: off)"),
 ))
 
-STATE = FixedArray("state", "S_", "N_FIXED_STATES", 56, (
+STATE = FixedArray("state", "S_", "N_FIXED_STATES", 64, (
     ("ENTRY", "revolution boundary (units of 2 pi) through which the current one was entered"),
     ("ENTRY_VALID", "1 when S_ENTRY is known"),
     ("CELL", "floor(q_m / 2 pi) at the previous sample"),
@@ -200,6 +202,8 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 56, (
                     "table_other to table after a change of direction (0: none)"),
     ("HALF_N", "samples of the current revolution when it had travelled half a revolution "
                "(0: not yet)"),
+    ("SUP_REF", "supervisor: rms over its units of the first learning update's errors, Nm (the "
+                "disturbance before anything was learned; 0: not yet)"),
 ))
 
 WORK = FixedArray("work", "W_", "N_WORK", 16, (
