@@ -126,6 +126,7 @@ __all__ = [
     "S_TABLE_BLEND",
     "S_HALF_N",
     "S_SUP_REF",
+    "S_SUP_REF_SPEED",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -446,8 +447,10 @@ S_TABLE_SETTLE = 53
 S_TABLE_BLEND = 54
 #: samples of the current revolution when it had travelled half a revolution (0: not yet)
 S_HALF_N = 55
-#: supervisor: rms over its units of the first learning update's errors, Nm (the disturbance before anything was learned; 0: not yet)
+#: supervisor: rms over its units of the first learning update's errors at this speed, Nm (the disturbance before anything was learned; 0: not yet)
 S_SUP_REF = 56
+#: supervisor: |mean speed| of the revolution S_SUP_REF was taken at, rad/s (the reference is taken again when the speed leaves it by more than SUP_REF_DSPEED)
+S_SUP_REF_SPEED = 57
 #: length of the fixed part of state
 N_FIXED_STATES = 64
 

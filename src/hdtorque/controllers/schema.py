@@ -202,8 +202,11 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 64, (
                     "table_other to table after a change of direction (0: none)"),
     ("HALF_N", "samples of the current revolution when it had travelled half a revolution "
                "(0: not yet)"),
-    ("SUP_REF", "supervisor: rms over its units of the first learning update's errors, Nm (the "
-                "disturbance before anything was learned; 0: not yet)"),
+    ("SUP_REF", "supervisor: rms over its units of the first learning update's errors at "
+                "this speed, Nm (the disturbance before anything was learned; 0: not yet)"),
+    ("SUP_REF_SPEED", "supervisor: |mean speed| of the revolution S_SUP_REF was taken at, "
+                      "rad/s (the reference is taken again when the speed leaves it by more "
+                      "than SUP_REF_DSPEED)"),
 ))
 
 WORK = FixedArray("work", "W_", "N_WORK", 16, (

@@ -14,7 +14,10 @@ revolution is **bad** when
 trip the unit; so does at once a revolution whose error grew and exceeds
 ``P_SUP_FAR`` (3) times the reference ``S_SUP_REF``: the rms over every unit
 of the first learning update's errors, the disturbance before anything was
-learned. A learner that over-inverts (dob-rlc-pc at ``pc_gamma`` 3 or 2.2, or
+learned, taken again when the revolution's mean speed leaves the one it was
+taken at by more than ``SUP_REF_DSPEED`` (10 %: the disturbance at another
+speed is another; speed-steps from 10 to 30 rev/s tripped converging
+learners). A learner that over-inverts (dob-rlc-pc at ``pc_gamma`` 3 or 2.2, or
 with the inertias x0.7) grows 2-10x per revolution, its phase turning, and
 diverges before three bad revolutions accumulate; converging learners' early
 transients stay within 2.2x of it (measured on the constant-speed bench at
@@ -43,6 +46,7 @@ from .layout import (
     P_SUP_GROWTH,
     P_SUP_JUMP,
     P_SUP_REVS,
+    S_LAST_SPEED,
     S_N_EVENTS,
     S_N_TRIPS,
     S_NUPD,
@@ -51,6 +55,7 @@ from .layout import (
     S_R22,
     S_SCHED_HAVE,
     S_SUP_REF,
+    S_SUP_REF_SPEED,
     len_sched_torque_cross,
     len_table,
     off_map_weights,
@@ -71,6 +76,10 @@ __all__ = ["supervise", "sup_gain", "ACTION_HALVE", "ACTION_RESET"]
 
 ACTION_HALVE = 1.0
 ACTION_RESET = 2.0
+
+#: The reference is taken again at the first update whose revolution's mean speed differs by
+#: more than this fraction from the one it was taken at.
+SUP_REF_DSPEED = 0.1
 
 
 @nb.njit(cache=True, inline="always")
@@ -120,9 +129,13 @@ def supervise(pf, pi, s, unit, error, at_bound, table, total):
     if pf[P_SUP_REVS] <= 0.0 or unit >= pi[I_NSUP]:
         return 0.0
     ref = s[S_SUP_REF]
-    if not ref > 0.0:  # the first update (or a state from before the reference)
+    speed = abs(s[S_LAST_SPEED])
+    # the first update (or a state from before the reference), or one at another speed: the
+    # disturbance there is another (a speed step from 10 to 30 rev/s triples it)
+    if not ref > 0.0 or abs(speed - s[S_SUP_REF_SPEED]) > SUP_REF_DSPEED * s[S_SUP_REF_SPEED]:
         ref = total if total < math.inf else 0.0
         s[S_SUP_REF] = ref
+        s[S_SUP_REF_SPEED] = speed
     g = off_sup_gain(pi) + unit
     if s[g] == 0.0:
         return 0.0

@@ -36,7 +36,7 @@ SAFE_RUNTIME_NAMES = ("P_MAX_U", "P_MAX_Y", "P_MAX_DQ", "P_FAULT_N", "P_STUCK_N"
                       "P_RAMP_STEP", "P_REHOME_N", "P_SUP_REVS", "P_SUP_GROWTH", "P_SUP_FLOOR",
                       "P_SUP_JUMP", "P_RAMP_IN_STEP", "P_SETTLE_N", "P_SUP_FAR",
                       "S_HAVE_VALID", "S_FAULT", "S_RAMP", "S_SETTLE", "S_N_TRIPS", "S_N_EVENTS",
-                      "S_HOLD_D", "S_VALID_DQ", "S_SUP_REF",
+                      "S_HOLD_D", "S_VALID_DQ", "S_SUP_REF", "S_SUP_REF_SPEED", "S_LAST_SPEED",
                       "W_UIN",
                       "W_URAW", "I_NSUP", "I_NX")
 

@@ -427,6 +427,9 @@ static void hdt__restart_schedule(hdt_controller *c)
 }
 #endif
 
+/* supervisor_kernel.py: SUP_REF_DSPEED. */
+#define HDT__SUP_REF_DSPEED R(0.1)
+
 /* One unit after a learning update; returns 0, HDT__ACTION_HALVE or HDT__ACTION_RESET.
  * total is the rms over every unit of this update's errors; the first update's is the
  * reference S_SUP_REF: an error that grew beyond P_SUP_FAR times it trips at once. */
@@ -438,14 +441,19 @@ static hdt_real hdt__supervise(hdt_controller *c, int unit, hdt_real error, int 
     int k = HDT_OFF_SUP_COUNT + unit;
     hdt_real prev, action;
     int grew, n;
-    hdt_real ref;
+    hdt_real ref, speed;
     if (PF[HDT_P_SUP_REVS] <= R(0.0) || unit >= HDT_NSUP) {
         return R(0.0);
     }
     ref = S[HDT_S_SUP_REF];
-    if (!(ref > R(0.0))) { /* the first update (or a state from before the reference) */
+    speed = HDT__FABS(S[HDT_S_LAST_SPEED]);
+    /* the first update (or a state from before the reference), or one at another speed */
+    if (!(ref > R(0.0))
+        || HDT__FABS(speed - S[HDT_S_SUP_REF_SPEED])
+               > HDT__SUP_REF_DSPEED * S[HDT_S_SUP_REF_SPEED]) {
         ref = total < HDT__INF ? total : R(0.0);
         S[HDT_S_SUP_REF] = ref;
+        S[HDT_S_SUP_REF_SPEED] = speed;
     }
     if (S[g] == R(0.0)) {
         return R(0.0);
