@@ -30,6 +30,7 @@ zero, the command is limited) and every learning update the supervisor of
 import math
 
 import numba as nb
+import numpy as np
 
 from .._jit import COLD, FASTMATH, HOT
 from ..lti.kernels import bank_output, bank_update
@@ -136,11 +137,14 @@ from .stages import (
 )
 from .supervisor_kernel import sup_gain, supervise
 
-__all__ = ["controller_output", "controller_update", "controller_step", "controller_run"]
+__all__ = ["controller_output", "controller_update", "controller_step", "controller_run",
+           "feedback_output", "feedback_update"]
 
 TWO_PI = 2.0 * math.pi
 
 
+# The filters' indices are passed as np.int64(F_*): a literal int argument would compile one
+# specialization of bank_output / bank_update per filter.
 @nb.njit(**HOT)
 def _imc_output(A, B, C, D, order, X, r, y, work, hold, d_held):
     """u_fb of eqs. (3)-(4); returns it and the y the filters are fed.
@@ -150,8 +154,8 @@ def _imc_output(A, B, C, D, order, X, r, y, work, hold, d_held):
     prediction y_m + d_held: the IMC, the internal model and the DOB stay
     consistent with the command actually applied (a fault's ramp included).
     """
-    ymx = bank_output(A, B, C, D, order, X, F_MODEL, 0.0)
-    kx = bank_output(A, B, C, D, order, X, F_K, 0.0)
+    ymx = bank_output(A, B, C, D, order, X, np.int64(F_MODEL), 0.0)
+    kx = bank_output(A, B, C, D, order, X, np.int64(F_K), 0.0)
     dk = D[F_K]
     dm = D[F_MODEL]
     if hold:
@@ -210,6 +214,26 @@ def _table_readout(pi, s, q, off):
 
 
 @nb.njit(**HOT)
+def _feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
+    """The guard, the IMC and the DOB in the loop of :func:`controller_output`.
+
+    Returns the guarded ``r, y, q``, ``u_fb``, the command before the
+    feedforward and whether the DOB is in the loop (then no feedforward adds).
+    """
+    r, y, q = guard_inputs(pf, s, work, r, y, q)
+    hold = work[W_VALID] == 0.0
+    u_fb, y = _imc_output(A, B, C, D, order, X, r, y, work, hold, s[S_HOLD_D])
+    u = u_fb
+    in_loop = pi[I_DOB] == DOB_IN_LOOP
+    if in_loop:
+        qyx = bank_output(A, B, C, D, order, X, np.int64(F_QY), y)
+        qux = bank_output(A, B, C, D, order, X, np.int64(F_QU), 0.0)
+        u = (u_fb - qyx + qux) / (1.0 - D[F_QU])
+        work[W_DHAT] = qux + D[F_QU] * u - qyx  # the sign of eq. (6): Q u - Q P_n^-1 y
+    return r, y, q, u_fb, u, in_loop
+
+
+@nb.njit(**HOT)
 def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
     """Command u for this sample (no state change). See the module notes.
 
@@ -218,16 +242,10 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
     leaves limited (:func:`.guard_kernel.guard_command`).
     """
     store = pi[I_STORE]
-    r, y, q = guard_inputs(pf, s, work, r, y, q)
-    hold = work[W_VALID] == 0.0
-    u_fb, y = _imc_output(A, B, C, D, order, X, r, y, work, hold, s[S_HOLD_D])
+    r, y, q, u_fb, u, in_loop = _feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q)
     u_ff = 0.0
-    u = u_fb
-    if pi[I_DOB] == DOB_IN_LOOP:
-        qyx = bank_output(A, B, C, D, order, X, F_QY, y)
-        qux = bank_output(A, B, C, D, order, X, F_QU, 0.0)
-        u = (u_fb - qyx + qux) / (1.0 - D[F_QU])
-        work[W_DHAT] = qux + D[F_QU] * u - qyx  # the sign of eq. (6): Q u - Q P_n^-1 y
+    if in_loop:
+        pass
     elif store == STORE_FOURIER:
         # the schedule's slope terms included, u_ff stays within max_feedforward_nm
         u_ff = clamp(_fourier_synthesis(pf, pi, s, q, r), pf[P_WMAX])
@@ -239,6 +257,19 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
             u_ff = c * u_ff + (1.0 - c) * _table_readout(pi, s, q, off_table_other(pi))
         u = u_fb + u_ff
     work[W_UFF] = u_ff
+    return guard_command(pf, s, work, u, u_fb)
+
+
+@nb.njit(**HOT)
+def feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
+    """:func:`controller_output` of a program that learns nothing (``STORE_NONE``).
+
+    The same operations on that program, without the stores' code: the
+    simulator compiles this one for IMC and the DOB alone, so that their first
+    run does not compile the learning stages (see :func:`feedback_update`).
+    """
+    _, _, _, u_fb, u, _ = _feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q)
+    work[W_UFF] = 0.0
     return guard_command(pf, s, work, u, u_fb)
 
 
@@ -580,15 +611,13 @@ def _resume_filters(X, ramp):
 
 
 @nb.njit(**HOT)
-def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
-    """Advance the controller's filters and learning after :func:`controller_output`.
+def _feedback_update(A, B, C, D, order, X, pf, pi, s, work, y, q, tmp):
+    """The guard's update and the IMC's and the DOB's filters of :func:`controller_update`.
 
-    The stages run are the program's flags (:mod:`hdtorque.controllers.stages`):
-    the DOB, what is learned from, where it is stored, map and schedule.
-    Returns 1 when this sample completed a motor revolution and the learning
-    was updated, else 0.
+    Returns ``valid, gap`` of the guard, the values the filters advanced on
+    (``r, y, q``: the last valid ones on an invalid sample) and the DOB
+    observer's estimate (0 without it).
     """
-    store = pi[I_STORE]
     work[W_EVENT] = 0.0
     ramp = s[S_RAMP]
     valid, resumed, gap = guard_update(pf, s, work, y, q)
@@ -601,18 +630,41 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     if resumed:
         _resume_filters(X, ramp)
     u_fb = work[W_UIN]  # the feedback part of the applied (limited) command
-    bank_update(A, B, C, D, order, X, F_K, work[W_E], tmp)
-    bank_update(A, B, C, D, order, X, F_MODEL, u_fb, tmp)
+    bank_update(A, B, C, D, order, X, np.int64(F_K), work[W_E], tmp)
+    bank_update(A, B, C, D, order, X, np.int64(F_MODEL), u_fb, tmp)
     if dob == DOB_IN_LOOP:
-        bank_update(A, B, C, D, order, X, F_QU, work[W_U], tmp)
-        bank_update(A, B, C, D, order, X, F_QY, y, tmp)
+        bank_update(A, B, C, D, order, X, np.int64(F_QU), work[W_U], tmp)
+        bank_update(A, B, C, D, order, X, np.int64(F_QY), y, tmp)
     d_hat = 0.0
     if dob == DOB_OBSERVER:
-        d_hat = (bank_output(A, B, C, D, order, X, F_QU, u_fb)
-                 - bank_output(A, B, C, D, order, X, F_QY, y))
-        bank_update(A, B, C, D, order, X, F_QU, u_fb, tmp)
-        bank_update(A, B, C, D, order, X, F_QY, y, tmp)
+        d_hat = (bank_output(A, B, C, D, order, X, np.int64(F_QU), u_fb)
+                 - bank_output(A, B, C, D, order, X, np.int64(F_QY), y))
+        bank_update(A, B, C, D, order, X, np.int64(F_QU), u_fb, tmp)
+        bank_update(A, B, C, D, order, X, np.int64(F_QY), y, tmp)
         work[W_DHAT] = d_hat
+    return valid, gap, r, y, q, d_hat
+
+
+@nb.njit(**HOT)
+def feedback_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
+    """:func:`controller_update` of a program that learns nothing (``STORE_NONE``): its
+    filters only; returns 0 (no revolution is ever learned). See :func:`feedback_output`."""
+    _feedback_update(A, B, C, D, order, X, pf, pi, s, work, y, q, tmp)
+    return 0
+
+
+@nb.njit(**HOT)
+def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
+    """Advance the controller's filters and learning after :func:`controller_output`.
+
+    The stages run are the program's flags (:mod:`hdtorque.controllers.stages`):
+    the DOB, what is learned from, where it is stored, map and schedule.
+    Returns 1 when this sample completed a motor revolution and the learning
+    was updated, else 0.
+    """
+    store = pi[I_STORE]
+    valid, gap, r, y, q, d_hat = _feedback_update(A, B, C, D, order, X, pf, pi, s, work, y, q,
+                                                  tmp)
     if not valid and pi[I_CONTINUOUS] and store == STORE_FOURIER:
         _afc_hold(pf, pi, s, d_hat, q)
     if store == STORE_NONE or not valid:

@@ -9,10 +9,14 @@ scalar, ``order[f]`` the true order.
 import numba as nb
 import numpy as np
 
+from .._jit import HOT
+
 __all__ = ["bank_step", "bank_output", "bank_update", "filter_run", "make_bank"]
 
 
-@nb.njit(cache=True, inline="always")
+# HOT (compiled once, inlined by LLVM), not numba-inlined: every call site of a numba-inlined
+# bank was typed anew (the IMC loop's six updates were a fifth of its cold compile)
+@nb.njit(**HOT)
 def bank_output(A, B, C, D, order, X, f, u):
     """Output y = C x + D u of filter ``f`` without advancing its state."""
     y = D[f] * u
@@ -25,7 +29,7 @@ def bank_output(A, B, C, D, order, X, f, u):
     return y
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def bank_update(A, B, C, D, order, X, f, u, tmp):
     """Advance filter ``f``: x <- A x + B u (``tmp`` is scratch of length nmax)."""
     n = order[f]

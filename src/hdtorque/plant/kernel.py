@@ -129,7 +129,7 @@ def plant_read(io, pf, A, B, C, D, order, X, x, t):
     if io[IO_KIND] == PLANT_LINEAR:
         q = pf[LP_Q0] + pf[LP_SPEED] * t
         return q, pf[LP_SPEED], 0.0, linear_disturbance(pf, t, q), bank_output(
-            A, B, C, D, order, X, 0, 0.0)
+            A, B, C, D, order, X, np.int64(0), 0.0)
     q, speed, load_speed = physical_motion(pf, x)
     return q, speed, load_speed, 0.0, physical_measure_cached(pf, x)
 
@@ -138,7 +138,7 @@ def plant_read(io, pf, A, B, C, D, order, X, x, t):
 def plant_advance(io, pf, A, B, C, D, order, X, x, tmp, u, d, r, dt, ideal):
     """Advance the plant over one period with ``u`` (Nm) held and the disturbance ``d``."""
     if io[IO_KIND] == PLANT_LINEAR:
-        bank_update(A, B, C, D, order, X, 0, u + d, tmp)
+        bank_update(A, B, C, D, order, X, np.int64(0), u + d, tmp)
     else:
         physical_advance(pf, x, u, r, dt, ideal)
 

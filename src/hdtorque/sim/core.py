@@ -12,7 +12,12 @@ import math
 import numba as nb
 
 from .._jit import FASTMATH
-from ..controllers.kernels import controller_output, controller_update
+from ..controllers.kernels import (
+    controller_output,
+    controller_update,
+    feedback_output,
+    feedback_update,
+)
 from ..controllers.layout import N_FIXED_STATES, W_DHAT, W_EVENT, W_UFF, W_URAW
 from ..plant.kernel import (
     dac_write,
@@ -101,7 +106,7 @@ def _reference_sq(rp, t, q, sq):
 # _nrt=False: no reference counting of the array arguments in the hot loop
 # (it cost ~5x); the loop therefore allocates nothing (scratch is passed in).
 @nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
-def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp):
+def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp, learn):
     """Run the closed loop up to sample ``n_max`` (from where ``lp`` says it stands).
 
     Parameters
@@ -128,6 +133,13 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp)
         Where the run stands (``L_*`` of :mod:`hdtorque.sim.layout`; zeros: at the
         start). A run continued call after call with a larger ``n_max`` equals one
         run: the sensor is seeded at sample 0 only.
+    learn : None or int
+        ``None`` for a controller program that learns nothing (``STORE_NONE``):
+        the loop then calls the feedback-only kernels
+        (:func:`~hdtorque.controllers.kernels.feedback_output`), the same
+        operations without the learning stages' code, which numba prunes from
+        this specialization before typing it (its cold compile skips them);
+        any int: the generic kernels.
 
     Returns
     -------
@@ -189,7 +201,10 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp)
                 y_in = y
             else:
                 y_in = float(j)
-            u = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y_in, q)
+            if learn is None:
+                u = feedback_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y_in, q)
+            else:
+                u = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y_in, q)
             if j == 2:
                 break
             if j == 0:
@@ -197,7 +212,10 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp)
             else:
                 u1 = u
             j += 1
-        controller_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
+        if learn is None:
+            feedback_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
+        else:
+            controller_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
         if cwork[W_EVENT] > 0.5:
             if n_upd >= weights_out.shape[0]:
                 status = STATUS_WEIGHTS_FULL

@@ -10,13 +10,14 @@ import time
 import numpy as np
 
 from .._validate import positive
-from ..controllers.layout import N_WORK, P_MAX_Y
+from ..controllers.layout import I_STORE, N_WORK, P_MAX_Y
 from ..controllers.program import (
     ControllerProgram,
     fault_counters,
     online_gain_status,
     supervisor_events,
 )
+from ..controllers.stages import STORE_NONE
 from ..errors import ParameterError, SimulationTimeout
 from .core import run_loop
 from .layout import (
@@ -188,6 +189,8 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     n_trace = min(n_trace, n_max) if trace else 0
     check_samples(n_trace, "the recorded trace", trace=True)
     rp = reference.array()
+    # a program that learns nothing runs the loop's feedback-only specialization (run_loop)
+    learn = None if int(program.ints[I_STORE]) == STORE_NONE else 1
     if time_limit_s is not None:
         positive("time_limit_s", time_limit_s, "s")
     deadline = None
@@ -200,7 +203,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         macc = metrics_state(N_ORDERS)
         lp = np.zeros(N_LOOP)
         _announce_compile(run_loop)
-        run_loop(0, dt, ctrl, parr, rp, stop, out, weights, rows, macc, lp)  # compile or load
+        run_loop(0, dt, ctrl, parr, rp, stop, out, weights, rows, macc, lp, learn)  # compile/load
         if time_limit_s is not None and deadline is None:
             deadline = time.monotonic() + time_limit_s
         t0 = time.perf_counter()
@@ -208,7 +211,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         while True:
             n, n_upd, n_rows, div, status = run_loop(min(n_max, int(lp[L_K]) + chunk), dt,
                                                      ctrl, parr, rp, stop, out, weights, rows,
-                                                     macc, lp)
+                                                     macc, lp, learn)
             if lp[L_ENDED] > 0.5 or n >= n_max:
                 break
             if time.monotonic() > deadline:
