@@ -65,10 +65,12 @@ _TRACE_CHUNK = 1 << 16
 #: Samples per call of the compiled loop when the run has a wall-clock limit (the clock is
 #: read between two calls: about 10 ms of simulation).
 _TIMED_CHUNK = 1 << 15
-#: Cold compilation of the first simulate on an empty cache, s of CPU: 65.5 s measured on the
-#: 2-core machine (124 s wall at load 4.4, benchmarks/targets.py; 69-88 s CPU in other cold runs
-#: the same day): the message says what a quiet machine takes.
-COMPILE_SECONDS = 70
+#: Cold compilation of the first simulate on an empty cache, s of CPU on a quiet machine, per
+#: specialization of the loop (``learn`` of :func:`~hdtorque.sim.core.run_loop`): the generic
+#: loop 65.5 s measured on the 2-core machine (124 s wall at load 4.4, benchmarks/targets.py;
+#: 69-88 s CPU in other cold runs the same day); the feedback-only loop (imc) 38 s CPU at load
+#: 5 where the generic one took 100 s (``simulate quasi-constant -c imc``, session 6).
+COMPILE_SECONDS = {True: 25, False: 70}
 
 
 def controller_arrays(program: ControllerProgram) -> tuple:
@@ -78,20 +80,30 @@ def controller_arrays(program: ControllerProgram) -> tuple:
             program.state0.copy(), np.zeros(N_WORK), np.zeros(cA.shape[1]))
 
 
-_announced = False
+_announced: set = set()
 
 
-def _announce_compile(dispatcher) -> None:
-    """Say once on stderr that the kernels compile, when numba's cache has no entry yet."""
-    global _announced
-    if _announced or dispatcher.signatures:
+def _feedback_only(sig) -> bool:
+    """Whether a signature of run_loop is its feedback-only specialization (``learn`` None)."""
+    return str(sig[-1]) == "none"
+
+
+def _announce_compile(dispatcher, learn=None) -> None:
+    """Say once per specialization of the loop on stderr that the kernels compile, when
+    numba's cache has no entry for it yet."""
+    key = learn is None
+    if key in _announced or any(_feedback_only(sig) == key for sig in dispatcher.signatures):
         return
     cache_file = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
     index = getattr(cache_file, "_index_path", None)  # numba's on-disk index of the kernel
     if index is not None and os.path.exists(index):
-        return
-    _announced = True
-    print(f"hdtorque: compiling numba kernels (first run only, about {COMPILE_SECONDS} s)...",
+        try:  # the index maps (signature, target, ...) to the cached code
+            if any(_feedback_only(k[0]) == key for k in cache_file._load_index()):
+                return
+        except Exception:  # noqa: BLE001 - another numba layout: an index is an entry
+            return
+    _announced.add(key)
+    print(f"hdtorque: compiling numba kernels (first run only, about {COMPILE_SECONDS[key]} s)...",
           file=sys.stderr, flush=True)
 
 
@@ -202,7 +214,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         rows = np.empty((n_revs, N_ROW_FIXED + N_ORDERS))
         macc = metrics_state(N_ORDERS)
         lp = np.zeros(N_LOOP)
-        _announce_compile(run_loop)
+        _announce_compile(run_loop, learn)
         run_loop(0, dt, ctrl, parr, rp, stop, out, weights, rows, macc, lp, learn)  # compile/load
         if time_limit_s is not None and deadline is None:
             deadline = time.monotonic() + time_limit_s
