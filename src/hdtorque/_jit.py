@@ -9,18 +9,25 @@ the call costs nothing per sample, while inlining them into every loop cost
 compile time. :mod:`hdtorque._numba_cache` hashes this module with the kernels.
 """
 
-__all__ = ["FASTMATH", "COLD", "HOT"]
+__all__ = ["FASTMATH", "ERROR_MODEL", "COLD", "HOT"]
 
 #: LLVM fast-math flags of the loops: none. With contraction or reassociation LLVM may round
 #: the same inlined stage differently in ``step()``'s loop and in the simulator's (or the
 #: plant's in the bench and in the simulator), and they must agree bit for bit (the
 #: conformance suite checks it).
 FASTMATH: set[str] = set()
+#: numba's error model of every kernel: "numpy" (a float division by zero gives inf or nan, as
+#: IEEE says, and the loop's divergence check sees it) instead of "python", which tests every
+#: divisor and carries a raise of ZeroDivisionError per division: code the loops ran through
+#: every sample and that every cold compile typed and lowered.
+ERROR_MODEL = "numpy"
 #: Flags of a per-revolution stage: cached, no reference counting (it allocates nothing), the
 #: loops' fast-math flags, and a call (not inherited ``forceinline`` from a hot caller).
-COLD = {"cache": True, "_nrt": False, "fastmath": FASTMATH, "forceinline": False}
+COLD = {"cache": True, "_nrt": False, "fastmath": FASTMATH, "forceinline": False,
+        "error_model": ERROR_MODEL}
 #: Flags of a per-sample stage: compiled once as its own function (also when Python calls it,
 #: e.g. the plant's right-hand side for a linearization), and inlined by LLVM into each loop
 #: that calls it (``forceinline``), so it costs neither a call per sample nor a copy of its
 #: typing per call site.
-HOT = {"cache": True, "_nrt": False, "fastmath": FASTMATH, "forceinline": True}
+HOT = {"cache": True, "_nrt": False, "fastmath": FASTMATH, "forceinline": True,
+       "error_model": ERROR_MODEL}

@@ -32,7 +32,7 @@ import math
 import numba as nb
 import numpy as np
 
-from .._jit import COLD, FASTMATH, HOT
+from .._jit import COLD, ERROR_MODEL, FASTMATH, HOT
 from ..lti.kernels import bank_output, bank_update
 from .bound_kernel import bound_pair, clamp
 from .gain_est_kernel import (
@@ -766,7 +766,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
 
 # Same flags as hdtorque.sim.core.run_loop, so that step() and the simulator
 # compute bit-identical commands.
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH)
 def controller_step(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """Output then update: the call a hardware loop makes once per sample."""
     u = controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q)
@@ -774,7 +774,7 @@ def controller_step(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     return u
 
 
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH)
 def controller_run(A, B, C, D, order, X, pf, pi, s, work, r, y, q, u_out, uff_out, tmp):
     """Step over recorded arrays (open loop in y): for replay and tests."""
     for k in range(r.shape[0]):

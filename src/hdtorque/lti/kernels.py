@@ -9,7 +9,7 @@ scalar, ``order[f]`` the true order.
 import numba as nb
 import numpy as np
 
-from .._jit import HOT
+from .._jit import ERROR_MODEL, HOT
 
 __all__ = ["bank_step", "bank_output", "bank_update", "filter_run", "make_bank"]
 
@@ -65,7 +65,8 @@ def bank_step(A, B, C, D, order, X, f, u, tmp):
     return y
 
 
-@nb.njit(cache=True, _nrt=False)  # no refcounting in the loop; scratch passed in
+# no refcounting in the loop; scratch passed in
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False)
 def filter_run(A, B, C, D, order, X, f, u, y, tmp):
     """Run filter ``f`` over the array ``u`` into ``y``, continuing from its state."""
     for k in range(u.shape[0]):

@@ -23,7 +23,7 @@ import math
 import numba as nb
 import numpy as np
 
-from .._jit import FASTMATH
+from .._jit import ERROR_MODEL, FASTMATH
 from ..lti.kernels import bank_output, bank_update
 from .layout import (
     IO_DAC_BITS,
@@ -51,7 +51,8 @@ __all__ = ["FASTMATH", "TWO_PI", "quantize", "linear_disturbance", "sensor_seed"
 TWO_PI = 2.0 * math.pi
 
 
-@nb.njit(cache=True, _nrt=False, forceinline=True)  # no fast math: as the D/A rounds
+# no fast math: as the D/A rounds
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, forceinline=True)
 def quantize(u, bits, full_scale):
     """D/A quantization of ``u`` (Nm) to ``bits`` over +- ``full_scale`` (0 bits: ideal)."""
     if bits <= 0:
@@ -64,7 +65,7 @@ def quantize(u, bits, full_scale):
     return math.floor(u / lsb + 0.5) * lsb
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model=ERROR_MODEL)
 def linear_disturbance(lp, t, q):
     """Input disturbance of the linear plant, Nm (layout ``LP_*``)."""
     d = lp[LP_STEP] if t >= lp[LP_T_STEP] else 0.0
@@ -80,13 +81,13 @@ def linear_disturbance(lp, t, q):
     return d
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model=ERROR_MODEL)
 def sensor_seed(io):
     """Seed the sensor-noise generator from ``io[IO_SEED]``."""
     np.random.seed(int(io[IO_SEED]))  # noqa: NPY002 (numba's per-thread generator)
 
 
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH, forceinline=True)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH, forceinline=True)
 def sensor_read(io, y_true):
     """Torque sensor: ``y_true`` plus noise, rounded to the resolution, Nm.
 
@@ -101,7 +102,7 @@ def sensor_read(io, y_true):
     return y
 
 
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH, forceinline=True)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH, forceinline=True)
 def dac_write(io, x, u):
     """D/A converter: quantize ``u`` and return the command applied over the next period.
 
@@ -114,7 +115,7 @@ def dac_write(io, x, u):
     return u_apply
 
 
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH, forceinline=True)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH, forceinline=True)
 def plant_read(io, pf, A, B, C, D, order, X, x, t):
     """What the plant gives at time ``t`` before the sensor.
 
@@ -134,7 +135,7 @@ def plant_read(io, pf, A, B, C, D, order, X, x, t):
     return q, speed, load_speed, 0.0, physical_measure_cached(pf, x)
 
 
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH, forceinline=True)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH, forceinline=True)
 def plant_advance(io, pf, A, B, C, D, order, X, x, tmp, u, d, r, dt, ideal):
     """Advance the plant over one period with ``u`` (Nm) held and the disturbance ``d``."""
     if io[IO_KIND] == PLANT_LINEAR:
@@ -143,7 +144,7 @@ def plant_advance(io, pf, A, B, C, D, order, X, x, tmp, u, d, r, dt, ideal):
         physical_advance(pf, x, u, r, dt, ideal)
 
 
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH)
 def bench_read(plant, t):
     """Sensed torque (Nm) and motor angle (rad) of a plant program at time ``t``."""
     io, pf, A, B, C, D, order, X, x, tmp = plant
@@ -151,7 +152,7 @@ def bench_read(plant, t):
     return sensor_read(io, y_free), q
 
 
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH)
 def bench_apply(plant, u, dt):
     """Write ``u`` (Nm) to the D/A converter and advance one period."""
     io, pf, A, B, C, D, order, X, x, tmp = plant
@@ -159,7 +160,7 @@ def bench_apply(plant, u, dt):
     plant_advance(io, pf, A, B, C, D, order, X, x, tmp, u_apply, 0.0, 0.0, dt, False)
 
 
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH)
 def run_open_loop(plant, u, dt, y):
     """Apply ``u`` sample by sample through the D/A; write the sensed torque into ``y``.
 
@@ -178,7 +179,7 @@ def run_open_loop(plant, u, dt, y):
         plant_advance(io, pf, A, B, C, D, order, X, x, tmp, u_apply, d, 0.0, dt, False)
 
 
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH, forceinline=True)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH, forceinline=True)
 def plant_mean_speed(io, pf, speed, load_speed):
     """Motor speed without the kinematic error's ripple, rad/s (load speed x N when physical)."""
     if io[IO_KIND] == PLANT_LINEAR:

@@ -11,7 +11,7 @@ import math
 
 import numba as nb
 
-from .._jit import FASTMATH
+from .._jit import ERROR_MODEL, FASTMATH
 from ..controllers.kernels import (
     controller_output,
     controller_update,
@@ -80,7 +80,7 @@ __all__ = ["reference", "run_loop", "linear_disturbance"]  # linear_disturbance:
 TWO_PI = 2.0 * math.pi
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model=ERROR_MODEL)
 def reference(rp, t, q):
     """r(t, q_m), Nm: the paper's references (section 3.3, eq. (18)) and time sinusoids."""
     return _reference_sq(rp, t, q, math.sin(q / rp[R_GEAR]) if rp[R_AMP_Q] != 0.0 else 0.0)
@@ -105,7 +105,7 @@ def _reference_sq(rp, t, q, sq):
 
 # _nrt=False: no reference counting of the array arguments in the hot loop
 # (it cost ~5x); the loop therefore allocates nothing (scratch is passed in).
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH)
 def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp, learn):
     """Run the closed loop up to sample ``n_max`` (from where ``lp`` says it stands).
 

@@ -18,6 +18,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .._jit import ERROR_MODEL
 from ..plant.physical_kernel import sincos_near
 
 __all__ = ["N_ROW_FIXED", "metrics_state", "revolution_step", "rows_to_metrics"]
@@ -54,7 +55,7 @@ def metrics_state(n_orders: int = 6) -> np.ndarray:
     return m
 
 
-@nb.njit(cache=True, _nrt=False, forceinline=True)
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, forceinline=True)
 def revolution_step(m, rows, n_rows, k, t, q, e):
     """Add sample ``k`` (time s, angle rad, error Nm); returns the rows written so far.
 
