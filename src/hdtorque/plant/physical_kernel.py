@@ -24,6 +24,7 @@ is the schedule's acceleration at sample k, constant within the sample.
 import math
 
 import numba as nb
+import numpy as np
 
 from .._jit import HOT
 from .layout import (
@@ -111,7 +112,10 @@ def _rotation(d):
     return sd, cd
 
 
-@nb.njit(cache=True, inline="always")
+# sincos_near and sincos_anchored are HOT (typed once, inlined by LLVM), not numba-inlined (each
+# of their call sites was typed anew); the anchor's index is passed as np.int64: a literal int
+# argument would compile a specialization per index
+@nb.njit(**HOT)
 def sincos_near(x, x0, s0, c0):
     """sin(x), cos(x) from sin(x0), cos(x0) by rotation when x is near x0.
 
@@ -125,7 +129,7 @@ def sincos_near(x, x0, s0, c0):
     return math.sin(x), math.cos(x)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(**HOT)
 def sincos_anchored(x, a, i):
     """sin(x), cos(x) rotated from the anchor ``a[i:i+3] = (x0, sin x0, cos x0)``.
 
@@ -241,7 +245,7 @@ def physical_measure_cached(pp, x):
     """
     thm = x[X_THM]
     q = pp[PP_GEAR] * thm
-    sq, cq = sincos_anchored(q, x, X_QA)
+    sq, cq = sincos_anchored(q, x, np.int64(X_QA))
     x[X_SQ] = sq
     x[X_CQ] = cq
     x[X_QSC] = thm
@@ -361,8 +365,8 @@ def physical_advance(pp, x, u, r, dt, ideal):
             if measured and sub == 0:  # computed by the sensor read
                 s0, c0 = x[X_SQ], x[X_CQ]
             else:
-                s0, c0 = sincos_anchored(q0, x, X_QA)
-            sl0, cl0 = sincos_anchored(x4, x, X_LA)
+                s0, c0 = sincos_anchored(q0, x, np.int64(X_QA))
+            sl0, cl0 = sincos_anchored(x4, x, np.int64(X_LA))
         if measured and sub == 0:  # the sensor read's torque at this very state
             ts, dgear = x[X_TS], x[X_DGEAR]
         else:

@@ -10,6 +10,7 @@ advance the plant over one period. The controller kernel is the one behind
 import math
 
 import numba as nb
+import numpy as np
 
 from .._jit import ERROR_MODEL, FASTMATH
 from ..controllers.kernels import (
@@ -179,7 +180,7 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
         q, speed, load_speed, d, y_free = plant_read(io, pf, pA, pB, pC, pD, porder, pX, px, t)
         sq = 0.0
         if amp_q:  # sin(q_m / N) rotated on from an anchor (libm's sin every 0.05 rad)
-            sq, _ = sincos_anchored(q / rp[R_GEAR], lp, L_RA)
+            sq, _ = sincos_anchored(q / rp[R_GEAR], lp, np.int64(L_RA))
         r = _reference_sq(rp, t, q, sq)
         if ideal:  # the sensed torque is imposed equal to the reference
             y_free = r
