@@ -10,9 +10,15 @@ advance the plant over one period. The controller kernel is the one behind
 import math
 
 import numba as nb
+import numpy as np
 
-from .._jit import FASTMATH
-from ..controllers.kernels import controller_output, controller_update
+from .._jit import ERROR_MODEL, FASTMATH
+from ..controllers.kernels import (
+    controller_output,
+    controller_update,
+    feedback_output,
+    feedback_update,
+)
 from ..controllers.layout import N_FIXED_STATES, W_DHAT, W_EVENT, W_UFF, W_URAW
 from ..plant.kernel import (
     dac_write,
@@ -75,7 +81,7 @@ __all__ = ["reference", "run_loop", "linear_disturbance"]  # linear_disturbance:
 TWO_PI = 2.0 * math.pi
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model=ERROR_MODEL)
 def reference(rp, t, q):
     """r(t, q_m), Nm: the paper's references (section 3.3, eq. (18)) and time sinusoids."""
     return _reference_sq(rp, t, q, math.sin(q / rp[R_GEAR]) if rp[R_AMP_Q] != 0.0 else 0.0)
@@ -100,8 +106,8 @@ def _reference_sq(rp, t, q, sq):
 
 # _nrt=False: no reference counting of the array arguments in the hot loop
 # (it cost ~5x); the loop therefore allocates nothing (scratch is passed in).
-@nb.njit(cache=True, _nrt=False, fastmath=FASTMATH)
-def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp):
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH)
+def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp, learn):
     """Run the closed loop up to sample ``n_max`` (from where ``lp`` says it stands).
 
     Parameters
@@ -128,6 +134,13 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp)
         Where the run stands (``L_*`` of :mod:`hdtorque.sim.layout`; zeros: at the
         start). A run continued call after call with a larger ``n_max`` equals one
         run: the sensor is seeded at sample 0 only.
+    learn : None or int
+        ``None`` for a controller program that learns nothing (``STORE_NONE``):
+        the loop then calls the feedback-only kernels
+        (:func:`~hdtorque.controllers.kernels.feedback_output`), the same
+        operations without the learning stages' code, which numba prunes from
+        this specialization before typing it (its cold compile skips them);
+        any int: the generic kernels.
 
     Returns
     -------
@@ -167,7 +180,7 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp)
         q, speed, load_speed, d, y_free = plant_read(io, pf, pA, pB, pC, pD, porder, pX, px, t)
         sq = 0.0
         if amp_q:  # sin(q_m / N) rotated on from an anchor (libm's sin every 0.05 rad)
-            sq, _ = sincos_anchored(q / rp[R_GEAR], lp, L_RA)
+            sq, _ = sincos_anchored(q / rp[R_GEAR], lp, np.int64(L_RA))
         r = _reference_sq(rp, t, q, sq)
         if ideal:  # the sensed torque is imposed equal to the reference
             y_free = r
@@ -189,7 +202,10 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp)
                 y_in = y
             else:
                 y_in = float(j)
-            u = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y_in, q)
+            if learn is None:
+                u = feedback_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y_in, q)
+            else:
+                u = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y_in, q)
             if j == 2:
                 break
             if j == 0:
@@ -197,7 +213,10 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp)
             else:
                 u1 = u
             j += 1
-        controller_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
+        if learn is None:
+            feedback_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
+        else:
+            controller_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
         if cwork[W_EVENT] > 0.5:
             if n_upd >= weights_out.shape[0]:
                 status = STATUS_WEIGHTS_FULL
