@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-__all__ = ["ROW_FIELDS", "run_chunk", "run_case", "row_metrics"]
+__all__ = ["ROW_FIELDS", "run_chunk", "run_chunk_packed", "run_case", "row_metrics"]
 
 #: Columns of every row, after ``case``, ``controller`` and the swept keys.
 ROW_FIELDS = ("diverged", "diverged_at_revolution", "order1_nm", "order2_nm", "order4_nm",
@@ -168,3 +168,15 @@ def run_chunk(spec, indices) -> list[dict]:
         for case in spec.cases(indices):
             rows.extend(run_case(spec, case))
     return rows
+
+
+def run_chunk_packed(spec, indices) -> bytes:
+    """:func:`run_chunk`'s rows as one pickle (the Dask task of the sweep engine).
+
+    Dask serializes and sizes a returned list of dicts value by value, about
+    0.2 ms of CPU per row on the worker and again on the client; one
+    ``bytes`` object is one frame.
+    """
+    import pickle
+
+    return pickle.dumps(run_chunk(spec, indices), protocol=pickle.HIGHEST_PROTOCOL)

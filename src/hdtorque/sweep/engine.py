@@ -4,7 +4,15 @@ By default a :class:`distributed.LocalCluster` of worker processes with one
 thread each (as many as the machine's cores, or ``workers``); with a
 ``scheduler`` address, an existing cluster. The cases go in chunks: one task
 runs several cases, so a worker loads the compiled kernels and builds each
-design once, and each finished chunk is one part file of the store.
+design once, and each finished chunk is one part file of the store. The
+chunks shrink as the sweep goes (:func:`chunk_sizes`), so that the workers
+finish together.
+
+A local cluster runs with :data:`LOCAL_CONFIG`: Dask's background work for
+the dashboard and diagnostics (the workers' statistical profiler every 10 ms,
+the event-loop tick every 20 ms, the system and memory monitors), about 5 % of
+a core per process on this project's 2-core machine, is made rare. On a
+machine whose every core runs a worker, that time is taken from the cases.
 """
 
 from __future__ import annotations
@@ -13,14 +21,25 @@ import contextlib
 import logging
 import math
 import os
+import pickle
 import time
 
 from ..errors import ConfigError
 
-__all__ = ["connect", "run_chunks", "chunk_size", "default_workers", "CONNECT_TIMEOUT_S"]
+__all__ = ["connect", "run_chunks", "chunk_sizes", "default_workers", "CONNECT_TIMEOUT_S",
+           "LOCAL_CONFIG", "MAX_CHUNK"]
 
 #: Seconds to wait for a ``--scheduler`` to answer.
 CONNECT_TIMEOUT_S = 10.0
+#: Largest number of cases in one task (and one part file).
+MAX_CHUNK = 25
+#: Dask settings of a local cluster (an existing ``--scheduler`` keeps its own).
+LOCAL_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
 
 
 def default_workers() -> int:
@@ -31,15 +50,29 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def chunk_size(cases: int, workers: int) -> int:
-    """Cases per task: about eight tasks per worker, at most 20 cases each.
+def chunk_sizes(cases: int, workers: int) -> list[int]:
+    """Cases per task, in the order the tasks run: each a share of what is left.
+
+    A chunk holds 1/(2 ``workers``) of the cases not yet in a chunk (at most
+    :data:`MAX_CHUNK`, at least 1): few tasks while much is left, single
+    cases at the end, so that no worker idles long while another finishes
+    (guided self-scheduling).
 
     Examples
     --------
-    >>> chunk_size(1000, 2), chunk_size(5, 2), chunk_size(0, 2)
-    (20, 1, 1)
+    >>> chunk_sizes(120, 2)
+    [25, 24, 18, 14, 10, 8, 6, 4, 3, 2, 2, 1, 1, 1, 1]
+    >>> chunk_sizes(5, 2), chunk_sizes(0, 2)
+    ([2, 1, 1, 1], [])
     """
-    return int(min(20, max(1, math.ceil(cases / (8 * max(1, workers))))))
+    share = 2 * max(1, workers)
+    sizes = []
+    left = cases
+    while left > 0:
+        size = min(MAX_CHUNK, max(1, math.ceil(left / share)))
+        sizes.append(size)
+        left -= size
+    return sizes
 
 
 @contextlib.contextmanager
@@ -76,16 +109,19 @@ def connect(*, workers: int | None = None, scheduler: str | None = None):
         raise ConfigError(f"--workers must be an integer >= 1, got {workers!r}")
     # ":0": the dashboard on a free port (None does not disable it: dask/distributed#8136,
     # and the default 8787 warns when another cluster on the machine holds it)
-    cluster = LocalCluster(n_workers=int(n), threads_per_worker=1, processes=True,
-                           dashboard_address=":0", silence_logs=logging.ERROR)
-    try:
-        client = Client(cluster)
+    import dask
+
+    with dask.config.set(LOCAL_CONFIG):  # read by the scheduler, nannies and workers at start
+        cluster = LocalCluster(n_workers=int(n), threads_per_worker=1, processes=True,
+                               dashboard_address=":0", silence_logs=logging.ERROR)
         try:
-            yield client
+            client = Client(cluster)
+            try:
+                yield client
+            finally:
+                client.close()
         finally:
-            client.close()
-    finally:
-        cluster.close()
+            cluster.close()
 
 
 def run_chunks(client, spec, indices, on_rows, *, progress=None) -> int:
@@ -95,22 +131,25 @@ def run_chunks(client, spec, indices, on_rows, *, progress=None) -> int:
     """
     from distributed import as_completed
 
-    from .case import run_chunk
+    from .case import run_chunk_packed
 
     indices = sorted(indices)
     if not indices:
         return 0
     workers = max(1, len(client.scheduler_info().get("workers", {})))
-    size = chunk_size(len(indices), workers)
-    chunks = [indices[i:i + size] for i in range(0, len(indices), size)]
+    chunks, start = [], 0
+    for size in chunk_sizes(len(indices), workers):
+        chunks.append(indices[start:start + size])
+        start += size
     spec_future = client.scatter(spec, broadcast=True)
-    futures = [client.submit(run_chunk, spec_future, chunk, pure=False,
-                             key=f"hdtorque-sweep-{chunk[0]}-{time.time_ns()}")
-               for chunk in chunks]
+    stamp = time.time_ns()
+    # one graph, the tasks in this order (the large chunks first)
+    futures = client.map(run_chunk_packed, [spec_future] * len(chunks), chunks, pure=False,
+                         key=[f"hdtorque-sweep-{chunk[0]}-{stamp}" for chunk in chunks])
     done = 0
     try:
         for fut in as_completed(futures):
-            rows = fut.result()
+            rows = pickle.loads(fut.result())
             on_rows(rows)
             done += len({r["case"] for r in rows})
             if progress is not None:
