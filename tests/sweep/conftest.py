@@ -1,17 +1,16 @@
-import logging
-
 import pytest
 
 
 @pytest.fixture(scope="package")
 def cluster():
-    """A real two-worker Dask LocalCluster (processes, one thread each), shared by the tests."""
-    from distributed import LocalCluster
+    """A real two-worker Dask LocalCluster (processes, one thread each), shared by the tests.
 
-    c = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
-                     silence_logs=logging.ERROR)
-    yield c
-    c.close()
+    The one ``hdtorque sweep`` starts (``engine.local_cluster``, with its Dask settings).
+    """
+    from hdtorque.sweep.engine import local_cluster
+
+    with local_cluster(2) as c:
+        yield c
 
 
 @pytest.fixture

@@ -11,6 +11,7 @@ import pytest
 from hdtorque.cli import main
 from hdtorque.errors import ConfigError
 from hdtorque.sweep import run_sweep
+from hdtorque.sweep.engine import LOCAL_CONFIG, MAX_CHUNK, chunk_sizes
 from hdtorque.sweep.spec import parse_sample_item
 
 SHORT = ["scenario.revolutions=3"]
@@ -113,3 +114,23 @@ def test_invalid_case_is_an_error_row(cluster):
     assert bad["order2_nm"].isna().all() and not bad["converged"].any()
     assert good["error"].isna().all() and good["converged"].all()
     assert math.isfinite(good["reduction_db"].iloc[1])
+
+
+@pytest.mark.parametrize("cases,workers", [(1, 1), (7, 2), (120, 1), (120, 2), (1000, 2),
+                                           (999, 3)])
+def test_chunks_cover_the_cases_and_shrink(cases, workers):
+    sizes = chunk_sizes(cases, workers)
+    assert sum(sizes) == cases and min(sizes) >= 1 and max(sizes) <= MAX_CHUNK
+    assert sizes == sorted(sizes, reverse=True)  # the large chunks first
+    assert sizes[-1] == 1  # the sweep ends on single cases: the workers finish together
+    assert len(sizes) < cases / 2 + 4  # few tasks
+
+
+def test_local_cluster_runs_with_its_settings(cluster):
+    """The workers of the local cluster got LOCAL_CONFIG (profiler off, rare monitors)."""
+    import dask
+    from distributed import Client
+
+    with Client(cluster) as client:
+        seen = client.run(lambda: {k: dask.config.get(k) for k in LOCAL_CONFIG})
+    assert len(seen) == 2 and all(v == LOCAL_CONFIG for v in seen.values())

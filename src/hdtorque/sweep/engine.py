@@ -26,8 +26,8 @@ import time
 
 from ..errors import ConfigError
 
-__all__ = ["connect", "run_chunks", "chunk_sizes", "default_workers", "CONNECT_TIMEOUT_S",
-           "LOCAL_CONFIG", "MAX_CHUNK"]
+__all__ = ["connect", "local_cluster", "run_chunks", "chunk_sizes", "default_workers",
+           "CONNECT_TIMEOUT_S", "LOCAL_CONFIG", "MAX_CHUNK"]
 
 #: Seconds to wait for a ``--scheduler`` to answer.
 CONNECT_TIMEOUT_S = 10.0
@@ -85,7 +85,7 @@ def connect(*, workers: int | None = None, scheduler: str | None = None):
         ``workers`` < 1, a malformed address, or a scheduler that does not
         answer within :data:`CONNECT_TIMEOUT_S`.
     """
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     if scheduler is not None:
         if workers is not None:
@@ -107,19 +107,31 @@ def connect(*, workers: int | None = None, scheduler: str | None = None):
     n = default_workers() if workers is None else workers
     if isinstance(n, bool) or int(n) != n or n < 1:
         raise ConfigError(f"--workers must be an integer >= 1, got {workers!r}")
-    # ":0": the dashboard on a free port (None does not disable it: dask/distributed#8136,
-    # and the default 8787 warns when another cluster on the machine holds it)
-    import dask
+    with local_cluster(int(n)) as cluster:
+        client = Client(cluster)
+        try:
+            yield client
+        finally:
+            client.close()
 
-    with dask.config.set(LOCAL_CONFIG):  # read by the scheduler, nannies and workers at start
-        cluster = LocalCluster(n_workers=int(n), threads_per_worker=1, processes=True,
+
+@contextlib.contextmanager
+def local_cluster(workers: int):
+    """A ``LocalCluster`` of ``workers`` processes, one thread each, under :data:`LOCAL_CONFIG`.
+
+    The settings hold while the cluster runs (the scheduler and nannies live
+    in this process; each worker process gets a copy at its start).
+    """
+    import dask
+    from distributed import LocalCluster
+
+    with dask.config.set(LOCAL_CONFIG):
+        # ":0": the dashboard on a free port (None does not disable it: dask/distributed#8136,
+        # and the default 8787 warns when another cluster on the machine holds it)
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=":0", silence_logs=logging.ERROR)
         try:
-            client = Client(cluster)
-            try:
-                yield client
-            finally:
-                client.close()
+            yield cluster
         finally:
             cluster.close()
 
