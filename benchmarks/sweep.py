@@ -22,17 +22,21 @@ workers (Dask's event loop: messages, serialization, heartbeats), and this
 process (scheduler, nannies and client). On a machine whose cores all run
 workers, everything but the cases is taken from them. The machine's load
 average is reported too: on a shared machine the speed-up is bounded by the
-free cores. Writes ``out/bench_sweep.json``.
+free cores. ``--bound`` adds, in each round, the same cases without Dask: run
+by one plain process, then split over two (each warm, started together): what
+the machine itself gives 2 processes against 1. Writes
+``out/bench_sweep.json``.
 
 Usage::
 
-    .venv/bin/python benchmarks/sweep.py [--cases 120] [--rounds 3]
+    .venv/bin/python benchmarks/sweep.py [--cases 120] [--rounds 3] [--bound]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing
 import os
 import statistics
 import threading
@@ -95,6 +99,41 @@ def _one(spec, workers: int) -> dict:
             "loadavg_1min": os.getloadavg()[0]}
 
 
+def _plain_worker(spec, indices, barrier, queue):
+    """A process without Dask: warm, wait for the others, run its cases."""
+    import warnings
+
+    from hdtorque.sweep.case import run_chunk
+
+    for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[k] = "1"  # as a Dask nanny sets for its workers
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        _warm(spec)
+    barrier.wait()
+    c0 = time.process_time()
+    run_chunk(spec, indices)
+    queue.put((time.perf_counter(), time.process_time() - c0))
+
+
+def _plain(spec, processes: int) -> dict:
+    """The cases split over ``processes`` plain processes; the wall time from their common start."""
+    ctx = multiprocessing.get_context("spawn")
+    barrier, queue = ctx.Barrier(processes + 1), ctx.Queue()
+    cases = list(range(spec.cases_total))
+    procs = [ctx.Process(target=_plain_worker, args=(spec, cases[i::processes], barrier, queue))
+             for i in range(processes)]
+    for p in procs:
+        p.start()
+    barrier.wait()
+    t0 = time.perf_counter()
+    done = [queue.get() for _ in procs]
+    for p in procs:
+        p.join()
+    return {"processes": processes, "sweep_s": max(t for t, _ in done) - t0,
+            "cpu_ms_per_case": 1e3 * sum(c for _, c in done) / len(cases)}
+
+
 def _cpu_line(r) -> str:
     c = r["cpu_ms_per_case"]
     rest = c["worker_rest"] + c["client_scheduler"]
@@ -109,6 +148,8 @@ def main(argv=None) -> int:
     ap.add_argument("--cases", type=int, default=120, help="plants per sweep (default 120)")
     ap.add_argument("--rounds", type=int, default=3,
                     help="pairs of sweeps, 1 and 2 workers in alternating order (default 3)")
+    ap.add_argument("--bound", action="store_true",
+                    help="also the same cases in 1 and 2 plain processes (no Dask)")
     args = ap.parse_args(argv)
     spec = make_spec("quasi-constant", controllers="dob-rlc", n=args.cases, seed=1,
                      sample=["plant.stiffness_scale=uniform:0.9:1.1",
@@ -117,8 +158,11 @@ def main(argv=None) -> int:
     rounds = max(1, args.rounds)
     order = [w for r in range(rounds) for w in ((1, 2) if r % 2 == 0 else (2, 1))]
     runs = {1: [], 2: []}
+    plain = {1: [], 2: []}
     for w in order:
         runs[w].append(_one(spec, w))
+        if args.bound:
+            plain[w].append(_plain(spec, w))
     load1 = os.getloadavg()
     one, two = (min(runs[w], key=lambda r: r["sweep_s"]) for w in (1, 2))
     speedup = one["sweep_s"] / two["sweep_s"]
@@ -129,6 +173,11 @@ def main(argv=None) -> int:
            "median_sweep_s": median, "all_runs": runs, "order": order,
            "speedup_total": one["total_s"] / two["total_s"], "target_speedup": TARGET_SPEEDUP,
            "cpu_count": os.cpu_count(), "loadavg_before": load0, "loadavg_after": load1}
+    if args.bound:
+        best = {w: min(r["sweep_s"] for r in plain[w]) for w in (1, 2)}
+        res["no_dask"] = {"runs": plain, "speedup": best[1] / best[2],
+                          "speedup_paired": [a["sweep_s"] / b["sweep_s"]
+                                             for a, b in zip(plain[1], plain[2], strict=True)]}
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(json.dumps(res, indent=1))
     for r in (one, two):
@@ -137,6 +186,12 @@ def main(argv=None) -> int:
               f"median of {len(runs[r['workers']])}: {median[r['workers']]:.2f} s), "
               f"{r['total_s']:.1f} s with the cluster's start")
         print(f"  {_cpu_line(r)}")
+    if args.bound:
+        nd = res["no_dask"]
+        print(f"without Dask (plain processes, the same cases): 1 process "
+              f"{min(r['sweep_s'] for r in plain[1]):.2f} s, 2 processes "
+              f"{min(r['sweep_s'] for r in plain[2]):.2f} s: {nd['speedup']:.2f}x (paired "
+              f"{', '.join(f'{p:.2f}' for p in nd['speedup_paired'])})")
     ok = speedup >= TARGET_SPEEDUP
     print(f"2 vs 1 workers (the same {spec.cases_total} cases, fastest of {rounds} sweeps "
           f"each): {speedup:.2f}x (target >= {TARGET_SPEEDUP}: {'met' if ok else 'MISSED'}); "
