@@ -188,7 +188,8 @@ class _progress:
         self.bar = Progress(TextColumn("cases"), BarColumn(), MofNCompleteColumn(), Rate(),
                             TextColumn("elapsed"), TimeElapsedColumn(), TextColumn("left"),
                             TimeRemainingColumn(),
-                            console=Console(stderr=True), transient=False)
+                            console=Console(stderr=True), transient=False,
+                            refresh_per_second=2)  # 10 (the default): ~1 % of a core
         self.bar.start()
         label = f"resuming: {self.already} done" if self.already else "sweep"
         self.task = self.bar.add_task(label, total=self.total)
