@@ -42,7 +42,7 @@ check-long-tests: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
-	$(BIN)/python benchmarks/sweep.py
+	$(BIN)/python benchmarks/sweep.py --cases 600
 	$(BIN)/python benchmarks/c_step.py
 
 lint: $(STAMP)
