@@ -86,9 +86,6 @@ from .layout import (
     S_NUPD,
     S_PREV_SPEED,
     S_QPREV,
-    S_R11,
-    S_R12,
-    S_R22,
     S_RAMP,
     S_SCHED_HAVE,
     S_SCHED_SIGN,
@@ -109,15 +106,12 @@ from .layout import (
     W_VALID,
     W_Y,
     W_YM,
-    len_sched_torque_cross,
     len_weights_mean_acc,
     off_alpha,
     off_gain_im,
     off_gain_re,
     off_gain_speeds,
     off_orders,
-    off_sched_speed_slopes,
-    off_sched_torque_cross,
     off_table,
     off_table_angle,
     off_table_other,
@@ -132,6 +126,7 @@ from .layout import (
 )
 from .map_kernel import map_bin_width, map_lookup, map_store
 from .schedule_kernel import (
+    restart_schedule,
     schedule_deviation,
     schedule_shift_torque,
     schedule_track,
@@ -731,13 +726,7 @@ def _weights_direction(pf, pi, s, signed):
             s[oth + k] = s[st + k]
             s[st + k] = s[w + k]
     if pi[I_SCHED]:  # the slopes restart (as schedule_update does on a change of sign)
-        so = off_sched_speed_slopes(pi)
-        for k in range(off_sched_torque_cross(pi) + len_sched_torque_cross(pi) - so):
-            s[so + k] = 0.0
-        s[S_SCHED_HAVE] = 0.0
-        s[S_R11] = 0.0
-        s[S_R12] = 0.0
-        s[S_R22] = 0.0
+        restart_schedule(pi, s)
         s[S_SCHED_SIGN] = 0.0
     s[S_EST_HAVE] = 0.0  # the online estimate pairs no revolution across the turn
     s[S_TABLE_DIR] = -2.0 if have > 0.0 else 2.0

@@ -65,8 +65,8 @@ from .layout import (
     off_weights,
 )
 
-__all__ = ["schedule_deviation", "schedule_shift_torque", "schedule_track", "schedule_update",
-           "slope_offsets", "speed_feature", "speed_track", "torque_feature"]
+__all__ = ["restart_schedule", "schedule_deviation", "schedule_shift_torque", "schedule_track",
+           "schedule_update", "slope_offsets", "speed_feature", "speed_track", "torque_feature"]
 
 
 @nb.njit(cache=True, inline="always")
@@ -124,6 +124,20 @@ def schedule_shift_torque(pi, s, sign):
         s[w + k] += s[sx + k] * ax
 
 
+@nb.njit(cache=True, inline="always")
+def restart_schedule(pi, s):
+    """Every order's schedule slopes and their fit restarted (the whole schedule block, the fit's
+    sums): on a change of the direction of rotation, and after a supervisor's reset (slopes
+    fitted on the weight changes of a learner that tripped)."""
+    so = off_sched_speed_slopes(pi)
+    for k in range(off_sched_torque_cross(pi) + len_sched_torque_cross(pi) - so):
+        s[so + k] = 0.0
+    s[S_SCHED_HAVE] = 0.0
+    s[S_R11] = 0.0
+    s[S_R12] = 0.0
+    s[S_R22] = 0.0
+
+
 @nb.njit(**COLD)  # per revolution
 def schedule_update(pf, pi, s, speed):
     """After ``w += K theta`` of a complete revolution: targets, slopes, new anchor.
@@ -143,12 +157,7 @@ def schedule_update(pf, pi, s, speed):
     zx = torque_feature(pf, s[S_ACC_R] / length)
     sign = 1.0 if speed >= 0.0 else -1.0
     if s[S_SCHED_SIGN] != sign:
-        for k in range(cxo + len_sched_torque_cross(pi) - so):  # the whole schedule block
-            s[so + k] = 0.0
-        s[S_SCHED_HAVE] = 0.0
-        s[S_R11] = 0.0
-        s[S_R12] = 0.0
-        s[S_R22] = 0.0
+        restart_schedule(pi, s)
         s[S_SCHED_SIGN] = sign
     dv0 = zv - s[S_ANCHOR_V]
     dx0 = zx - s[S_ANCHOR_X]

@@ -50,13 +50,8 @@ from .layout import (
     S_N_EVENTS,
     S_N_TRIPS,
     S_NUPD,
-    S_R11,
-    S_R12,
-    S_R22,
-    S_SCHED_HAVE,
     S_SUP_REF,
     S_SUP_REF_SPEED,
-    len_sched_torque_cross,
     len_table,
     off_map_weights,
     off_sched_speed_cross,
@@ -71,6 +66,7 @@ from .layout import (
     off_table,
     off_weights,
 )
+from .schedule_kernel import restart_schedule
 
 __all__ = ["supervise", "sup_gain", "ACTION_HALVE", "ACTION_RESET"]
 
@@ -104,19 +100,6 @@ def _zero_order(pi, s, j):
     for b in range(pi[I_NMAP]):
         s[mo + b * nw + 2 * j] = 0.0
         s[mo + b * nw + 2 * j + 1] = 0.0
-
-
-@nb.njit(cache=True, inline="always")
-def _restart_schedule(pi, s):
-    """Every order's schedule slopes and their fit restarted after a reset (they were fitted
-    on the weight changes of the learner that tripped: an order still learning keeps them)."""
-    so = off_sched_speed_slopes(pi)
-    for k in range(off_sched_torque_cross(pi) + len_sched_torque_cross(pi) - so):
-        s[so + k] = 0.0
-    s[S_SCHED_HAVE] = 0.0
-    s[S_R11] = 0.0
-    s[S_R12] = 0.0
-    s[S_R22] = 0.0
 
 
 @nb.njit(**COLD)  # per revolution
@@ -168,7 +151,7 @@ def supervise(pf, pi, s, unit, error, at_bound, table, total):
         else:
             _zero_order(pi, s, unit)
         if pi[I_SCHED]:
-            _restart_schedule(pi, s)
+            restart_schedule(pi, s)
     s[S_N_TRIPS] += 1.0
     n = int(s[S_N_EVENTS])
     if n < 2 * pi[I_NSUP]:
