@@ -534,10 +534,7 @@ def _table_steady(pi, s, speed, prev):
     acceleration's torque the DOB sees, which is not a function of the angle.
     On the reversal the direction's table kept is this snapshot.
     """
-    if s[S_TABLE_DIR] == 0.0:
-        s[S_TABLE_DIR] = 1.0 if speed > 0.0 else -1.0
-        s[S_TABLE_TURN] = 0.0
-    elif not _kept_steady(s, speed, prev):
+    if not _kept_steady(s, speed, prev):
         return
     n = pi[I_NGRID]
     off = off_table(pi)
@@ -613,7 +610,12 @@ TABLE_KEEP_DSPEED = 0.01
 @nb.njit(cache=True, inline="always")
 def _kept_steady(s, speed, prev):
     """True when the revolution just completed (at ``speed``) is kept as its direction's:
-    within :data:`TABLE_KEEP_DSPEED` (or two of its samples) of the one before (``prev``)."""
+    the first one (its direction becomes ``S_TABLE_DIR``), then one within
+    :data:`TABLE_KEEP_DSPEED` (or two of its samples) of the one before (``prev``)."""
+    if s[S_TABLE_DIR] == 0.0:
+        s[S_TABLE_DIR] = 1.0 if speed > 0.0 else -1.0
+        s[S_TABLE_TURN] = 0.0
+        return True
     tol = max(TABLE_KEEP_DSPEED, 2.0 / s[S_NSAMP])
     return prev * speed > 0.0 and abs(speed - prev) <= tol * abs(prev)
 
@@ -647,10 +649,7 @@ def _weights_steady(pi, s, speed, prev):
     """After a revolution's update (``I_DIRW``): ``weights_steady`` <- ``weights`` when the
     revolution was at a steady speed (:func:`_kept_steady`; the first one too;
     ``S_TABLE_DIR`` is set then), as :func:`_table_steady` does for a table."""
-    if s[S_TABLE_DIR] == 0.0:
-        s[S_TABLE_DIR] = 1.0 if speed > 0.0 else -1.0
-        s[S_TABLE_TURN] = 0.0
-    elif not _kept_steady(s, speed, prev):
+    if not _kept_steady(s, speed, prev):
         return
     w = off_weights(pi)
     st = off_weights_steady(pi)
@@ -663,10 +662,7 @@ def _weights_mean_steady(pi, s, speed, prev):
     """``dob-afc`` after a complete revolution (``I_DIRW``): ``weights_steady`` <- the
     weights' mean over it (their integral over the angle / its length) when it was at a
     steady speed (:func:`_kept_steady`; the first one too; ``S_TABLE_DIR`` is set then)."""
-    if s[S_TABLE_DIR] == 0.0:
-        s[S_TABLE_DIR] = 1.0 if speed > 0.0 else -1.0
-        s[S_TABLE_TURN] = 0.0
-    elif not _kept_steady(s, speed, prev):
+    if not _kept_steady(s, speed, prev):
         return
     st = off_weights_steady(pi)
     macc = off_weights_mean_acc(pi)

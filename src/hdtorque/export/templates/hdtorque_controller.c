@@ -1254,12 +1254,18 @@ static void hdt__map_step(hdt_controller *c, hdt_real speed)
 #define HDT__TABLE_MAX_DSPEED R(0.05)
 #if HDT_SAFE_RUNTIME && (HDT__TABLE || (HDT_DIRW && HDT__FOURIER))
 /* kernels.py: TABLE_KEEP_DSPEED, _kept_steady. A revolution whose table (weights) is kept as its
- * direction's is within HDT__TABLE_KEEP_DSPEED (or two of its samples) of the one before, in the
- * same direction. */
+ * direction's is the first one (its direction becomes S_TABLE_DIR), then one within
+ * HDT__TABLE_KEEP_DSPEED (or two of its samples) of the one before, in the same direction. */
 #define HDT__TABLE_KEEP_DSPEED R(0.01)
-static int hdt__kept_steady(const hdt_controller *c, hdt_real speed, hdt_real prev)
+static int hdt__kept_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
 {
-    hdt_real tol = R(2.0) / S[HDT_S_NSAMP];
+    hdt_real tol;
+    if (S[HDT_S_TABLE_DIR] == R(0.0)) {
+        S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
+        S[HDT_S_TABLE_TURN] = R(0.0);
+        return 1;
+    }
+    tol = R(2.0) / S[HDT_S_NSAMP];
     tol = tol > HDT__TABLE_KEEP_DSPEED ? tol : HDT__TABLE_KEEP_DSPEED;
     return prev * speed > R(0.0) && HDT__FABS(speed - prev) <= tol * HDT__FABS(prev);
 }
@@ -1370,10 +1376,7 @@ static void hdt__table_update(hdt_controller *c, hdt_real gain, int lead)
 static void hdt__table_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
 {
     int j;
-    if (S[HDT_S_TABLE_DIR] == R(0.0)) {
-        S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
-        S[HDT_S_TABLE_TURN] = R(0.0);
-    } else if (!hdt__kept_steady(c, speed, prev)) {
+    if (!hdt__kept_steady(c, speed, prev)) {
         return;
     }
     for (j = 0; j < HDT_NGRID; ++j) {
@@ -1436,10 +1439,7 @@ static void hdt__table_direction(hdt_controller *c, hdt_real signed_dq)
 static void hdt__weights_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
 {
     int k;
-    if (S[HDT_S_TABLE_DIR] == R(0.0)) {
-        S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
-        S[HDT_S_TABLE_TURN] = R(0.0);
-    } else if (!hdt__kept_steady(c, speed, prev)) {
+    if (!hdt__kept_steady(c, speed, prev)) {
         return;
     }
     for (k = 0; k < 2 * HDT_NORD; ++k) {
@@ -1455,10 +1455,7 @@ static void hdt__weights_steady(hdt_controller *c, hdt_real speed, hdt_real prev
 static void hdt__weights_mean_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
 {
     int k;
-    if (S[HDT_S_TABLE_DIR] == R(0.0)) {
-        S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
-        S[HDT_S_TABLE_TURN] = R(0.0);
-    } else if (!hdt__kept_steady(c, speed, prev)) {
+    if (!hdt__kept_steady(c, speed, prev)) {
         return;
     }
     for (k = 0; k < 2 * HDT_NORD; ++k) {
