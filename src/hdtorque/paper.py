@@ -12,13 +12,18 @@ Examples
 0.0001024
 """
 
-import math
+from __future__ import annotations
 
-import control
+import math
+from typing import TYPE_CHECKING
+
 import numpy as np
-import scipy.signal
 
 from ._validate import below_nyquist, positive
+from .lti.transforms import butterworth_zpk
+
+if TYPE_CHECKING:  # the python-control forms below import it when called
+    import control
 
 __all__ = [
     "TS",
@@ -89,6 +94,8 @@ def nominal_plant() -> control.TransferFunction:
         32.6 Hz (damping 0.068) and the drive electronics' pair at 171 Hz
         (damping 0.45). DC gain 4.8371e10/4.8480e10.
     """
+    import control
+
     return control.tf(list(PN_NUM), list(PN_DEN), name="P_n", inputs="u", outputs="y")
 
 
@@ -112,6 +119,8 @@ def q_im(wc: float) -> control.TransferFunction:
     >>> float(q_im(1000.0).dcgain())
     1.0
     """
+    import control
+
     z, p, k = q_im_zpk(wc)
     return control.zpk(z, p, k, name="Q_im")
 
@@ -135,7 +144,7 @@ def q_do_zpk(cutoff_hz: float = Q_DO_CUTOFF_HZ, order: int = Q_DO_ORDER, *, dt: 
         from .errors import ParameterError
 
         raise ParameterError(f"q_do_order must be an integer >= 1, got {order!r}")
-    z, p, k = scipy.signal.butter(int(order), 2 * math.pi * cutoff_hz, analog=True, output="zpk")
+    z, p, k = butterworth_zpk(int(order), 2 * math.pi * cutoff_hz)
     return np.asarray(z, complex), np.asarray(p, complex), float(k)
 
 
@@ -149,6 +158,8 @@ def q_do(cutoff_hz: float = Q_DO_CUTOFF_HZ, order: int = Q_DO_ORDER, *, dt: floa
     >>> round(float(abs(q_do()(2j * 3.141592653589793 * 180.0))), 4)
     0.7071
     """
+    import control
+
     z, p, k = q_do_zpk(cutoff_hz, order, dt=dt)
     return control.zpk(z, p, k, name="Q_do")
 

@@ -9,11 +9,10 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import control
 import numpy as np
 
 from ..errors import DesignError, ParameterError
-from ..lti.realize import continuous_ss
+from ..lti.realize import continuous_ss, is_state_space
 from .formatting import complex_pairs, format_complex
 from .loop_models import discrete_plant, imc_of, plant_cases, plant_zpk
 
@@ -198,7 +197,7 @@ def plant_realizations(plant, dt: float, plant_method: str = "zoh"):
     Computed once per plant, they serve many designs (:mod:`.robust_imc`'s search over wc).
     """
     pz = plant_zpk(plant)
-    pss = continuous_ss(plant if isinstance(plant, control.StateSpace) else pz, name="P")
+    pss = continuous_ss(plant if is_state_space(plant) else pz, name="P")
     return pss, discrete_plant(pz, dt, plant_method)
 
 

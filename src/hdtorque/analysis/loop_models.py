@@ -14,8 +14,8 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from ..controllers import registry
@@ -24,9 +24,12 @@ from ..controllers.revolution_factor import fourier_gain
 from ..errors import DesignError, ParameterError
 from ..lti.realize import as_zpk, discretize
 
-__all__ = ["FOURIER_KINDS", "MEMORY_KINDS", "PlantCase", "linearized_plant", "plant_cases",
-           "plant_zpk", "discrete_plant", "imc_of", "continuous_parts", "discrete_parts",
-           "g_discrete", "learning_gains", "table_factor", "fourier_gain",
+if TYPE_CHECKING:
+    import control
+
+__all__ = ["FOURIER_KINDS", "MEMORY_KINDS", "PlantCase", "linearized_plant", "linearized_model",
+           "plant_cases", "plant_zpk", "discrete_plant", "imc_of", "continuous_parts",
+           "discrete_parts", "g_discrete", "learning_gains", "table_factor", "fourier_gain",
            "check_plant_grid", "MAX_PLANT_POINTS"]
 
 #: Controllers whose learning is the Fourier form, eqs. (13)-(17): condition (15)
@@ -47,8 +50,9 @@ class PlantCase:
     ----------
     label : str
         Name used in tables and JSON.
-    sys : control system or (zeros, poles, gain)
-        Continuous P(s).
+    sys : control system, ContinuousLTI or (zeros, poles, gain)
+        Continuous P(s) (a linearized actuator: a ContinuousLTI, whose ``to_control()``
+        is the python-control form).
     varied : dict
         ActuatorParams fields that differ from the configuration (plant sets).
     """
@@ -87,10 +91,15 @@ def linearized_plant(actuator=None) -> control.StateSpace:
     >>> p.nstates, round(float(p.dcgain()), 6)
     (4, 1.0)
     """
+    return linearized_model(actuator).to_control()
+
+
+def linearized_model(actuator=None):
+    """:func:`linearized_plant` as a ContinuousLTI (what the plant cases carry)."""
     from ..plant.physical import PhysicalActuator
 
     act = PhysicalActuator() if actuator is None else actuator
-    return act.linearize(load="pendulum" if act.load == "pendulum" else "clamped")
+    return act.linear_model(load="pendulum" if act.load == "pendulum" else "clamped")
 
 
 def plant_cases(plant=None, *, actuator=None) -> list[PlantCase]:
@@ -126,11 +135,11 @@ def plant_cases(plant=None, *, actuator=None) -> list[PlantCase]:
 
     act = PhysicalActuator() if actuator is None else actuator
     if plant is None:
-        return [PlantCase(f"linearized actuator ({act.load})", linearized_plant(act))]
+        return [PlantCase(f"linearized actuator ({act.load})", linearized_model(act))]
     if isinstance(plant, PlantCase):
         return [plant]
     if isinstance(plant, ActuatorParams):
-        return [PlantCase("linearized actuator", linearized_plant(_with_params(act, plant)))]
+        return [PlantCase("linearized actuator", linearized_model(_with_params(act, plant)))]
     if isinstance(plant, dict):
         return _plant_grid(plant, act)
     if isinstance(plant, list):
@@ -235,7 +244,7 @@ def _plant_grid(spec: dict, act) -> list[PlantCase]:
         params = params.scaled(changes.get("stiffness_scale", 1.0),
                                changes.get("inertia_scale", 1.0))
         label = ", ".join(f"{k}={v:.4g}" for k, v in changes.items())
-        out.append(PlantCase(label, linearized_plant(_with_params(act, params)), changes))
+        out.append(PlantCase(label, linearized_model(_with_params(act, params)), changes))
     return out
 
 

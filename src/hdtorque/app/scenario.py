@@ -26,7 +26,7 @@ import functools
 import numpy as np
 
 from .. import paper
-from ..analysis.loop_models import PlantCase, linearized_plant
+from ..analysis.loop_models import PlantCase, linearized_model
 from ..analysis.orders import RevolutionMetrics
 from ..config import Config
 from ..controllers import registry
@@ -138,7 +138,7 @@ def scenario_plant(config: Config, actuator: PhysicalActuator | None = None) -> 
     ('linearized actuator (constant-speed)', 4, 1.0)
     """
     act = build_actuator(config) if actuator is None else actuator
-    return PlantCase(f"linearized actuator ({config.scenario.name})", linearized_plant(act))
+    return PlantCase(f"linearized actuator ({config.scenario.name})", linearized_model(act))
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from .. import paper
@@ -13,6 +13,9 @@ from ..errors import DesignError
 from ..lti.realize import METHODS, DiscreteLTI, as_zpk, discretize, zpk_inverse, zpk_product
 from .params import BelowNyquist, IfGiven, OneOf, Positive, param, validate
 from .program import Controller, ControllerProgram, build_program
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["DEFAULT_WC", "ImcParams", "ImcDesign", "design_imc", "check_invertible",
            "DT_RULES", "WC_RULES"]

@@ -161,7 +161,7 @@ def loop_plants(actuator, ops: LoadOperatingPoints, *, stiffness: float = 0.0,
 
     Returns
     -------
-    list of control.StateSpace
+    list of ContinuousLTI
     """
     from ..plant.physical import PhysicalActuator
 
@@ -170,8 +170,9 @@ def loop_plants(actuator, ops: LoadOperatingPoints, *, stiffness: float = 0.0,
         for js in np.linspace(1 - inertia, 1 + inertia, box_points if inertia > 0 else 1):
             act = PhysicalActuator(actuator.scaled(ks, js), load="pendulum")
             for tau, ang in zip(ops.torques_nm, ops.load_angles_rad, strict=True):
-                out.append(act.linearize(operating_torque=tau, operating_speed_rps=ops.speed_rps,
-                                         load=ops.load, load_angle=ang))
+                out.append(act.linear_model(operating_torque=tau,
+                                            operating_speed_rps=ops.speed_rps, load=ops.load,
+                                            load_angle=ang))
     return out
 
 
@@ -434,7 +435,7 @@ def exact_factor_gains(design, plants, speeds, orders, gain, speed_rps: float,
 
     Parameters
     ----------
-    plants : list of control.StateSpace
+    plants : list of ContinuousLTI
         The box's linearizations (:func:`loop_plants`).
     speeds : ndarray
         Table speeds, rad/s.

@@ -3,6 +3,7 @@
 from .filter import DiscreteFilter
 from .realize import (
            METHODS,
+           ContinuousLTI,
            DiscreteLTI,
            as_zpk,
            continuous_ss,
@@ -11,5 +12,5 @@ from .realize import (
            zpk_product,
 )
 
-__all__ = ["METHODS", "DiscreteLTI", "DiscreteFilter", "as_zpk", "continuous_ss", "discretize",
-           "zpk_inverse", "zpk_product"]
+__all__ = ["METHODS", "ContinuousLTI", "DiscreteLTI", "DiscreteFilter", "as_zpk", "continuous_ss",
+           "discretize", "zpk_inverse", "zpk_product"]

@@ -4,27 +4,36 @@ P_n's coefficients reach 4.8e10 and Q_im has a four-fold pole, so polynomial
 forms lose many digits. Designs are therefore carried as zeros, poles and gain
 and realized as a cascade of first/second-order sections (scipy's
 ``zpk2sos(analog=True)``), each section balanced, the cascade balanced again.
-Discretization of that state space is scipy's ``cont2discrete``, the same call
-python-control's ``sample_system`` makes, so the two agree to rounding.
+Discretization of that state space is scipy's ``cont2discrete`` (its formulas,
+:mod:`.transforms`), the same call python-control's ``sample_system`` makes, so
+the two agree to rounding. python-control is imported only when a
+python-control system is asked for (:func:`continuous_ss`, ``to_control``) or
+given: a simulation's design never imports it (2-3 s of every command's start).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import sys as _sys
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 import scipy.linalg
-import scipy.signal
 
 from .._validate import positive
 from ..errors import DesignError, ParameterError
+from .transforms import bilinear, section_ss, zoh
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = [
     "Zpk",
     "METHODS",
+    "ContinuousLTI",
     "DiscreteLTI",
+    "is_state_space",
     "as_zpk",
     "zpk_product",
     "zpk_inverse",
@@ -35,7 +44,68 @@ __all__ = [
 METHODS = ("zoh", "tustin", "matched")
 
 Zpk = tuple  # (zeros, poles, gain): ndarray[complex], ndarray[complex], float
-SystemLike = control.TransferFunction | control.StateSpace | tuple
+SystemLike = "control.TransferFunction | control.StateSpace | ContinuousLTI | tuple"
+
+
+def _control_class(sys, *names: str) -> bool:
+    """Whether ``sys`` is one of python-control's ``names`` classes, without importing it
+    (a python-control object exists only once python-control is imported)."""
+    control = _sys.modules.get("control")
+    return control is not None and isinstance(sys, tuple(getattr(control, n) for n in names))
+
+
+def is_state_space(sys) -> bool:
+    """Whether ``sys`` is a continuous state space (a ContinuousLTI or python-control's)."""
+    return isinstance(sys, ContinuousLTI) or _control_class(sys, "StateSpace")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ContinuousLTI:
+    """A continuous SISO state space ``x' = A x + B u``, ``y = C x + D u`` (frozen numbers).
+
+    The continuous sibling of :class:`DiscreteLTI`: what hdtorque's own
+    linearizations return internally, accepted wherever a python-control
+    system is (:func:`as_zpk`, :func:`continuous_ss`, :func:`discretize`).
+
+    Attributes
+    ----------
+    A, B, C, D : ndarray
+        Shapes (n, n), (n, 1), (1, n), (1, 1), as python-control keeps them.
+    name : str
+        Label.
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    name: str = "sys"
+
+    def __post_init__(self):
+        a = np.atleast_2d(np.asarray(self.A, float))
+        n = a.shape[0]
+        for f, shape in (("A", (n, n)), ("B", (n, 1)), ("C", (1, n)), ("D", (1, 1))):
+            arr = np.array(getattr(self, f), float).reshape(shape)
+            arr.setflags(write=False)
+            object.__setattr__(self, f, arr)
+
+    @property
+    def nstates(self) -> int:
+        """Number of states."""
+        return self.A.shape[0]
+
+    def dcgain(self) -> float:
+        """Gain at s = 0, D - C A^-1 B."""
+        if self.nstates == 0:
+            return float(self.D[0, 0])
+        return float(self.D[0, 0] - (self.C @ np.linalg.solve(self.A, self.B))[0, 0])
+
+    def to_control(self) -> control.StateSpace:
+        """The same system as a python-control ``StateSpace`` (input u, output y)."""
+        import control
+
+        return control.ss(self.A, self.B, self.C, self.D, name=self.name, inputs="u",
+                          outputs="y")
 
 
 def as_zpk(sys: SystemLike, *, name: str = "sys") -> Zpk:
@@ -43,7 +113,7 @@ def as_zpk(sys: SystemLike, *, name: str = "sys") -> Zpk:
 
     Parameters
     ----------
-    sys : control.TransferFunction, control.StateSpace or (zeros, poles, gain)
+    sys : control.TransferFunction, control.StateSpace, ContinuousLTI or (zeros, poles, gain)
         A continuous-time, proper SISO system.
     name : str
         Used in error messages.
@@ -58,13 +128,17 @@ def as_zpk(sys: SystemLike, *, name: str = "sys") -> Zpk:
         z, p, k = (np.atleast_1d(np.asarray(sys[0], complex)),
                    np.atleast_1d(np.asarray(sys[1], complex)), sys[2])
         k = float(np.real(k))
-    elif isinstance(sys, control.StateSpace | control.TransferFunction):
+    elif isinstance(sys, ContinuousLTI):
+        _check_finite(name, np.concatenate([np.ravel(sys.A), np.ravel(sys.B),
+                                            np.ravel(sys.C), np.ravel(sys.D)]))
+        z, p, k = _ss_zpk(sys.A, sys.B, sys.C, sys.D)
+    elif _control_class(sys, "StateSpace", "TransferFunction"):
         if not sys.issiso():
             raise DesignError(f"{name} must be SISO, got {sys.ninputs} inputs, "
                               f"{sys.noutputs} outputs")
         if not sys.isctime(strict=True):
             raise DesignError(f"{name} must be a continuous-time system (dt=0), got dt={sys.dt}")
-        if isinstance(sys, control.TransferFunction):
+        if _control_class(sys, "TransferFunction"):
             num = np.trim_zeros(np.asarray(sys.num[0][0], float), "f")
             den = np.trim_zeros(np.asarray(sys.den[0][0], float), "f")
             _check_finite(name, np.concatenate([num, den]))
@@ -82,8 +156,8 @@ def as_zpk(sys: SystemLike, *, name: str = "sys") -> Zpk:
                                                 np.ravel(sys.C), np.ravel(sys.D)]))
             z, p, k = _ss_zpk(sys.A, sys.B, sys.C, sys.D)
     else:
-        raise DesignError(f"{name} must be a python-control system or a (zeros, poles, gain) "
-                          f"tuple, got {type(sys).__name__}")
+        raise DesignError(f"{name} must be a python-control system, a ContinuousLTI or a "
+                          f"(zeros, poles, gain) tuple, got {type(sys).__name__}")
     _check_finite(name, np.concatenate([np.atleast_1d(z), np.atleast_1d(p), [k]]))
     if len(z) > len(p):
         raise DesignError(f"{name} must be proper: {len(z)} zeros > {len(p)} poles")
@@ -111,7 +185,7 @@ def continuous_ss(sys: SystemLike, *, name: str = "sys") -> control.StateSpace:
 
     Parameters
     ----------
-    sys : control.TransferFunction, control.StateSpace or (zeros, poles, gain)
+    sys : control.TransferFunction, control.StateSpace, ContinuousLTI or (zeros, poles, gain)
         Proper, continuous SISO system.
     name : str
         Name of the returned system and of the errors.
@@ -130,14 +204,21 @@ def continuous_ss(sys: SystemLike, *, name: str = "sys") -> control.StateSpace:
     >>> bool(abs(sys.dcgain() - 4.8371e10 / 4.8480e10) < 1e-13)
     True
     """
-    if isinstance(sys, control.StateSpace):
-        if not sys.issiso() or not sys.isctime(strict=True):
+    import control
+
+    return control.ss(*_continuous_abcd(sys, name), name=name)
+
+
+def _continuous_abcd(sys, name: str):
+    """(A, B, C, D) arrays of :func:`continuous_ss` (no python-control object made)."""
+    if is_state_space(sys):
+        if not isinstance(sys, ContinuousLTI) and (not sys.issiso()
+                                                   or not sys.isctime(strict=True)):
             as_zpk(sys, name=name)  # raises the right message
-        a, b, c, d = _balance(sys.A, sys.B, sys.C, sys.D)
-        return control.ss(a, b, c, d, name=name)
+        return _balance(sys.A, sys.B, sys.C, sys.D)
     z, p, k = as_zpk(sys, name=name)
     a, b, c, d = _cascade_from_zpk(z, p, k, analog=True)
-    return control.ss(a, b, c, d, name=name)
+    return a, np.reshape(b, (-1, 1)), np.reshape(c, (1, -1)), np.atleast_2d(d)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -211,6 +292,8 @@ class DiscreteLTI:
 
     def to_control(self) -> control.StateSpace:
         """The same realization as a discrete python-control system."""
+        import control
+
         n = self.order
         return control.ss(self.A, self.B.reshape(n, 1), self.C.reshape(1, n), [[self.D]],
                           self.dt, name=self.name)
@@ -227,7 +310,7 @@ def discretize(sys: SystemLike, dt: float, *, method: str = "tustin",
 
     Parameters
     ----------
-    sys : control.TransferFunction, control.StateSpace or (zeros, poles, gain)
+    sys : control.TransferFunction, control.StateSpace, ContinuousLTI or (zeros, poles, gain)
         Continuous, proper (or biproper) SISO design.
     dt : float
         Sample period, s (> 0).
@@ -272,17 +355,15 @@ def discretize(sys: SystemLike, dt: float, *, method: str = "tustin",
         zd, pd, kd = _matched_zpk(z, p, k, dt, label)
         a, b, c, d = _cascade_from_zpk(zd, pd, kd, analog=False)
         return DiscreteLTI(a, b, c, d, dt, method, label)
-    css = continuous_ss(sys, name=label)
+    a, b, c, d = _continuous_abcd(sys, label)
     t_eff = dt
     if prewarp_hz is not None:
         w0 = 2 * math.pi * prewarp_hz
         t_eff = 2 * math.tan(w0 * dt / 2) / w0
-    n = css.nstates
-    if n == 0:
-        return DiscreteLTI(np.zeros((0, 0)), np.zeros(0), np.zeros(0), float(css.D[0, 0]), dt,
+    if a.shape[0] == 0:
+        return DiscreteLTI(np.zeros((0, 0)), np.zeros(0), np.zeros(0), float(d[0, 0]), dt,
                            method, label)
-    ad, bd, cd, dd, _ = scipy.signal.cont2discrete(
-        (css.A, css.B, css.C, css.D), t_eff, method="zoh" if method == "zoh" else "bilinear")
+    ad, bd, cd, dd = (zoh if method == "zoh" else bilinear)(a, b, c, d, t_eff)
     return DiscreteLTI(ad, bd[:, 0], cd[0, :], dd[0, 0], dt, method, label)
 
 
@@ -340,7 +421,7 @@ def _cascade_from_zpk(z, p, k, *, analog: bool):
         gain = k if i == 0 else 1.0
         num = gain * np.real(np.poly(zs)) if len(zs) else np.array([gain])
         den = np.real(np.poly(ps))
-        sa, sb, sc, sd = scipy.signal.tf2ss(num, den)
+        sa, sb, sc, sd = section_ss(num, den)
         sa, sb, sc, sd = _balance(sa, sb, sc, sd)
         a, b, c, d = _series(a, b, c, d, sa, sb, sc, sd)
     a, b, c, d = _balance(a, b, c, d)

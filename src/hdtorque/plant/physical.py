@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from .. import paper
@@ -23,6 +23,7 @@ from .._fields import Documented
 from .._fields import documented as _f
 from .._validate import finite, in_range, nonnegative, positive
 from ..errors import ParameterError
+from ..lti.realize import ContinuousLTI
 from .layout import (
     KE_DENSE_MAX,
     MAX_KE,
@@ -67,6 +68,9 @@ from .layout import (
 from .physical_kernel import kinematic_error, physical_derivative, transmitted_torque
 from .program import PlantProgram, sensor_array, state, zero_bank
 from .speed_steps import SpeedSteps
+
+if TYPE_CHECKING:
+    import control
 
 LOADS = ("pendulum", "clamped", "constant-speed")
 
@@ -407,6 +411,8 @@ class PhysicalActuator:
                   load_angle: float = 0.0) -> control.StateSpace:
         """Linearized u -> y, by central differences of the simulated model.
 
+        The python-control form of :meth:`linear_model` (same arguments, same numbers).
+
         ``load="clamped"`` (default, also right for the constant-speed
         dynamometer) is the model to compare with P_n: P_n's DC gain (0.9978)
         says that at low frequency the measured torque equals the commanded
@@ -437,6 +443,17 @@ class PhysicalActuator:
         control.StateSpace
             States: motor torque, its rate, motor angle (load side), motor
             speed, and for the pendulum load angle and speed.
+        """
+        return self.linear_model(operating_torque=operating_torque,
+                                 operating_speed_rps=operating_speed_rps, load=load,
+                                 load_angle=load_angle).to_control()
+
+    def linear_model(self, *, operating_torque: float = 0.0,
+                     operating_speed_rps: float | None = None, load: str = "clamped",
+                     load_angle: float = 0.0) -> ContinuousLTI:
+        """:meth:`linearize` as a :class:`~hdtorque.lti.ContinuousLTI` (no python-control).
+
+        The designs and the analysis use this form; it imports nothing more.
         """
         if load not in ("clamped", "pendulum"):
             raise ParameterError(f"load must be 'clamped' or 'pendulum', got {load!r}")
@@ -483,6 +500,5 @@ class PhysicalActuator:
             C[0, i] = (g(x0 + dx) - g(x0 - dx)) / (2 * h[i])
         hu = 1e-6 * max(1.0, abs(u0))
         B = ((fx(x0, u0 + hu) - fx(x0, u0 - hu)) / (2 * hu)).reshape(nx, 1)
-        return control.ss(A, B, C, [[0.0]], name=f"actuator (load {load})", inputs="u",
-                          outputs="y")
+        return ContinuousLTI(A, B, C, [[0.0]], name=f"actuator (load {load})")
 

@@ -193,7 +193,7 @@ def actuator_family(actuator, stiffness: float, inertia: float, points: int = 3)
 
     Returns
     -------
-    list of control.StateSpace
+    list of ContinuousLTI
     """
     from ...plant.physical import ActuatorParams, PhysicalActuator
 
@@ -202,7 +202,7 @@ def actuator_family(actuator, stiffness: float, inertia: float, points: int = 3)
     for ks in np.linspace(1 - stiffness, 1 + stiffness, points if stiffness > 0 else 1):
         for js in np.linspace(1 - inertia, 1 + inertia, points if inertia > 0 else 1):
             act = PhysicalActuator(base.scaled(ks, js), load="pendulum")
-            out += [act.linearize(load="clamped"), act.linearize(load="pendulum")]
+            out += [act.linear_model(load="clamped"), act.linear_model(load="pendulum")]
     return out
 
 
