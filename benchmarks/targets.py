@@ -18,8 +18,9 @@
    quantization, ``benchmarks/run.py``'s setup): real-time factor of the
    compiled loop over 2 s (with a trace) and 20 s (without), best of
    ``--bench-repeats``, and its nanoseconds per sample.
-3. The first ``hdtorque simulate`` on an empty ``NUMBA_CACHE_DIR``: wall and
-   CPU time (the numba kernels compile), and whether stderr said so.
+3. The first ``hdtorque simulate quasi-constant`` on an empty ``NUMBA_CACHE_DIR``
+   with the default controller (dob-rlc, the must-show) and with ``-c imc``:
+   wall and CPU time (the numba kernels compile), and whether stderr said so.
 4. Peak resident memory of a 1000-revolution ``simulate`` (``ru_maxrss``).
 
 Every number runs the hdtorque that this interpreter imports (``PYTHONPATH``
@@ -135,14 +136,19 @@ def bench(repeats: int) -> dict:
 
 
 def cold() -> dict:
-    """The first ``simulate`` on an empty numba cache (12 revolutions)."""
-    with tempfile.TemporaryDirectory(prefix="hdtorque-numba-") as d:
-        env = dict(os.environ, NUMBA_CACHE_DIR=d)
-        r = _run(SIMULATE + ["scenario.revolutions=12"], env=env)
-        warm = _run(SIMULATE + ["scenario.revolutions=12"], env=env)
-    said = "compiling numba kernels" in r["stderr"]
-    return {"wall_s": r["wall_s"], "cpu_s": r["cpu_s"], "announced": said,
-            "warm_wall_s": warm["wall_s"], "warm_cpu_s": warm["cpu_s"]}
+    """The first ``simulate`` on an empty numba cache (12 revolutions): the default
+    controller (the must-show's command), then ``-c imc`` on its own empty cache."""
+    out = {}
+    for label, cmd in (("default", [a for a in SIMULATE if a not in ("-c", "imc")]),
+                       ("imc", SIMULATE)):
+        with tempfile.TemporaryDirectory(prefix="hdtorque-numba-") as d:
+            env = dict(os.environ, NUMBA_CACHE_DIR=d)
+            r = _run(cmd + ["scenario.revolutions=12"], env=env)
+            warm = _run(cmd + ["scenario.revolutions=12"], env=env)
+        out[label] = {"wall_s": r["wall_s"], "cpu_s": r["cpu_s"],
+                      "announced": "compiling numba kernels" in r["stderr"],
+                      "warm_wall_s": warm["wall_s"], "warm_cpu_s": warm["cpu_s"]}
+    return {**out["default"], "imc": out["imc"]}
 
 
 def rss() -> dict:
@@ -199,10 +205,11 @@ def main(argv=None) -> int:
               f"(target >= {TARGETS['bench_rtf']:.0f}x: {met(b['rtf'] >= TARGETS['bench_rtf'])})")
     if "cold" in res:
         c = res["cold"]
-        print(f"first simulate on an empty NUMBA_CACHE_DIR: {c['wall_s']:.1f} s wall, "
-              f"{c['cpu_s']:.1f} s CPU (target <= {TARGETS['cold_s']:.0f} s: "
-              f"{met(c['wall_s'] <= TARGETS['cold_s'])}), message on stderr: "
-              f"{'yes' if c['announced'] else 'NO'}; then {c['warm_wall_s']:.1f} s warm")
+        print(f"first simulate (default controller) on an empty NUMBA_CACHE_DIR: "
+              f"{c['wall_s']:.1f} s wall, {c['cpu_s']:.1f} s CPU (target <= "
+              f"{TARGETS['cold_s']:.0f} s: {met(c['wall_s'] <= TARGETS['cold_s'])}), message on "
+              f"stderr: {'yes' if c['announced'] else 'NO'}; then {c['warm_wall_s']:.1f} s warm; "
+              f"-c imc: {c['imc']['wall_s']:.1f} s wall, {c['imc']['cpu_s']:.1f} s CPU")
     r = res["rss_1000_revolutions"]
     print(f"peak RSS of 1000 revolutions: {r['rss_mb']:.0f} MB "
           f"(target <= {TARGETS['rss_mb']:.0f}: {met(r['rss_mb'] <= TARGETS['rss_mb'])})")

@@ -100,6 +100,10 @@ class ContinuousLTI:
             return float(self.D[0, 0])
         return float(self.D[0, 0] - (self.C @ np.linalg.solve(self.A, self.B))[0, 0])
 
+    def poles(self) -> np.ndarray:
+        """Eigenvalues of A, rad/s (as python-control's ``poles``)."""
+        return np.linalg.eigvals(self.A) if self.nstates else np.zeros(0, complex)
+
     def to_control(self) -> control.StateSpace:
         """The same system as a python-control ``StateSpace`` (input u, output y)."""
         import control
