@@ -10,7 +10,6 @@ import dataclasses
 import math
 
 import numpy as np
-import scipy.optimize
 
 from .. import paper
 from ..errors import DesignError, ParameterError
@@ -261,6 +260,8 @@ def _crossing(fun, a, b) -> float:
         return float(a)
     if fb == 0:
         return float(b)
+    import scipy.optimize  # imported here: about 1 s, and only this search needs it
+
     return float(scipy.optimize.brentq(f, a, b, xtol=1e-9 * max(1.0, b)))
 
 

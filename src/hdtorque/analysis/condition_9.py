@@ -10,7 +10,6 @@ import dataclasses
 import math
 
 import numpy as np
-import scipy.optimize
 
 from ..errors import ParameterError
 from .formatting import nan_list
@@ -215,6 +214,8 @@ def _refine_max(fun, w, v):
     lo, hi = w[max(i - 1, 0)], w[min(i + 1, w.size - 1)]
     best_w, best_v = float(w[i]), float(v[i])
     if hi > lo:
+        import scipy.optimize  # imported here: about 1 s, and only this search needs it
+
         res = scipy.optimize.minimize_scalar(
             lambda x: -float(np.nan_to_num(fun(np.array([math.exp(x)]))[0], nan=-np.inf)),
             bounds=(math.log(lo), math.log(hi)), method="bounded",
