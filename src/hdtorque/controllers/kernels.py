@@ -56,6 +56,7 @@ from .layout import (
     I_NGRID,
     I_NMAP,
     I_NORD,
+    I_NREV,
     I_NSPEED,
     I_NSUP,
     I_ONLINE,
@@ -90,6 +91,7 @@ from .layout import (
     S_SCHED_HAVE,
     S_SCHED_SIGN,
     S_SPEED_EST,
+    S_STEADY_SPEED,
     S_TABLE_BLEND,
     S_TABLE_DIR,
     S_TABLE_SETTLE,
@@ -125,6 +127,7 @@ from .layout import (
     off_weights_steady,
 )
 from .map_kernel import map_bin_width, map_lookup, map_store
+from .reversal_kernel import predict_table, predict_weights
 from .schedule_kernel import (
     restart_schedule,
     schedule_deviation,
@@ -574,7 +577,9 @@ def _table_direction(pf, pi, s, signed):
     off = off_table(pi)
     oth = off_table_other(pi)
     st = off_table_steady(pi)
-    if abs(have) < 1.5:  # the other direction never learned: the mirrored mean
+    if abs(have) < 1.5 and pi[I_NREV] > 0:  # the other direction never learned: predicted
+        predict_table(pf, pi, s, st, oth, have > 0.0)
+    elif abs(have) < 1.5:  # (no reversal model: the mirrored mean)
         mean = 0.0
         for j in range(n):
             mean += s[st + j]
@@ -615,9 +620,13 @@ def _kept_steady(s, speed, prev):
     if s[S_TABLE_DIR] == 0.0:
         s[S_TABLE_DIR] = 1.0 if speed > 0.0 else -1.0
         s[S_TABLE_TURN] = 0.0
+        s[S_STEADY_SPEED] = abs(speed)
         return True
     tol = max(TABLE_KEEP_DSPEED, 2.0 / s[S_NSAMP])
-    return prev * speed > 0.0 and abs(speed - prev) <= tol * abs(prev)
+    kept = prev * speed > 0.0 and abs(speed - prev) <= tol * abs(prev)
+    if kept:
+        s[S_STEADY_SPEED] = abs(speed)
+    return kept
 
 
 @nb.njit(cache=True, inline="always")
@@ -703,7 +712,9 @@ def _weights_direction(pf, pi, s, signed):
     w = off_weights(pi)
     oth = off_weights_other(pi)
     st = off_weights_steady(pi)
-    if abs(have) < 1.5:  # the other direction never learned: this one's weights
+    if abs(have) < 1.5 and pi[I_NREV] > 0:  # the other direction never learned: predicted
+        predict_weights(pf, pi, s, have > 0.0)
+    elif abs(have) < 1.5:  # (no reversal model: this one's weights)
         for k in range(n2):
             s[oth + k] = s[st + k]
     if pi[I_CONTINUOUS]:

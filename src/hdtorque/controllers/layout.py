@@ -32,6 +32,8 @@ __all__ = [
     "I_ONLINE",
     "I_NEST",
     "I_DIRW",
+    "I_NREV",
+    "I_NRORD",
     "N_INTS",
     "P_DT",
     "P_GAIN",
@@ -127,6 +129,7 @@ __all__ = [
     "S_HALF_N",
     "S_SUP_REF",
     "S_SUP_REF_SPEED",
+    "S_STEADY_SPEED",
     "N_FIXED_STATES",
     "W_UFB",
     "W_YM",
@@ -156,6 +159,10 @@ __all__ = [
     "len_est_prior",
     "off_bank_dc",
     "len_bank_dc",
+    "off_rev_speeds",
+    "len_rev_speeds",
+    "off_rev_model",
+    "len_rev_model",
     "floats_size",
     "off_weights",
     "len_weights",
@@ -257,8 +264,12 @@ I_ONLINE = 13
 I_NEST = 14
 #: 1: Fourier weights kept per direction of rotation (weights_other, weights_steady; the kinds whose map and schedule follow the signed speed, and with CONTINUOUS their mean over a revolution)
 I_DIRW = 15
+#: speed points of the reversal model (0: none, the other direction's store starts as this one's mirror)
+I_NREV = 16
+#: orders of the reversal model: the learned orders (Fourier), orders 1..NRORD (table)
+I_NRORD = 17
 #: length of the fixed part of ints
-N_INTS = 16
+N_INTS = 20
 
 # floats
 #: sample period, s
@@ -451,6 +462,8 @@ S_HALF_N = 55
 S_SUP_REF = 56
 #: supervisor: |mean speed| of the revolution S_SUP_REF was taken at, rad/s (the reference is taken again when the speed leaves it by more than SUP_REF_DSPEED)
 S_SUP_REF_SPEED = 57
+#: table store (and DIRW weights): |mean speed| of the last revolution kept as its direction's (table_steady, weights_steady), rad/s
+S_STEADY_SPEED = 58
 #: length of the fixed part of state
 N_FIXED_STATES = 64
 
@@ -570,9 +583,33 @@ def len_bank_dc(pi):
 
 
 @nb.njit(cache=True, inline="always")
+def off_rev_speeds(pi):
+    """Start of rev_speeds in floats: |motor speed| grid of the reversal model, rad/s."""
+    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 4 * pi[I_NX] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_NSPEED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_rev_speeds(pi):
+    """Length of rev_speeds in floats (NREV)."""
+    return pi[I_NREV]
+
+
+@nb.njit(cache=True, inline="always")
+def off_rev_model(pi):
+    """Start of rev_model in floats: reversal model per (speed, order): a0, a1, b0, b1 (re, im), the other direction's store is (a0 + tau a1) / (b0 + tau b1) times a positive direction's."""
+    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NREV] + pi[I_NSPEED] + 4 * pi[I_NX] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_NSPEED]
+
+
+@nb.njit(cache=True, inline="always")
+def len_rev_model(pi):
+    """Length of rev_model in floats (8*NREV*NRORD)."""
+    return 8 * pi[I_NREV] * pi[I_NRORD]
+
+
+@nb.njit(cache=True, inline="always")
 def floats_size(pi):
     """Length of the floats array of a program with these ints."""
-    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NSPEED] + 4 * pi[I_NX] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_NSPEED]
+    return N_FIXED_FLOATS + pi[I_NGRID] + pi[I_NORD] + pi[I_NREV] + pi[I_NSPEED] + 4 * pi[I_NX] + 2 * pi[I_NEST] * pi[I_NORD] + 2 * pi[I_NORD] * pi[I_NSPEED] + 8 * pi[I_NREV] * pi[I_NRORD]
 
 
 @nb.njit(cache=True, inline="always")

@@ -172,7 +172,7 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
                   map_bins: int = 0, map_range=(0.0, 0.0), bound: float = 1e9,
                   schedule: Schedule | None = None, speed_filter_s: float = 0.005,
                   safety: Safety | None = None,
-                  online: OnlineGain | None = None) -> ControllerProgram:
+                  online: OnlineGain | None = None, reversal=None) -> ControllerProgram:
     """Pack a controller's realizations and parameters into a :class:`ControllerProgram`.
 
     Parameters
@@ -216,6 +216,11 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     online : OnlineGain, optional
         Online estimate of the learning-loop gain per (speed bin, order)
         (``dob-rlc-pc``, :mod:`.gain_est_kernel`); its bins span ``map_range``.
+    reversal : (speeds, model), optional
+        The reversal model (:func:`.reversal_model.reversal_model`: |speed| grid, rad/s,
+        and per (speed, order) ``a0, a1, b0, b1``) of a store kept per direction of
+        rotation, updated per revolution: at a first reversal the other direction's
+        store is predicted from it. Default: none (that store starts as the mirror).
     """
     if name not in kind_table.KINDS:
         raise ParameterError(f"name must be one of {', '.join(kind_table.KINDS)}, got {name!r}")
@@ -251,6 +256,19 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
                                  "(bin, order))")
         ints[I_ONLINE] = 1
         ints[I_NEST] = prior.shape[0]
+    rev_speeds, rev_model = np.zeros(0), np.zeros((0, 0, 4), complex)
+    if reversal is not None:
+        rev_speeds = np.asarray(reversal[0], float)
+        rev_model = np.asarray(reversal[1], complex)
+        n_orders = nord if stages.store == "fourier" else rev_model.shape[1]
+        if (not stages.per_direction or stages.continuous or rev_speeds.ndim != 1
+                or rev_model.shape != (rev_speeds.size, n_orders, 4)
+                or (stages.store == "table" and 2 * (n_orders + 1) > n_grid)):
+            raise ParameterError(f"reversal must be a model of a per-direction store updated "
+                                 f"per revolution, (speeds, model of shape (speeds, orders, 4)), "
+                                 f"got {rev_speeds.shape} and {rev_model.shape} for {name}")
+        ints[layout.I_NREV] = rev_speeds.size
+        ints[layout.I_NRORD] = rev_model.shape[1]
     fixed = np.zeros(N_FIXED_FLOATS)
     fixed[P_DT] = dt
     fixed[P_GAIN] = gain
@@ -280,7 +298,9 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         raise ValueError(f"alpha_kernel must have length n_grid = {n_grid}")
     blocks = {"orders": np.asarray(orders, float), "gain_speeds": speeds, "gain_re": kre.ravel(),
               "gain_im": kim.ravel(), "alpha": alpha_kernel, "bank_dc": _bank_dc(bank),
-              "est_prior": np.column_stack([prior.real.ravel(), prior.imag.ravel()]).ravel()}
+              "est_prior": np.column_stack([prior.real.ravel(), prior.imag.ravel()]).ravel(),
+              "rev_speeds": rev_speeds,
+              "rev_model": np.stack([rev_model.real, rev_model.imag], axis=-1).ravel()}
     floats = np.zeros(floats_size(ints))
     floats[:N_FIXED_FLOATS] = fixed
     for b in schema.BLOCKS:

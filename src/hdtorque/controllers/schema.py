@@ -67,7 +67,7 @@ class Block:
     doc: str
 
 
-INTS = FixedArray("ints", "I_", "N_INTS", 16, (
+INTS = FixedArray("ints", "I_", "N_INTS", 20, (
     ("KIND", "index of the controller kind in the registry"),
     ("NORD", "number M of learned orders (Fourier store)"),
     ("NSPEED", "points of the speed grid of the learning-gain table"),
@@ -87,6 +87,10 @@ INTS = FixedArray("ints", "I_", "N_INTS", 16, (
     ("DIRW", "1: Fourier weights kept per direction of rotation (weights_other, "
              "weights_steady; the kinds whose map and schedule follow the signed speed, and "
              "with CONTINUOUS their mean over a revolution)"),
+    ("NREV", "speed points of the reversal model (0: none, the other direction's store starts "
+             "as this one's mirror)"),
+    ("NRORD", "orders of the reversal model: the learned orders (Fourier), orders 1..NRORD "
+              "(table)"),
 ))
 
 FLOATS = FixedArray("floats", "P_", "N_FIXED_FLOATS", 40, (
@@ -207,6 +211,8 @@ STATE = FixedArray("state", "S_", "N_FIXED_STATES", 64, (
     ("SUP_REF_SPEED", "supervisor: |mean speed| of the revolution S_SUP_REF was taken at, "
                       "rad/s (the reference is taken again when the speed leaves it by more "
                       "than SUP_REF_DSPEED)"),
+    ("STEADY_SPEED", "table store (and DIRW weights): |mean speed| of the last revolution kept "
+                     "as its direction's (table_steady, weights_steady), rad/s"),
 ))
 
 WORK = FixedArray("work", "W_", "N_WORK", 16, (
@@ -245,6 +251,11 @@ BLOCKS = (
                                                 "gain K G_n per (bin, order), re/im"),
     Block("floats", "bank_dc", "4*NX", "DC steady state per unit input of each bank filter, "
                                        "(I - A)^-1 B"),
+    Block("floats", "rev_speeds", "NREV", "|motor speed| grid of the reversal model, rad/s"),
+    Block("floats", "rev_model", "8*NREV*NRORD", "reversal model per (speed, order): a0, a1, "
+                                                 "b0, b1 (re, im), the other direction's store "
+                                                 "is (a0 + tau a1) / (b0 + tau b1) times a "
+                                                 "positive direction's"),
     Block("state", "weights", "2*NORD", "learned cos/sin weights per order, Nm"),
     Block("state", "weight_acc", "2*NORD", "their accumulators over the revolution, eq. (12)"),
     Block("state", "weights_other", "DIRW*2*NORD", "the weights of the other direction of "

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from ..kind_table import lookup
 from ..program import Safety, build_program
+from ..reversal_model import TABLE_ORDERS, reversal_model
 from ..stages import Stages
 from .base import ControllerKind, FourierParams
 
@@ -10,9 +12,20 @@ __all__ = ["KIND", "program", "learner_program"]
 
 
 def learner_program(design, **kw):
-    """IMC + DOB realizations with the learning bounds every learner shares."""
+    """IMC + DOB realizations with the learning bounds every learner shares.
+
+    A store kept per direction of rotation and updated per revolution (a table,
+    dob-rlc-pc's weights) carries the reversal model of its orders
+    (:mod:`..reversal_model`: a table's the kinematic error's orders).
+    """
     s = design.settings
     reals = [design.imc.k, design.imc.model, design.dob.q_do, design.dob.q_do_pinv]
+    st = lookup(design.name).stages
+    if st.per_direction and not st.continuous:
+        orders = kw.get("orders", ())
+        if st.store == "table":
+            orders = range(1, min(TABLE_ORDERS, kw["n_grid"] // 2 - 1) + 1)
+        kw["reversal"] = reversal_model(tuple(orders), s.dt)
     return build_program(design.name, reals, s.dt, bound=s.max_feedforward_nm, leak=s.leak,
                          safety=Safety.from_settings(s), **kw)
 

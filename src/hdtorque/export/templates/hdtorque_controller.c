@@ -1260,14 +1260,71 @@ static void hdt__map_step(hdt_controller *c, hdt_real speed)
 static int hdt__kept_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
 {
     hdt_real tol;
+    int kept;
     if (S[HDT_S_TABLE_DIR] == R(0.0)) {
         S[HDT_S_TABLE_DIR] = speed > R(0.0) ? R(1.0) : R(-1.0);
         S[HDT_S_TABLE_TURN] = R(0.0);
+        S[HDT_S_STEADY_SPEED] = HDT__FABS(speed);
         return 1;
     }
     tol = R(2.0) / S[HDT_S_NSAMP];
     tol = tol > HDT__TABLE_KEEP_DSPEED ? tol : HDT__TABLE_KEEP_DSPEED;
-    return prev * speed > R(0.0) && HDT__FABS(speed - prev) <= tol * HDT__FABS(prev);
+    kept = prev * speed > R(0.0) && HDT__FABS(speed - prev) <= tol * HDT__FABS(prev);
+    if (kept) {
+        S[HDT_S_STEADY_SPEED] = HDT__FABS(speed);
+    }
+    return kept;
+}
+#endif
+
+#if HDT_SAFE_RUNTIME && HDT_NREV > 0
+/* reversal_kernel.py: reversal_ratio. The ratio of order j (index) from this direction's store
+ * to the other's, (a0 + tau a1) / (b0 + tau b1) turning forward (to_back), its inverse turning
+ * back, at S_STEADY_SPEED (linear in |speed|, held beyond the grid) and tau = S_VALID_R. */
+static hdt_real hdt__rev_lerp(int lo, int hi, int i, hdt_real frac)
+{
+    return (R(1.0) - frac) * PF[lo + i] + frac * PF[hi + i];
+}
+
+static void hdt__reversal_ratio(const hdt_controller *c, int j, int to_back, hdt_real *rr,
+                                hdt_real *ri)
+{
+    const int ns = HDT_NREV;
+    const int so = HDT_OFF_REV_SPEEDS;
+    hdt_real sp = S[HDT_S_STEADY_SPEED];
+    hdt_real frac = R(0.0);
+    hdt_real tau = S[HDT_S_VALID_R];
+    hdt_real nr, ni, dr, di, t, den;
+    int k = 0;
+    int k1, lo, hi;
+    if (ns > 1 && sp >= PF[so + ns - 1]) {
+        k = ns - 2;
+        frac = R(1.0);
+    } else if (ns > 1 && sp > PF[so]) {
+        while (PF[so + k + 1] < sp) {
+            ++k;
+        }
+        frac = (sp - PF[so + k]) / (PF[so + k + 1] - PF[so + k]);
+    }
+    k1 = ns > 1 ? k + 1 : k;
+    lo = HDT_OFF_REV_MODEL + 8 * (k * HDT_NRORD + j); /* a0, a1, b0, b1 (re, im) */
+    hi = HDT_OFF_REV_MODEL + 8 * (k1 * HDT_NRORD + j);
+    nr = hdt__rev_lerp(lo, hi, 0, frac) + tau * hdt__rev_lerp(lo, hi, 2, frac);
+    ni = hdt__rev_lerp(lo, hi, 1, frac) + tau * hdt__rev_lerp(lo, hi, 3, frac);
+    dr = hdt__rev_lerp(lo, hi, 4, frac) + tau * hdt__rev_lerp(lo, hi, 6, frac);
+    di = hdt__rev_lerp(lo, hi, 5, frac) + tau * hdt__rev_lerp(lo, hi, 7, frac);
+    if (!to_back) {
+        t = nr; nr = dr; dr = t;
+        t = ni; ni = di; di = t;
+    }
+    den = dr * dr + di * di;
+    if (!(den > R(0.0))) { /* (a model of zeros: the mirror) */
+        *rr = R(1.0);
+        *ri = R(0.0);
+        return;
+    }
+    *rr = (nr * dr + ni * di) / den;
+    *ri = (ni * dr - nr * di) / den;
 }
 #endif
 
@@ -1409,15 +1466,45 @@ static void hdt__table_direction(hdt_controller *c, hdt_real signed_dq)
     if (!(back > HDT__TWO_PI / R(HDT_NGRID))) {
         return;
     }
-    if (HDT__FABS(have) < R(1.5)) { /* the other direction never learned: the mirrored mean */
+    if (HDT__FABS(have) < R(1.5)) { /* the other direction never learned */
         hdt_real mean = R(0.0);
         for (j = 0; j < n; ++j) {
             mean += S[st + j];
         }
         mean /= R(HDT_NGRID);
+#if HDT_NREV > 0
+        /* reversal_kernel.py: predict_table. The mean negated, orders 1..NRORD (the table's
+         * discrete Fourier bins) times their ratios */
         for (j = 0; j < n; ++j) {
+            S[oth + j] = S[st + j] - R(2.0) * mean;
+        }
+        {
+            int o, i;
+            for (o = 0; o < HDT_NRORD; ++o) {
+                int m = o + 1;
+                hdt_real rr, ri, xr = R(0.0), xi = R(0.0), dr, di;
+                hdt__reversal_ratio(c, o, have > R(0.0), &rr, &ri);
+                for (i = 0; i < n; ++i) {
+                    hdt_real a = HDT__TWO_PI * R(m) * R(i) / R(HDT_NGRID);
+                    xr += S[st + i] * HDT__COS(a);
+                    xi -= S[st + i] * HDT__SIN(a);
+                }
+                dr = (rr - R(1.0)) * xr - ri * xi;
+                di = (rr - R(1.0)) * xi + ri * xr;
+                for (i = 0; i < n; ++i) {
+                    hdt_real a = HDT__TWO_PI * R(m) * R(i) / R(HDT_NGRID);
+                    S[oth + i] += R(2.0) / R(HDT_NGRID) * (dr * HDT__COS(a) - di * HDT__SIN(a));
+                }
+            }
+        }
+        for (j = 0; j < n; ++j) {
+            S[oth + j] = hdt__clamp(S[oth + j], PF[HDT_P_WMAX]);
+        }
+#else
+        for (j = 0; j < n; ++j) { /* the mirrored mean */
             S[oth + j] = hdt__clamp(S[st + j] - R(2.0) * mean, PF[HDT_P_WMAX]);
         }
+#endif
     }
     for (j = 0; j < n; ++j) { /* this direction's steady table kept, the other's in use */
         S[off + j] = S[oth + j];
@@ -1493,10 +1580,23 @@ static void hdt__weights_direction(hdt_controller *c, hdt_real signed_dq)
           || (back > HDT__DIRW_TURN_RAD && S[HDT_S_SPEED_EST] * have < R(0.0)))) {
         return;
     }
-    if (HDT__FABS(have) < R(1.5)) { /* the other direction never learned: this one's weights */
-        for (k = 0; k < n2; ++k) {
+    if (HDT__FABS(have) < R(1.5)) { /* the other direction never learned */
+#if HDT_NREV > 0
+        /* reversal_kernel.py: predict_weights. Each order's pair times its ratio */
+        for (k = 0; k < HDT_NORD; ++k) {
+            hdt_real rr, ri;
+            hdt_real wa = S[st + 2 * k];
+            hdt_real wb = S[st + 2 * k + 1];
+            hdt__reversal_ratio(c, k, have > R(0.0), &rr, &ri);
+            S[oth + 2 * k] = rr * wa + ri * wb;
+            S[oth + 2 * k + 1] = rr * wb - ri * wa;
+            hdt__bound_pair(S, oth + 2 * k);
+        }
+#else
+        for (k = 0; k < n2; ++k) { /* this one's weights */
             S[oth + k] = S[st + k];
         }
+#endif
     }
 #if HDT__PER_REVOLUTION
     for (k = 0; k < n2; ++k) { /* this direction's steady weights kept, the other's in use */

@@ -1,0 +1,110 @@
+"""The other direction's learned store predicted from this one's (beyond the paper).
+
+A learner that keeps its store per direction of rotation (a table, dob-rlc-pc's
+weights) meets the other direction for the first time at a reversal. The
+kinematic error ``theta_ke(q_m) = sum a sin(m q_m + phi)`` is the same function
+of the angle both ways; at a constant speed the loop's response to it, the
+input-equivalent ``w*`` a learned feedforward cancels (the ``d`` of eqs. (2),
+(28)), is a response at ``m |omega|``. In motor-angle coordinates (a store's
+coefficient ``c = w_a - j w_b`` of ``w_a cos(m q) + w_b sin(m q)``) the order's
+coefficient is ``w*_+ E`` turning forward and ``conj(w*_-) E`` turning back
+(``e^{j m q}`` turns the other way in time): the other direction's store is this
+one's times ``conj(w*_-) / w*_+``, a rotation by twice the loop's phase and,
+through the gear factor's damping and torque terms (which change sign with the
+speed), a change of magnitude (x1.56 for order 1 at 8 rev/s and 10 Nm). Measured
+(both directions run to convergence on the built-in actuator, constant-speed, 10
+Nm): dob-rlc-pc's weights at 8 / 11.4 / 30 rev/s are predicted within 0.8 / 1.1 /
+1.5 % (the mirror, the same weights: 23 / 16 / 75 %); dob-rlc-memory's table ripple
+at 8 rev/s within 4 % (mirror 24 %), at 11.4 rev/s orders 1, 2 and 4 within 1 %
+(the ripple of the orders the kinematic error does not hold, and the mean's
+direction-even part, are left as the mirror has them).
+
+``w*`` is taken from the nominal actuator model (never the perturbed plant a
+simulation runs), clamped, linearized once (its stiffness does not change the
+ratio at the torques the drive sees), through the ripple model's inputs
+(:func:`hdtorque.analysis.ripple_model.ripple_response`) and the ZOH-discretized
+plant. It is affine in the transmitted torque tau: the runtime evaluates the
+ratio ``(a0 + tau a1) / (b0 + tau b1)`` at the reference and at the direction's
+last steady speed (``S_STEADY_SPEED``), interpolated in |speed|.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["REV_SPEEDS_RPS", "TABLE_ORDERS", "reversal_model", "reversal_ratio"]
+
+#: |motor speed| grid of the model, rev/s (1 rev/s steps: the ratio's phase moves by at most
+#: 6 degrees per step on the built-in actuator, 5 at order 2 beside the 33 Hz resonance)
+REV_SPEEDS_RPS = tuple(float(v) for v in range(1, 65))
+#: Orders a table's prediction covers: those of the built-in actuator's kinematic error (1-4);
+#: the others keep the mirror (predicting them too made dob-rlc-memory's reversal at 11.4 rev/s
+#: worse, 3.35x -> 4.43x: what a table holds there is not the kinematic error's response)
+TABLE_ORDERS = 4
+#: Transmitted torque of the linearization, Nm
+_LINEAR_TORQUE = 0.0
+
+
+def _wstar(plant, pd, params, orders, speed_rps, sign, torque, dt):
+    from ..analysis.ripple_model import ripple_response
+
+    om = 2 * math.pi * speed_rps * np.asarray(orders, float)
+    p = pd.frequency_response_z(np.exp(1j * om * dt))
+    mot = sign * 2 * math.pi * speed_rps / params.gear_ratio
+    return -ripple_response(plant, om, operating_torque=torque, motor_speed=mot,
+                            params=params) / p
+
+
+def reversal_model(orders, dt: float, *, actuator=None, speeds_rps=REV_SPEEDS_RPS):
+    """The reversal model of ``orders`` on the nominal actuator, clamped.
+
+    Parameters
+    ----------
+    orders : sequence of float
+        Orders m the store holds (cycles per motor revolution).
+    dt : float
+        Sample period, s.
+    actuator : ActuatorParams, optional
+        The actuator model the design assumes (default the built-in one).
+    speeds_rps : sequence of float
+        |motor speed| grid, rev/s.
+
+    Returns
+    -------
+    speeds : ndarray
+        The grid, rad/s.
+    model : ndarray, shape (len(speeds), len(orders), 4), complex
+        ``a0, a1, b0, b1``: ``conj(w*_-) = a0 + tau a1`` and ``w*_+ = b0 + tau b1``
+        (tau the transmitted torque, Nm).
+    """
+    from ..analysis.loop_models import discrete_plant
+    from ..plant.physical import ActuatorParams
+    from .pc_loop_gain import LoadOperatingPoints, loop_plants
+
+    params = actuator or ActuatorParams()
+    sp = np.asarray(speeds_rps, float)
+    ops = LoadOperatingPoints("clamped", (_LINEAR_TORQUE,), (0.0,), float(sp[len(sp) // 2]),
+                              (float(sp[0]), float(sp[-1])))
+    plant = loop_plants(params, ops)[0]
+    pd = discrete_plant(plant, dt, "zoh")
+    model = np.empty((sp.size, len(orders), 4), complex)
+    for i, v in enumerate(sp):
+        m0, p0 = (_wstar(plant, pd, params, orders, v, s, 0.0, dt) for s in (-1.0, 1.0))
+        m1, p1 = (_wstar(plant, pd, params, orders, v, s, 1.0, dt) for s in (-1.0, 1.0))
+        model[i, :, 0] = np.conj(m0)
+        model[i, :, 1] = np.conj(m1 - m0)
+        model[i, :, 2] = p0
+        model[i, :, 3] = p1 - p0
+    return 2 * math.pi * sp, model
+
+
+def reversal_ratio(speeds, model, speed: float, torque: float) -> np.ndarray:
+    """``c_- / c_+`` per order at |speed| (rad/s) and ``torque`` (Nm), as the kernel has it."""
+    sp = np.asarray(speeds, float)
+    parts = [np.interp(abs(speed), sp, model[:, j, k].real)
+             + 1j * np.interp(abs(speed), sp, model[:, j, k].imag)
+             for j in range(model.shape[1]) for k in range(4)]
+    a0, a1, b0, b1 = np.asarray(parts).reshape(model.shape[1], 4).T
+    return (a0 + torque * a1) / (b0 + torque * b1)
