@@ -72,10 +72,10 @@ class FaultOutcome:
     status: dict
 
 
-def _setup(name, **settings):
+def _setup(name, speed_rps=SPEED_RPS, **settings):
     design = design_controller(ControllerSettings(name=name, **settings))
     params = dataclasses.replace(ActuatorParams(), sensor_noise=0.0)
-    act = PhysicalActuator(params, initial_speed_rps=-SPEED_RPS, load="constant-speed")
+    act = PhysicalActuator(params, initial_speed_rps=-speed_rps, load="constant-speed")
     return design, act.parameter_array(), np.array(act.initial_state(), float)
 
 
@@ -116,9 +116,10 @@ def _continuous(ctrl) -> bool:
 
 
 def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
-              converged=CONVERGED, max_warm_revolutions=MAX_WARM_REVOLUTIONS, **settings):
+              converged=CONVERGED, max_warm_revolutions=MAX_WARM_REVOLUTIONS,
+              speed_rps=SPEED_RPS, **settings):
     """Learn until converged (at least ``warm_revolutions``), inject ``fault``, run
-    ``after_revolutions`` more.
+    ``after_revolutions`` more, at ``speed_rps`` (turning back first).
 
     The learned state compared is the weights (or the table) at the fault's
     start and at the end; for a learner that adapts every sample (``dob-afc``)
@@ -128,11 +129,11 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     of rotation: the one compared at the end is that of the direction before the fault
     (for dob-afc its mean over the last steady revolution in that direction).
     """
-    design, pp, x = _setup(name, **settings)
+    design, pp, x = _setup(name, speed_rps, **settings)
     ctrl = design.controller()
     limit = design.settings.max_command_nm
     dt = design.dt
-    rev = int(round(1.0 / SPEED_RPS / dt))
+    rev = int(round(1.0 / speed_rps / dt))
     n_fault = fault.samples
     n_after = after_revolutions * rev
     continuous = _continuous(ctrl)
@@ -214,7 +215,7 @@ def _relative(w, ref) -> float:
 
 
 def run_second_reversal(name, *, warm_revolutions=30, between_revolutions=30,
-                        after_revolutions=3, **settings):
+                        after_revolutions=3, speed_rps=SPEED_RPS, **settings):
     """Two reversals (the :data:`FAULTS` one, then back) ``between_revolutions`` apart.
 
     At the second the learner has met both directions. Returns ``(rms_before,
@@ -223,10 +224,10 @@ def run_second_reversal(name, *, warm_revolutions=30, between_revolutions=30,
     end, and the table (or weights; dob-afc: their mean over the revolution before
     it) of the direction that ran before it, at its start and at the end.
     """
-    design, pp, x = _setup(name, **settings)
+    design, pp, x = _setup(name, speed_rps, **settings)
     ctrl = design.controller()
     dt = design.dt
-    rev = int(round(1.0 / SPEED_RPS / dt))
+    rev = int(round(1.0 / speed_rps / dt))
     n_fault = next(f for f in FAULTS if f.channel == "reversal").samples
     k1 = warm_revolutions * rev
     k2 = k1 + n_fault + between_revolutions * rev

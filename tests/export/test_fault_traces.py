@@ -159,9 +159,10 @@ def test_header_says_the_safe_runtime_is_compiled():
                                            "dob-afc")])
 def test_reversal_back_to_back(kind, c_controller):
     """A reversal of the rotation two thirds in: the table kinds exchange their table for the
-    other direction's (the first time its mirror: the mean negated) and blend it in,
-    dob-rlc-pc its weights (the first time this direction's last steady ones) and dob-afc
-    its weights' mean, alike."""
+    other direction's (the first time predicted by the reversal model: the mean negated, bins
+    1-4 times their ratios) and blend it in, dob-rlc-pc its weights (the first time this
+    direction's last steady ones times the model's ratios) and dob-afc its weights' mean,
+    alike."""
     r, y, q = golden_trace(kind, "quasi-constant")
     k = 2 * q.size // 3
     q = q.copy()

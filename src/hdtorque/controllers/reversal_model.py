@@ -11,13 +11,21 @@ coefficient is ``w*_+ E`` turning forward and ``conj(w*_-) E`` turning back
 (``e^{j m q}`` turns the other way in time): the other direction's store is this
 one's times ``conj(w*_-) / w*_+``, a rotation by twice the loop's phase and,
 through the gear factor's damping and torque terms (which change sign with the
-speed), a change of magnitude (x1.56 for order 1 at 8 rev/s and 10 Nm). Measured
-(both directions run to convergence on the built-in actuator, constant-speed, 10
-Nm): dob-rlc-pc's weights at 8 / 11.4 / 30 rev/s are predicted within 0.8 / 1.1 /
-1.5 % (the mirror, the same weights: 23 / 16 / 75 %); dob-rlc-memory's table ripple
-at 8 rev/s within 4 % (mirror 24 %), at 11.4 rev/s orders 1, 2 and 4 within 1 %
-(the ripple of the orders the kinematic error does not hold, and the mean's
-direction-even part, are left as the mirror has them).
+speed), a change of magnitude (x1.56 for order 1 at 8 rev/s and 10 Nm).
+
+Measured (each direction run to convergence on its own, built-in actuator,
+constant-speed, 10 Nm; ||predicted - converged|| / ||converged||, the mirror's
+in brackets): dob-rlc-pc's weights 0.8 % (23 %) at 8 rev/s, 1.1 % (16 %) at
+11.4, 1.5 % (75 %) at 30 (at 20 its order 4 was not learned in one direction);
+dob-rlc's weights (one store for both directions, not predicted) 7.1 % (29 %),
+1.1 % (10 %), 1.1 % (27 %), 3.9 % (57 %) at 8 / 11.4 / 20 / 30 rev/s;
+dob-rlc-memory's table ripple 3.9 % (24 %) at 8 rev/s, 11 % (18 %) at 11.4 (its
+orders 1 and 2 within 1 %, 4 within 6 %; what is left are orders 3, 5-8, the
+kinematic error's orders' products, and the mean's direction-even part, which
+the mirror's rule, the mean negated, keeps). dob-afc's weights' mean is not the
+cancellation value (its weights circle within a revolution): predicted 52 % and
+40 % at 8 and 11.4 rev/s against the mirror's 26 % and 33 %, so dob-afc keeps
+its rule (the mean moved, the motion kept).
 
 ``w*`` is taken from the nominal actuator model (never the perturbed plant a
 simulation runs), clamped, linearized once (its stiffness does not change the
@@ -36,8 +44,9 @@ import numpy as np
 
 __all__ = ["REV_SPEEDS_RPS", "TABLE_ORDERS", "reversal_model", "reversal_ratio"]
 
-#: |motor speed| grid of the model, rev/s (1 rev/s steps: the ratio's phase moves by at most
-#: 6 degrees per step on the built-in actuator, 5 at order 2 beside the 33 Hz resonance)
+#: |motor speed| grid of the model, rev/s (1 rev/s steps: on the built-in actuator at 10 Nm the
+#: ratio's phase moves by at most 4.0 / 3.3 / 4.9 / 6.5 degrees per step at orders 1-4, and the
+#: linear interpolation is within 0.6 % of the exact ratio half-way between grid points)
 REV_SPEEDS_RPS = tuple(float(v) for v in range(1, 65))
 #: Orders a table's prediction covers: those of the built-in actuator's kinematic error (1-4);
 #: the others keep the mirror (predicting them too made dob-rlc-memory's reversal at 11.4 rev/s

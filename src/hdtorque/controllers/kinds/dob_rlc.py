@@ -14,14 +14,18 @@ __all__ = ["KIND", "program", "learner_program"]
 def learner_program(design, **kw):
     """IMC + DOB realizations with the learning bounds every learner shares.
 
-    A store kept per direction of rotation and updated per revolution (a table,
-    dob-rlc-pc's weights) carries the reversal model of its orders
-    (:mod:`..reversal_model`: a table's the kinematic error's orders).
+    A store kept per direction of rotation, updated per revolution from d_hat
+    (dob-rlc-memory's table, dob-rlc-pc's weights), carries the reversal model of
+    its orders (:mod:`..reversal_model`; a table's: the kinematic error's orders).
+    rlc-error keeps the mirror: learning from the tracking error through its lead
+    at a gain below 1 its table is not the cancellation value the model predicts
+    (0.63 Nm rms left at 11.4 rev/s); predicted, its first reversal measured 0.77x
+    -> 0.90x at 11.4 rev/s and 0.88x -> 1.05x at 8 rev/s (60 revolutions of warm-up).
     """
     s = design.settings
     reals = [design.imc.k, design.imc.model, design.dob.q_do, design.dob.q_do_pinv]
     st = lookup(design.name).stages
-    if st.per_direction and not st.continuous:
+    if st.per_direction and not st.continuous and st.learns_from == "d_hat":
         orders = kw.get("orders", ())
         if st.store == "table":
             orders = range(1, min(TABLE_ORDERS, kw["n_grid"] // 2 - 1) + 1)

@@ -1,0 +1,105 @@
+"""The other direction's store predicted at a first reversal (reversal_model, reversal_kernel)."""
+
+import math
+
+import numpy as np
+import pytest
+from faults import FAULTS, run_fault
+
+from hdtorque.controllers import ControllerSettings, design_controller, kernels, layout
+from hdtorque.controllers.program import build_program
+from hdtorque.controllers.reversal_model import reversal_model, reversal_ratio
+from hdtorque.errors import ParameterError
+
+DT = 1.024e-4
+
+
+def test_zero_torque_is_a_rotation_by_twice_the_phase():
+    """Without transmitted torque the loop's response to the kinematic error is the same both
+    ways in time (the gear factor's damping term is the speed's sign times the speed): the
+    other direction's coefficient is this one's rotated by -2 arg w*_+, of magnitude 1; with
+    10 Nm order 1 at 8 rev/s grows by half (the torque term changes sign with the speed)."""
+    speeds, model = reversal_model((1.0, 2.0, 4.0), DT, speeds_rps=(8.0, 20.0))
+    a0, _, b0, _ = np.moveaxis(model, -1, 0)
+    assert np.allclose(a0, np.conj(b0), rtol=1e-12, atol=0.0)
+    r = reversal_ratio(speeds, model, speeds[0], 0.0)
+    assert np.allclose(np.abs(r), 1.0, atol=1e-12)
+    assert np.allclose(np.angle(r), np.angle(np.conj(b0[0]) / b0[0]), atol=1e-12)
+    assert 1.4 < abs(reversal_ratio(speeds, model, speeds[0], 10.0)[0]) < 1.7
+
+
+def _program(name):
+    return design_controller(ControllerSettings(name=name)).controller().program
+
+
+def _state(prog, have, block):
+    s = prog.state0.copy()
+    s[layout.S_TABLE_DIR] = have
+    s[layout.S_STEADY_SPEED] = 2 * math.pi * 9.3  # between two grid points
+    s[layout.S_VALID_R] = 7.0
+    rng = np.random.default_rng(3)
+    off = getattr(layout, f"off_{block}_steady")(prog.ints)
+    n = getattr(layout, f"len_{block}_steady")(prog.ints)
+    s[off:off + n] = rng.normal(0.0, 0.3, n) + (2.0 if block == "table" else 0.0)
+    return s, s[off:off + n].copy()
+
+
+def _ratios(prog, to_back):
+    pf, ints = prog.floats, prog.ints
+    ns, no = ints[layout.I_NREV], ints[layout.I_NRORD]
+    sp = pf[layout.off_rev_speeds(ints):][:ns]
+    raw = pf[layout.off_rev_model(ints):][:8 * ns * no].reshape(ns, no, 4, 2)
+    r = reversal_ratio(sp, raw[..., 0] + 1j * raw[..., 1], 2 * math.pi * 9.3, 7.0)
+    return r if to_back else 1.0 / r
+
+
+@pytest.mark.parametrize("have", [1.0, -1.0])
+def test_table_kernel_applies_the_model(have):
+    """dob-rlc-memory's first turn: the table in use is the steady one with its mean negated and
+    its bins 1-4 times the model's ratio (from this direction to the other)."""
+    prog = _program("dob-rlc-memory")
+    assert prog.ints[layout.I_NRORD] == 4
+    s, steady = _state(prog, have, "table")
+    kernels._table_direction(prog.floats, prog.ints, s, -have * 1.0)
+    assert s[layout.S_TABLE_DIR] == -2.0 * have
+    x = np.fft.rfft(steady)
+    x[0] = -x[0]
+    x[1:5] *= _ratios(prog, have > 0)
+    want = np.fft.irfft(x, steady.size)
+    off = layout.off_table(prog.ints)
+    assert np.allclose(s[off:off + steady.size], want, rtol=0.0, atol=1e-12)
+    oth = layout.off_table_other(prog.ints)
+    assert np.array_equal(s[oth:oth + steady.size], steady)  # this direction's kept
+
+
+@pytest.mark.parametrize("have", [1.0, -1.0])
+def test_weights_kernel_applies_the_model(have):
+    """dob-rlc-pc's first turn: each order's weights (c = w_a - j w_b) times the ratio."""
+    prog = _program("dob-rlc-pc")
+    s, steady = _state(prog, have, "weights")
+    kernels._weights_direction(prog.floats, prog.ints, s, -have * 1.0)
+    c = (steady[0::2] - 1j * steady[1::2]) * _ratios(prog, have > 0)
+    w = layout.off_weights(prog.ints)
+    got = s[w:w + steady.size]
+    assert np.allclose(got[0::2] - 1j * got[1::2], c, rtol=0.0, atol=1e-12)
+
+
+def test_a_reversal_model_needs_a_per_direction_store_per_revolution():
+    prog = _program("dob-afc")
+    model = reversal_model((2.0,), DT, speeds_rps=(5.0, 6.0))
+    with pytest.raises(ParameterError, match="reversal must be"):
+        build_program("dob-afc", [], DT, orders=(2.0,), reversal=model)
+    assert prog.ints[layout.I_NREV] == 0
+
+
+#: The first reversal at 8 rev/s (12 revolutions of warm-up): with the mirror rule dob-rlc-pc
+#: tracked 3.6x (the same weights) and dob-rlc-memory 2.4x; predicted 0.84x and 0.85x.
+@pytest.mark.parametrize("name", ["dob-rlc-pc", "dob-rlc-memory"])
+def test_first_reversal_at_8_rps(name):
+    out = run_fault(name, next(f for f in FAULTS if f.name == "reversal"), warm_revolutions=12,
+                    speed_rps=8.0)
+    msg = (f"{name}: rms {out.rms_before:.4f} -> {out.rms_after:.4f} Nm, weights moved "
+           f"{out.weight_change:.1%}")
+    assert out.non_finite_commands == 0 and out.beyond_limit == 0
+    assert out.weight_change <= 0.10, msg
+    assert out.rms_after <= 1.5 * out.rms_before, msg
