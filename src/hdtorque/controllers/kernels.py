@@ -563,8 +563,10 @@ def _table_direction(pf, pi, s, signed):
     along the resume's raised cosine (``S_TABLE_BLEND``, ``P_RAMP_IN_STEP``: a
     step of twice the friction rings the actuator's resonance). The first
     time (``|S_TABLE_DIR|`` 1: the other table never learned) the other table
-    is the steady one with its mean negated (the same ripple, the friction
-    reversed).
+    is the steady one with its mean negated (the friction reversed) and, with
+    a reversal model (``I_NREV``, :func:`.reversal_kernel.predict_table`), its
+    orders 1..``NRORD`` times the model's ratios (the loop's response to the
+    kinematic error the other way round); without one, the same ripple.
     """
     have = s[S_TABLE_DIR]
     if have == 0.0:
@@ -692,7 +694,9 @@ def _weights_direction(pf, pi, s, signed):
     motor angle came back :data:`DIRW_TURN_RAD` from the furthest it reached
     along the weights' direction (with the low-passed speed's sign changed, or
     :data:`DIRW_TURN_LONG_RAD`), the other direction's weights come into use
-    (the first time: this direction's, the same angle-periodic disturbance), this
+    (the first time: this direction's times the reversal model's ratio per order,
+    :func:`.reversal_kernel.predict_weights`; without a model, or for dob-afc, the
+    same ones: the same angle-periodic disturbance), this
     direction's last steady ones (``weights_steady``: the revolutions that
     slowed down before the turn learned the deceleration's torque) are kept in
     ``weights_other``, the schedule's slopes restart (fitted across the

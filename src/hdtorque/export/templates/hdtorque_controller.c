@@ -1444,7 +1444,8 @@ static void hdt__table_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
 /* kernels.py: _table_direction. One table per direction of rotation: when the motor angle came
  * back one table cell from the furthest it reached along the table's direction, table and
  * table_other are exchanged, the direction's table kept being its last steady one
- * (table_steady; the first time table_other is that one with its mean negated), the revolution
+ * (table_steady; the first time table_other is that one with its mean negated and, with a
+ * reversal model (HDT_NREV > 0), its orders 1..HDT_NRORD times the model's ratios), the revolution
  * in progress and those until one at a steady speed (S_TABLE_SETTLE) are not learned and the
  * feedforward passes from the other table to
  * this one along the resume's raised cosine (S_TABLE_BLEND). */
@@ -1556,7 +1557,8 @@ static void hdt__weights_mean_steady(hdt_controller *c, hdt_real speed, hdt_real
  * rotation: when the motor angle came back HDT__DIRW_TURN_RAD from the furthest it reached along
  * the weights' direction with the low-passed speed's sign changed (or HDT__DIRW_TURN_LONG_RAD),
  * weights and weights_other are exchanged, this direction's weights kept
- * being its last steady ones (weights_steady; the first time weights_other is that one), the
+ * being its last steady ones (weights_steady; the first time weights_other is that one, times
+ * the reversal model's ratio per order when HDT_NREV > 0), the
  * schedule's slopes restart and the revolution in progress and those until one at a steady
  * speed (S_TABLE_SETTLE) are not learned. */
 #define HDT__DIRW_TURN_RAD (HDT__TWO_PI / R(64.0))     /* with the speed's sign changed */
