@@ -82,33 +82,32 @@ KNOWN_GAP = "not met after a fault entry, see the comment above"
 #: at 8 rev/s 1.30x; dob-afc 0.96x, 5.7 % at 8 rev/s, 1.07x, 0.7 % at 20 rev/s (back: 1.04x,
 #: 1.49x).
 #: Session 7: at a first reversal the other direction's store of the d_hat learners is predicted
-#: from this one through the nominal actuator (controllers/reversal_model.py: per order the
-#: ratio conj(w*_-) / w*_+ of the kinematic error's input-equivalent, affine in the torque; a
-#: table's orders 1-4 and its mean negated), no longer mirrored. Measured (first reversal, 12
-#: revolutions of warm-up, mirror -> predicted; weights moved unchanged): dob-rlc-memory at 8 rev/s
-#: 2.40x -> 0.85x (1.2 %), at 11.4 5.41x -> 3.43x (0.0 %), at 20 2.36x -> 2.84x and at 30 0.48x
-#: (it does not converge there: 1.05 / 8.7 Nm pre-reversal rms, the table's weights move 35 %
-#: at 20); dob-rlc-pc at 8 rev/s 3.63x -> 0.84x (2.1 %), at 11.4 1.03x -> 1.20x (2.5 %), at 20
-#: 26.9x -> 12.2x (0.7 %), at 30 23.5x -> 18.8x (0.0 %). What is left: at 11.4 rev/s dob-rlc-memory's
-#: window holds its order 3 (34 Hz, beside the resonance: 0.15 Nm at the window's start, halved
-#: per learning update), which the kinematic error barely holds (3e-6 rad): the table's order 3
-#: (and 5-8) are the kinematic error's orders' products, which the linear model does not
-#: predict (its order 3: 1.05 at -10 deg, converged 1.13 at -8 deg); with the converged other
-#: table put in at the turn instead the window is 0.86x, with only the mean and orders 3, 5-8
-#: from it 1.16x. At 20 and 30 rev/s dob-rlc-pc's weights in the window are the predicted ones
-#: (within 1.5 % of the converged at 30) but the reversal itself rings the 33 Hz resonance (14
-#: Nm at the turn at 30 rev/s, decaying over the window): not a store's error. The held learning
-#: does not cost the window: dob-rlc-memory's first update after the turn (the revolution that
-#: ends 0.3 s after it, its two halves at one speed) comes before the window; the revolution
-#: before it holds the acceleration's torque (J_m alpha up to 1.7 Nm). rlc-error keeps the
-#: mirror (predicted: 0.77x -> 0.90x at 11.4 rev/s, 0.87x -> 1.04x at 8: its table is not the
-#: cancellation value), dob-afc its rule (its weights' mean is not one either), dob-rlc has one
-#: store. Second reversals (the kept store comes back, the model plays no part): dob-rlc-memory
-#: 60/60 at 8 / 11.4 / 20 / 30 rev/s 1.24x / 1.44x -> 1.47x / 4.22x -> 8.29x / 1.08x, 30/60 at
-#: 11.4 2.28x -> 2.32x (the first direction's table kept after 30 revolutions tracks 0.042 Nm,
-#: the other's after 60 0.018 Nm: a level of convergence, not a reversal's error; the prediction
-#: from the better one, 3.4x at the first reversal, is worse than that); dob-rlc-pc 60/60 1.30x,
-#: 1.06x, 4.46x, 34x at 8 / 11.4 / 20 / 30 rev/s (unchanged).
+#: from this one through the nominal actuator (controllers/reversal_model.py: per order the ratio
+#: conj(w*_-) / w*_+ of the kinematic error's input-equivalent, affine in the torque; a table's
+#: orders 1-4 and its mean negated), no longer mirrored. Measured (first reversal, 12 revolutions of
+#: warm-up, mirror -> predicted; weights moved unchanged): dob-rlc-memory at 8 rev/s 2.40x -> 0.85x
+#: (1.2 %), at 11.4 5.41x -> 3.43x (0.0 %), at 20 2.36x -> 2.84x and at 30 0.48x (it does not
+#: converge there: 1.05 / 8.7 Nm pre-reversal rms, the table's weights move 35 % at 20); dob-rlc-pc
+#: at 8 rev/s 3.63x -> 0.84x (2.1 %), at 11.4 1.03x -> 1.20x (2.5 %), at 20 26.9x -> 12.2x (0.7 %),
+#: at 30 23.5x -> 18.8x (0.0 %). What is left: at 11.4 rev/s dob-rlc-memory's window holds its order
+#: 3 (34 Hz, beside the resonance: 0.15 Nm at the window's start, halved per learning update), which
+#: the kinematic error barely holds (3e-6 rad): the table's order 3 (and 5-8) are the kinematic
+#: error's orders' products, which the linear model does not predict (its order 3: 1.05 at -10 deg,
+#: converged 1.13 at -8 deg); with the converged other table put in at the turn instead the window
+#: is 0.86x, with only the mean and orders 3, 5-8 from it 1.16x. At 20 and 30 rev/s dob-rlc-pc's
+#: weights in the window are the predicted ones (within 1.5 % of the converged at 30) but the
+#: reversal itself rings the 33 Hz resonance (14 Nm at the turn at 30 rev/s, decaying over the
+#: window): not a store's error. The held learning does not cost the window: dob-rlc-memory's first
+#: update after the turn (the revolution that ends 0.3 s after it, its two halves at one speed)
+#: comes before the window; the revolution before it holds the acceleration's torque (J_m alpha up
+#: to 1.7 Nm). rlc-error keeps the mirror (predicted: 0.77x -> 0.90x at 11.4 rev/s, 0.87x -> 1.04x
+#: at 8: its table is not the cancellation value), dob-afc its rule (its weights' mean is not one
+#: either), dob-rlc has one store. Second reversals (the kept store comes back, the model plays no
+#: part): dob-rlc-memory 60/60 at 8 / 11.4 / 20 / 30 rev/s 1.24x / 1.44x -> 1.47x / 4.22x -> 8.29x /
+#: 1.08x, 30/60 at 11.4 2.28x -> 2.32x (the first direction's table kept after 30 revolutions tracks
+#: 0.042 Nm, the other's after 60 0.018 Nm: a level of convergence, not a reversal's error; the
+#: prediction from the better one, 3.4x at the first reversal, is worse than that); dob-rlc-pc 60/60
+#: 1.30x, 1.06x, 4.46x, 34x at 8 / 11.4 / 20 / 30 rev/s (unchanged).
 REVERSAL_GAP = "not met after a reversal (dob-rlc-memory), see the comment above"
 #: The first reversal's strict misses (test_reversal_is_survived), with the numbers measured.
 REVERSAL_MISSES = {
