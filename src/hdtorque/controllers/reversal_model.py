@@ -38,6 +38,7 @@ last steady speed (``S_STEADY_SPEED``), interpolated in |speed|.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -56,14 +57,16 @@ TABLE_ORDERS = 4
 _LINEAR_TORQUE = 0.0
 
 
-def _wstar(plant, pd, params, orders, speed_rps, sign, torque, dt):
+def _wstar(plant, pd, params, orders, speeds_rps, sign, torque, dt):
+    """-Y / P per (speed, order): the input-equivalent of a unit kinematic-error phasor."""
     from ..analysis.ripple_model import ripple_response
 
-    om = 2 * math.pi * speed_rps * np.asarray(orders, float)
+    v = np.repeat(np.asarray(speeds_rps, float), len(orders))
+    om = 2 * math.pi * v * np.tile(np.asarray(orders, float), len(speeds_rps))
     p = pd.frequency_response_z(np.exp(1j * om * dt))
-    mot = sign * 2 * math.pi * speed_rps / params.gear_ratio
-    return -ripple_response(plant, om, operating_torque=torque, motor_speed=mot,
-                            params=params) / p
+    mot = sign * 2 * math.pi * v / params.gear_ratio
+    y = ripple_response(plant, om, operating_torque=torque, motor_speed=mot, params=params)
+    return (-y / p).reshape(len(speeds_rps), len(orders))
 
 
 def reversal_model(orders, dt: float, *, actuator=None, speeds_rps=REV_SPEEDS_RPS):
@@ -88,6 +91,13 @@ def reversal_model(orders, dt: float, *, actuator=None, speeds_rps=REV_SPEEDS_RP
         ``a0, a1, b0, b1``: ``conj(w*_-) = a0 + tau a1`` and ``w*_+ = b0 + tau b1``
         (tau the transmitted torque, Nm).
     """
+    speeds, model = _cached(tuple(float(m) for m in orders), float(dt), actuator,
+                            tuple(float(v) for v in speeds_rps))
+    return speeds.copy(), model.copy()
+
+
+@functools.lru_cache(maxsize=32)
+def _cached(orders, dt, actuator, speeds_rps):
     from ..analysis.loop_models import discrete_plant
     from ..plant.physical import ActuatorParams
     from .pc_loop_gain import LoadOperatingPoints, loop_plants
@@ -98,14 +108,9 @@ def reversal_model(orders, dt: float, *, actuator=None, speeds_rps=REV_SPEEDS_RP
                               (float(sp[0]), float(sp[-1])))
     plant = loop_plants(params, ops)[0]
     pd = discrete_plant(plant, dt, "zoh")
-    model = np.empty((sp.size, len(orders), 4), complex)
-    for i, v in enumerate(sp):
-        m0, p0 = (_wstar(plant, pd, params, orders, v, s, 0.0, dt) for s in (-1.0, 1.0))
-        m1, p1 = (_wstar(plant, pd, params, orders, v, s, 1.0, dt) for s in (-1.0, 1.0))
-        model[i, :, 0] = np.conj(m0)
-        model[i, :, 1] = np.conj(m1 - m0)
-        model[i, :, 2] = p0
-        model[i, :, 3] = p1 - p0
+    m0, p0 = (_wstar(plant, pd, params, orders, sp, s, 0.0, dt) for s in (-1.0, 1.0))
+    m1, p1 = (_wstar(plant, pd, params, orders, sp, s, 1.0, dt) for s in (-1.0, 1.0))
+    model = np.stack([np.conj(m0), np.conj(m1 - m0), p0, p1 - p0], axis=-1)
     return 2 * math.pi * sp, model
 
 
