@@ -103,3 +103,15 @@ def test_first_reversal_at_8_rps(name):
     assert out.non_finite_commands == 0 and out.beyond_limit == 0
     assert out.weight_change <= 0.10, msg
     assert out.rms_after <= 1.5 * out.rms_before, msg
+
+
+def test_no_steady_speed_is_the_mirror():
+    """A state without a steady revolution's speed (saved before the model) turns as before: the
+    table's mean negated, its ripple the same."""
+    prog = _program("dob-rlc-memory")
+    s, steady = _state(prog, 1.0, "table")
+    s[layout.S_STEADY_SPEED] = 0.0
+    kernels._table_direction(prog.floats, prog.ints, s, -1.0)
+    off = layout.off_table(prog.ints)
+    assert np.allclose(s[off:off + steady.size], steady - 2 * steady.mean(), rtol=0.0,
+                       atol=1e-12)

@@ -30,7 +30,8 @@ __all__ = ["LEARNED_FIXED_STATES", "fingerprint", "learned_fixed_indices", "lear
 #: Names (in :mod:`.layout`) of the fixed states a learned blob carries.
 LEARNED_FIXED_STATES = ("S_NUPD", "S_LAST_SPEED", "S_PREV_SPEED", "S_MAP_SIGN", "S_ANCHOR_V",
                         "S_ANCHOR_X", "S_SCHED_HAVE", "S_PREV_ZV", "S_PREV_X", "S_R11", "S_R12",
-                        "S_R22", "S_SCHED_SIGN", "S_MAP_SPEED", "S_TABLE_DIR")
+                        "S_R22", "S_SCHED_SIGN", "S_MAP_SPEED", "S_TABLE_DIR",
+                        "S_STEADY_SPEED")
 
 
 def learned_fixed_indices() -> tuple:

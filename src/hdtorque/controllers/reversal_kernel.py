@@ -47,6 +47,8 @@ def reversal_ratio(pf, pi, s, j, to_back):
     ns = pi[I_NREV]
     so = off_rev_speeds(pi)
     sp = s[S_STEADY_SPEED]
+    if not (sp > 0.0):  # no steady revolution recorded (a state saved before the model): mirror
+        return 1.0, 0.0
     k = 0
     frac = 0.0
     if ns > 1 and sp >= pf[so + ns - 1]:

@@ -1297,6 +1297,11 @@ static void hdt__reversal_ratio(const hdt_controller *c, int j, int to_back, hdt
     hdt_real nr, ni, dr, di, t, den;
     int k = 0;
     int k1, lo, hi;
+    if (!(sp > R(0.0))) { /* no steady revolution recorded (a state saved before the model) */
+        *rr = R(1.0);
+        *ri = R(0.0);
+        return;
+    }
     if (ns > 1 && sp >= PF[so + ns - 1]) {
         k = ns - 2;
         frac = R(1.0);
