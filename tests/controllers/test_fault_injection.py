@@ -97,21 +97,22 @@ KNOWN_GAP = "not met after a fault entry, see the comment above"
 #: is 0.86x, with only the mean and orders 3, 5-8 from it 1.16x. At 20 and 30 rev/s dob-rlc-pc's
 #: weights in the window are the predicted ones (within 1.5 % of the converged at 30) but the
 #: reversal itself rings the 33 Hz resonance (14 Nm at the turn at 30 rev/s, decaying over the
-#: window): not a store's error. The held learning does not cost the window: dob-rlc-memory's first
-#: update after the turn (the revolution that ends 0.3 s after it, its two halves at one speed)
-#: comes before the window; the revolution before it holds the acceleration's torque (J_m alpha up
-#: to 1.7 Nm). The mean's direction-even part (-0.023 Nm at 10 Nm, 8 and 11.4 rev/s) is the DOB's
-#: P_n(0) = 0.9978 against the actuator's 1.0 (r (1 - 1/P_n(0)) = -0.022 Nm); put in, 11.4 rev/s
-#: went 3.43x -> 2.80x but 8 rev/s 0.85x -> 1.12x, so it is not. rlc-error keeps the mirror
-#: (predicted: 0.77x -> 0.90x at 11.4 rev/s, 0.87x -> 1.04x at 8: its table is not the cancellation
-#: value), dob-afc its rule (its weights' mean is not one either), dob-rlc has one store. Second
-#: reversals (the kept store comes back, the model plays no part): dob-rlc-memory 60/60 at 8 / 11.4
-#: / 20 / 30 rev/s 1.24x / 1.44x -> 1.47x / 4.22x -> 8.29x / 1.08x, 30/60 at 11.4 2.28x -> 2.32x
-#: (the first direction's table kept after 30 revolutions tracks 0.042 Nm, the other's after 60
-#: 0.018 Nm: a level of convergence, not a reversal's error; the prediction from the better one,
-#: 3.4x at the first reversal, is worse than that); dob-rlc-pc 60/60 1.30x, 1.06x, 4.46x, 34x at 8 /
-#: 11.4 / 20 / 30 rev/s (unchanged). Numbers: benchmarks/reversal.py (the mirror: the program's NREV
-#: set to 0).
+#: window): not a store's error (with the other direction's converged weights put in at the turn
+#: instead: 12.2x at 20, 24.5x at 30 rev/s), nor the held learning's. The held learning does not
+#: cost the window: dob-rlc-memory's first update after the turn (the revolution that ends 0.3 s
+#: after it, its two halves at one speed) comes before the window; the revolution before it holds
+#: the acceleration's torque (J_m alpha up to 1.7 Nm). The mean's direction-even part (-0.023 Nm at
+#: 10 Nm, 8 and 11.4 rev/s) is the DOB's P_n(0) = 0.9978 against the actuator's 1.0 (r (1 -
+#: 1/P_n(0)) = -0.022 Nm); put in, 11.4 rev/s went 3.43x -> 2.80x but 8 rev/s 0.85x -> 1.12x, so it
+#: is not. rlc-error keeps the mirror (predicted: 0.77x -> 0.90x at 11.4 rev/s, 0.87x -> 1.04x at 8:
+#: its table is not the cancellation value), dob-afc its rule (its weights' mean is not one either),
+#: dob-rlc has one store. Second reversals (the kept store comes back, the model plays no part):
+#: dob-rlc-memory 60/60 at 8 / 11.4 / 20 / 30 rev/s 1.24x / 1.44x -> 1.47x / 4.22x -> 8.29x / 1.08x,
+#: 30/60 at 11.4 2.28x -> 2.32x (the first direction's table kept after 30 revolutions tracks 0.042
+#: Nm, the other's after 60 0.018 Nm: a level of convergence, not a reversal's error; the prediction
+#: from the better one, 3.4x at the first reversal, is worse than that); dob-rlc-pc 60/60 1.30x,
+#: 1.06x, 4.46x, 34x at 8 / 11.4 / 20 / 30 rev/s (unchanged). Numbers: benchmarks/reversal.py (the
+#: mirror: the program's NREV set to 0).
 REVERSAL_GAP = "not met after a reversal (dob-rlc-memory), see the comment above"
 #: The first reversal's strict misses (test_reversal_is_survived), with the numbers measured.
 REVERSAL_MISSES = {
