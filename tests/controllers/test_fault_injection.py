@@ -99,7 +99,7 @@ KNOWN_GAP = "not met after a fault entry, see the comment above"
 #: reversal itself rings the 33 Hz resonance (14 Nm at the turn at 30 rev/s, decaying over the
 #: window): not a store's error (with the other direction's converged weights put in at the turn
 #: instead: 12.2x at 20, 24.5x at 30 rev/s), nor the held learning's. The held learning does not
-#: cost the window: dob-rlc-memory's first update after the turn (the revolution that ends 0.3 s
+#: cost the window: dob-rlc-memory's first update after the turn (the revolution that ends 0.27 s
 #: after it, its two halves at one speed) comes before the window; the revolution before it holds
 #: the acceleration's torque (J_m alpha up to 1.7 Nm). The mean's direction-even part (-0.023 Nm at
 #: 10 Nm, 8 and 11.4 rev/s) is the DOB's P_n(0) = 0.9978 against the actuator's 1.0 (r (1 -
