@@ -5,7 +5,6 @@ import math
 import numpy as np
 import pytest
 
-from hdtorque.analysis.ripple_model import ripple_response
 from hdtorque.analysis.run_convergence import (
     VERDICTS,
     run_convergence,
@@ -18,6 +17,7 @@ from hdtorque.controllers.design import design_controller
 from hdtorque.controllers.settings import ControllerSettings
 from hdtorque.errors import DesignError, ParameterError
 from hdtorque.plant.physical import ActuatorParams
+from hdtorque.plant.ripple_model import ripple_response
 from hdtorque.sim.reference import Reference
 
 RLC = design_controller()

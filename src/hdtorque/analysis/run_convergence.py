@@ -16,7 +16,7 @@ the scenario's load, for all initial speeds at once:
   slope for a small ripple, a blend across a breakpoint;
 * at that stiffness (linearizations of a linear gear on a grid of the
   stiffnesses the run meets, :class:`_LoopGrid`): the ripple's input-equivalent
-  ``w*_i`` (the feedforward that cancels it, :mod:`hdtorque.analysis.ripple_model`)
+  ``w*_i`` (the feedforward that cancels it, :mod:`hdtorque.plant.ripple_model`)
   at the revolution's speed ``v_i``, and the learner's factor per revolution
   ``zeta_i`` with the loop's transients (:func:`~hdtorque.analysis.learning_factor.
   learning_factor`; condition (15)'s ``beta - K G_d`` is its steady-state limit,
@@ -62,11 +62,11 @@ from ..controllers import registry
 from ..controllers.loops import zpk_response
 from ..controllers.pc_loop_gain import LoadOperatingPoints, loop_plants
 from ..errors import DesignError, ParameterError
+from ..plant.ripple_model import ripple_response
 from .formatting import order_key
 from .gear_stiffness import equivalent_stiffness, spring_twist
 from .learning_factor import learning_factor
 from .loop_models import FOURIER_KINDS, discrete_parts, discrete_plant, imc_of
-from .ripple_model import ripple_response
 from .speeds import check_speeds
 
 __all__ = ["RunConvergence", "ScenarioConvergence", "run_convergence", "scenario_convergence",

@@ -30,7 +30,7 @@ its rule (the mean moved, the motion kept).
 ``w*`` is taken from the nominal actuator model (never the perturbed plant a
 simulation runs), clamped, linearized once (its stiffness does not change the
 ratio at the torques the drive sees), through the ripple model's inputs
-(:func:`hdtorque.analysis.ripple_model.ripple_response`) and the ZOH-discretized
+(:func:`hdtorque.plant.ripple_model.ripple_response`) and the ZOH-discretized
 plant. It is affine in the transmitted torque tau: the runtime evaluates the
 ratio ``(a0 + tau a1) / (b0 + tau b1)`` at the reference and at the direction's
 last steady speed (``S_STEADY_SPEED``), interpolated in |speed|.
@@ -59,7 +59,7 @@ _LINEAR_TORQUE = 0.0
 
 def _wstar(plant, pd, params, orders, speeds_rps, sign, torque, dt):
     """-Y / P per (speed, order): the input-equivalent of a unit kinematic-error phasor."""
-    from ..analysis.ripple_model import ripple_response
+    from ..plant.ripple_model import ripple_response
 
     v = np.repeat(np.asarray(speeds_rps, float), len(orders))
     om = 2 * math.pi * v * np.tile(np.asarray(orders, float), len(speeds_rps))
@@ -98,7 +98,7 @@ def reversal_model(orders, dt: float, *, actuator=None, speeds_rps=REV_SPEEDS_RP
 
 @functools.lru_cache(maxsize=32)
 def _cached(orders, dt, actuator, speeds_rps):
-    from ..analysis.loop_models import discrete_plant
+    from ..lti.realize import discretize
     from ..plant.physical import ActuatorParams
     from .pc_loop_gain import LoadOperatingPoints, loop_plants
 
@@ -107,7 +107,7 @@ def _cached(orders, dt, actuator, speeds_rps):
     ops = LoadOperatingPoints("clamped", (_LINEAR_TORQUE,), (0.0,), float(sp[len(sp) // 2]),
                               (float(sp[0]), float(sp[-1])))
     plant = loop_plants(params, ops)[0]
-    pd = discrete_plant(plant, dt, "zoh")
+    pd = discretize(plant, dt, method="zoh", name="P")
     m0, p0 = (_wstar(plant, pd, params, orders, sp, s, 0.0, dt) for s in (-1.0, 1.0))
     m1, p1 = (_wstar(plant, pd, params, orders, sp, s, 1.0, dt) for s in (-1.0, 1.0))
     model = np.stack([np.conj(m0), np.conj(m1 - m0), p0, p1 - p0], axis=-1)

@@ -3,7 +3,10 @@
 Beyond the paper: the paper measures the ripple; this module predicts it
 from the actuator model's kinematic error (:mod:`hdtorque.plant.physical_kernel`),
 so that the analysis knows how the ripple a per-revolution learner must
-cancel changes with the speed and the transmitted torque.
+cancel changes with the speed and the transmitted torque, and a design can
+predict one direction's learned store from the other's
+(:mod:`hdtorque.controllers.reversal_model`). It is a model of the plant, so it
+lives with the plant, below both.
 
 The kinematic error ``theta_ke(q_m)`` enters the twist ``delta = theta_m +
 theta_ke - theta_L`` and, through ``d theta_ke/d theta_m = N theta_ke'``, the
