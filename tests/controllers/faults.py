@@ -70,12 +70,15 @@ class FaultOutcome:
     rms_after: float
     weight_change: float  # ||w_after - w_before|| / ||w_before|| (0 for non-learners)
     status: dict
+    errors: np.ndarray | None = None  # r - y_true of every sample
+    start: int = 0  # the fault's first sample
+    commands: np.ndarray | None = None  # u of every sample
 
 
-def _setup(name, **settings):
+def _setup(name, speed_rps=SPEED_RPS, **settings):
     design = design_controller(ControllerSettings(name=name, **settings))
     params = dataclasses.replace(ActuatorParams(), sensor_noise=0.0)
-    act = PhysicalActuator(params, initial_speed_rps=-SPEED_RPS, load="constant-speed")
+    act = PhysicalActuator(params, initial_speed_rps=-speed_rps, load="constant-speed")
     return design, act.parameter_array(), np.array(act.initial_state(), float)
 
 
@@ -116,7 +119,8 @@ def _continuous(ctrl) -> bool:
 
 
 def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
-              converged=CONVERGED, max_warm_revolutions=MAX_WARM_REVOLUTIONS, **settings):
+              converged=CONVERGED, max_warm_revolutions=MAX_WARM_REVOLUTIONS, offset=0,
+              speed_rps=SPEED_RPS, **settings):
     """Learn until converged (at least ``warm_revolutions``), inject ``fault``, run
     ``after_revolutions`` more.
 
@@ -128,16 +132,17 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     of rotation: the one compared at the end is that of the direction before the fault
     (for dob-afc its mean over the last steady revolution in that direction).
     """
-    design, pp, x = _setup(name, **settings)
+    design, pp, x = _setup(name, speed_rps, **settings)
     ctrl = design.controller()
     limit = design.settings.max_command_nm
     dt = design.dt
-    rev = int(round(1.0 / SPEED_RPS / dt))
+    rev = int(round(1.0 / speed_rps / dt))
     n_fault = fault.samples
     n_after = after_revolutions * rev
     continuous = _continuous(ctrl)
     n_warm = None
     err = []
+    us = []
     bad = 0
     beyond = 0
     stuck_y = 0.0
@@ -156,7 +161,7 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
                 moved = (_relative(w_now, w_revs[-1 - CONVERGED_REVOLUTIONS])
                          if len(w_revs) > CONVERGED_REVOLUTIONS else math.inf)
                 if moved <= converged or k >= max_warm_revolutions * rev:
-                    n_warm = k
+                    n_warm = k + offset
                     w_before = w_now
                     direction = float(ctrl.learned_state()[S_TABLE_DIR])
         q, _, _ = physical_motion(pp, x)
@@ -184,6 +189,7 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
             elif fault.mode == "add":
                 qq = q + fault.value
         u = ctrl.step(rr, yy, qq)
+        us.append(u)
         if not math.isfinite(u):
             bad += 1
             u = 0.0
@@ -204,7 +210,8 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     flipped = direction * float(ctrl.learned_state()[S_TABLE_DIR]) < 0.0
     w_after = w_tail / rev if continuous and not flipped else _weight_block(ctrl, direction)
     change = _relative(w_after, w_before)
-    return FaultOutcome(k, bad, beyond, before, after, change, ctrl.status())
+    return FaultOutcome(k, bad, beyond, before, after, change, ctrl.status(), err, n_warm,
+                        np.asarray(us))
 
 
 def _relative(w, ref) -> float:
