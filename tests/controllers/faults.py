@@ -131,6 +131,10 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     they follow). A table kind, dob-rlc-pc and dob-afc keep their store per direction
     of rotation: the one compared at the end is that of the direction before the fault
     (for dob-afc its mean over the last steady revolution in that direction).
+
+    ``offset`` delays the fault by that many samples after the revolution boundary
+    at which the learner was found converged (the fault instant within the revolution);
+    ``speed_rps`` is the dynamometer's speed (a revolution's samples follow it).
     """
     design, pp, x = _setup(name, speed_rps, **settings)
     ctrl = design.controller()

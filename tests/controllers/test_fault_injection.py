@@ -20,7 +20,7 @@ learned Fourier coefficients; an instant's weights are not). ``make test`` runs 
 import functools
 
 import pytest
-from faults import FAULTS, run_fault, run_second_reversal
+from faults import FAULTS, SPEED_RPS, run_fault, run_second_reversal
 
 from hdtorque.controllers import registry
 
@@ -54,7 +54,36 @@ SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump
 #: unscaled, 1.00-1.84x over five fault instants. The raised cosine leaves 11 % of a step's
 #: ringing on the damped pair (a Hann weighted by exp(-sigma t) leaves 0.04 %) without making
 #: the window better.
+#: Session 7 (measured with faults.run_fault(offset=, speed_rps=), 12 revolutions of warm-up;
+#: ratios at 0 / 0.2 / 0.4 / 0.6 / 0.8 revolution after the boundary): dob-rlc-memory at
+#: 11.4 rev/s y-inf-burst-fault (and r-nan-burst-fault) 2.68 / 14.3 / 10.3 / 9.44 / 11.7x,
+#: y-stuck-1s 2.25 / 4.04 / 2.27 / 6.19 / 4.06x, q-nan-100 2.46 / 1.51 / 1.37 / 2.00 / 0.79x; at
+#: 8 rev/s 2.38-5.40x, 1.88-4.53x, 1.03-1.28x; the 50-sample bursts (no fault entry) 1.52-1.55x
+#: at 0.2-0.4 (a fault-free run: 0.52-0.83x there, still learning). At 20 rev/s dob-rlc-memory
+#: does not converge without any fault (supervisor halves at revolution 8, 1.07 Nm rms, its table
+#: moves 99-124 % in three revolutions): nothing to compare. The other kinds at those instants
+#: (11.4 rev/s): imc <= 1.05x, rlc-error <= 1.37x, dob-feedback 1.71x, dob-rlc 1.71x, dob-afc
+#: 2.24x (y-stuck-1s at 0.6, weights 9.4 %), dob-rlc-pc 3.40x (y-inf-burst-fault at 0.8): the
+#: criterion is met by every kind only at the boundary (test_fault_at_any_instant collects it).
+#: The window's error less the fault-free run's: 0.057-0.32 Nm rms, 64-89 % of it in 25-45 Hz
+#: (the pair's ring), against about 0.039 Nm that 1.5x leaves beside the fault-free 0.019 Nm.
+#: After the 41 ms faults the ring is the 10 ms ramp's (y_model swings +-3.4 Nm at zero command;
+#: a monotone ramp within 10 ms leaves >= cos(omega 5 ms) = 52 % of a step's ring) plus the
+#: resume's, adding or cancelling with the instant. Tried (prototypes adding u_d to the command
+#: and to the internal model's and the DOB's input): velocity feedback on the internal model's
+#: modal state of the pair (damping 0.3-0.7 for 0.15-0.3 s after the exit): y-inf-burst-fault
+#: 3.4-4.3x, but y-stuck-1s 8.5-16x (y - y_model differs from the fault-free run by 0.10-0.44 Nm
+#: in the window: the model's ring is not the actuator's); the DOB in the loop (u += d_hat) for
+#: 0.15 s: 0.97 / 12.6 / 15.0x, y-stuck-1s 7.0x; the model's ring removed at the exit: worse;
+#: q_m used through a y fault: y-stuck-1s 5.4x; learning frozen from the first invalid sample on:
+#: the same ratios (the table does not learn the ring: skipping or gating its updates cannot
+#: help). Best: damping from the measured torque's rate, u_d = +2.5 ms x dy/dt (5 ms in, 0.5 s,
+#: 0.1 s out): 11.4 rev/s 0.76-1.88x (worst y-stuck-1s at 0.8), 8 rev/s 0.41-0.87x; the opposite
+#: sign grows the ring (72x), and on P_n alone this sign lowers the pair's damping (0.068 ->
+#: -0.18): the sign that damps the physical actuator is not the one P_n gives, so it is not built.
 KNOWN_GAP = "not met after a fault entry, see the comment above"
+#: Not met at other fault instants (numbers in the comment of KNOWN_GAP).
+INSTANT_GAP = "not met at every instant of the revolution, see the comment of KNOWN_GAP"
 
 
 #: Not met on a reversal (measured, ``pytest -m long ... -s`` and the short tests below: from
@@ -181,3 +210,55 @@ def test_every_fault_is_survived(name):
     assert steps * len(registry.names()) >= 1_000_000
     if gaps:
         pytest.xfail("; ".join(gaps))
+
+
+#: The faults whose second revolution after depends most on where in the revolution they
+#: fall (two that enter the fault state, and the 100-sample encoder dropout).
+INSTANT_FAULTS = ("y-inf-burst-fault", "y-stuck-1s", "q-nan-100")
+#: Fault instants, as fractions of a revolution after the boundary at which the learner was
+#: found converged (the tests above inject at the boundary itself).
+INSTANTS = (0.2, 0.4, 0.6, 0.8)
+
+
+def _at_instant(name, fault_name, fraction, speed_rps=SPEED_RPS):
+    fault = next(f for f in FAULTS if f.name == fault_name)
+    rev = int(round(1.0 / speed_rps / 1.024e-4))
+    return fault, run_fault(name, fault, warm_revolutions=12, offset=int(fraction * rev),
+                            speed_rps=speed_rps)
+
+
+@pytest.mark.parametrize(("name", "fault_name"), [("imc", "y-inf-burst-fault"),
+                                                  ("dob-rlc", "q-nan-100")])
+def test_fault_later_in_the_revolution_is_survived(name, fault_name):
+    """The whole criterion with the fault 0.4 revolution after a boundary (short version of
+    test_fault_at_any_instant)."""
+    fault, out = _at_instant(name, fault_name, 0.4)
+    assert out.status["invalid_samples"] >= 1
+    assert out.non_finite_commands == 0 and out.beyond_limit == 0
+    assert out.weight_change <= 0.10
+    assert out.rms_after <= 1.5 * out.rms_before, (
+        f"{name}/{fault.name}: rms {out.rms_before:.4f} -> {out.rms_after:.4f} Nm")
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("speed_rps", [SPEED_RPS, 8.0])
+@pytest.mark.parametrize("name", registry.names())
+def test_fault_at_any_instant(name, speed_rps):
+    """:data:`INSTANT_FAULTS` at :data:`INSTANTS` of a revolution: no non-finite command, none
+    beyond the limit (asserted); the rms and weights criterion, reported (``-s``) and
+    collected as :data:`INSTANT_GAP` (measured in the comment of :data:`KNOWN_GAP`)."""
+    gaps = []
+    for fault_name in INSTANT_FAULTS:
+        for fraction in INSTANTS:
+            fault, out = _at_instant(name, fault_name, fraction, speed_rps)
+            assert out.non_finite_commands == 0 and out.beyond_limit == 0
+            print(f"{name} {speed_rps} rev/s {fault_name} at {fraction} rev: rms "
+                  f"{out.rms_before:.4f} -> {out.rms_after:.4f} Nm "
+                  f"({out.rms_after / out.rms_before:.2f}x), weights moved "
+                  f"{out.weight_change:.1%}")
+            try:
+                _check(name, fault, out)
+            except (AssertionError, pytest.xfail.Exception) as gap:
+                gaps.append(str(gap).splitlines()[0])
+    if gaps:
+        pytest.xfail(f"{INSTANT_GAP}: " + "; ".join(gaps))
