@@ -77,10 +77,14 @@ SHORT = ("y-nan-burst", "y-inf-burst-fault", "q-nan-100", "y-spike-1e6", "q-jump
 #: 0.15 s: 0.97 / 12.6 / 15.0x, y-stuck-1s 7.0x; the model's ring removed at the exit: worse;
 #: q_m used through a y fault: y-stuck-1s 5.4x; learning frozen from the first invalid sample on:
 #: the same ratios (the table does not learn the ring: skipping or gating its updates cannot
-#: help). Best: damping from the measured torque's rate, u_d = +2.5 ms x dy/dt (5 ms in, 0.5 s,
-#: 0.1 s out): 11.4 rev/s 0.76-1.88x (worst y-stuck-1s at 0.8), 8 rev/s 0.41-0.87x; the opposite
-#: sign grows the ring (72x), and on P_n alone this sign lowers the pair's damping (0.068 ->
-#: -0.18): the sign that damps the physical actuator is not the one P_n gives, so it is not built.
+#: help). Best: the internal model's input given u_m = +2.5 ms x dy/dt (measured torque's rate;
+#: 5 ms in, 0.25-1 s, out), the command untouched: 1 - Q (u_m / y) P_n then moves one copy of
+#: the pair from damping 0.068 to 0.22 (-2.5 ms: -0.02; added to the command instead, -2.5 ms
+#: damps the bare actuator): 11.4 rev/s 0.74-1.88x (y-inf-burst-fault at 0.8 1.70x, y-stuck-1s
+#: at 0.2 / 0.8 1.64 / 1.88x, q-nan-100 <= 1.44x; 2 ms 2.73x, 3.5 ms 2.86x), 8 rev/s 0.41-0.87x.
+#: What is left at 11.4 rev/s: the return from zero torque itself (2-5 Nm rms for 50 ms) and
+#: its tail, 0.12 -> 0.04 Nm over the window's first 30 ms; the window starts 88 ms after the
+#: fault's end. Not built (not within 1.5x); the prototypes are outside the kernels.
 KNOWN_GAP = "not met after a fault entry, see the comment above"
 #: Not met at other fault instants (numbers in the comment of KNOWN_GAP).
 INSTANT_GAP = "not met at every instant of the revolution, see the comment of KNOWN_GAP"
