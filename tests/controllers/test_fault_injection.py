@@ -263,6 +263,6 @@ def test_fault_at_any_instant(name, speed_rps):
             try:
                 _check(name, fault, out)
             except (AssertionError, pytest.xfail.Exception) as gap:
-                gaps.append(str(gap).splitlines()[0])
+                gaps.append(f"at {fraction} rev: " + str(gap).splitlines()[0])
     if gaps:
         pytest.xfail(f"{INSTANT_GAP}: " + "; ".join(gaps))
