@@ -70,6 +70,9 @@ class FaultOutcome:
     rms_after: float
     weight_change: float  # ||w_after - w_before|| / ||w_before|| (0 for non-learners)
     status: dict
+    errors: np.ndarray | None = None  # r - y_true of every sample
+    start: int = 0  # the fault's first sample
+    commands: np.ndarray | None = None  # u of every sample
 
 
 def _setup(name, speed_rps=SPEED_RPS, **settings):
@@ -116,7 +119,7 @@ def _continuous(ctrl) -> bool:
 
 
 def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
-              converged=CONVERGED, max_warm_revolutions=MAX_WARM_REVOLUTIONS,
+              converged=CONVERGED, max_warm_revolutions=MAX_WARM_REVOLUTIONS, offset=0,
               speed_rps=SPEED_RPS, **settings):
     """Learn until converged (at least ``warm_revolutions``), inject ``fault``, run
     ``after_revolutions`` more, at ``speed_rps`` (turning back first).
@@ -128,6 +131,10 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     they follow). A table kind, dob-rlc-pc and dob-afc keep their store per direction
     of rotation: the one compared at the end is that of the direction before the fault
     (for dob-afc its mean over the last steady revolution in that direction).
+
+    ``offset`` delays the fault by that many samples after the revolution boundary
+    at which the learner was found converged (the fault instant within the revolution);
+    ``speed_rps`` is the dynamometer's speed (a revolution's samples follow it).
     """
     design, pp, x = _setup(name, speed_rps, **settings)
     ctrl = design.controller()
@@ -139,6 +146,7 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     continuous = _continuous(ctrl)
     n_warm = None
     err = []
+    us = []
     bad = 0
     beyond = 0
     stuck_y = 0.0
@@ -157,7 +165,7 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
                 moved = (_relative(w_now, w_revs[-1 - CONVERGED_REVOLUTIONS])
                          if len(w_revs) > CONVERGED_REVOLUTIONS else math.inf)
                 if moved <= converged or k >= max_warm_revolutions * rev:
-                    n_warm = k
+                    n_warm = k + offset
                     w_before = w_now
                     direction = float(ctrl.learned_state()[S_TABLE_DIR])
         q, _, _ = physical_motion(pp, x)
@@ -185,6 +193,7 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
             elif fault.mode == "add":
                 qq = q + fault.value
         u = ctrl.step(rr, yy, qq)
+        us.append(u)
         if not math.isfinite(u):
             bad += 1
             u = 0.0
@@ -205,7 +214,8 @@ def run_fault(name, fault: Fault, *, warm_revolutions=20, after_revolutions=3,
     flipped = direction * float(ctrl.learned_state()[S_TABLE_DIR]) < 0.0
     w_after = w_tail / rev if continuous and not flipped else _weight_block(ctrl, direction)
     change = _relative(w_after, w_before)
-    return FaultOutcome(k, bad, beyond, before, after, change, ctrl.status())
+    return FaultOutcome(k, bad, beyond, before, after, change, ctrl.status(), err, n_warm,
+                        np.asarray(us))
 
 
 def _relative(w, ref) -> float:
