@@ -147,9 +147,17 @@ from .stages import (
 from .supervisor_kernel import sup_gain, supervise
 
 __all__ = ["controller_output", "controller_update", "controller_step", "controller_run",
-           "feedback_output", "feedback_update"]
+           "feedback_output", "feedback_update", "has_extras"]
 
 TWO_PI = 2.0 * math.pi
+
+
+def has_extras(ints) -> bool:
+    """Whether a learning program runs any stage beyond the paper's learner (``extras`` of
+    :func:`controller_update` not None): a table, continuous adaptation, a speed map, a
+    schedule, per-direction weights or the online gain estimate."""
+    return bool(ints[I_STORE] != STORE_FOURIER or ints[I_CONTINUOUS] or ints[I_NMAP]
+                or ints[I_SCHED] or ints[I_DIRW] or ints[I_ONLINE])
 
 
 # The filters' indices are passed as np.int64(F_*): a literal int argument would compile one
@@ -182,11 +190,12 @@ def _imc_output(A, B, C, D, order, X, r, y, work, hold, d_held):
 
 
 @nb.njit(**HOT)
-def _fourier_synthesis(pf, pi, s, q, r):
+def _fourier_synthesis(pf, pi, s, q, r, extras):
     """CTFS: u_ff = sum_m w_a cos(m q) + w_b sin(m q), eqs. (13), (16).
 
     Scheduled weights (``dob-rlc-pc``) add their speed and torque slopes times
-    this sample's features' deviation from the anchor (:mod:`.schedule_kernel`).
+    this sample's features' deviation from the anchor (:mod:`.schedule_kernel`);
+    ``extras`` None: no schedule (see :func:`controller_update`).
     """
     nord = pi[I_NORD]
     mo = off_orders(pi)
@@ -196,14 +205,14 @@ def _fourier_synthesis(pf, pi, s, q, r):
     dx = 0.0
     sv = w
     sx = w
-    if pi[I_SCHED]:
+    if extras is not None and pi[I_SCHED]:
         dv, dx = schedule_deviation(pf, s, r)
         sv, sx = slope_offsets(pi)
     for j in range(nord):
         m = pf[mo + j]
         wa = s[w + 2 * j]
         wb = s[w + 2 * j + 1]
-        if pi[I_SCHED]:
+        if extras is not None and pi[I_SCHED]:
             wa += s[sv + 2 * j] * dv + s[sx + 2 * j] * dx
             wb += s[sv + 2 * j + 1] * dv + s[sx + 2 * j + 1] * dx
         u += wa * math.cos(m * q) + wb * math.sin(m * q)
@@ -243,23 +252,26 @@ def _feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
 
 
 @nb.njit(**HOT)
-def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
+def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, learn, extras):
     """Command u for this sample (no state change). See the module notes.
 
     r, y, q are the raw inputs; the guard (:func:`.guard_kernel.guard_inputs`)
     substitutes the last valid ones on an invalid sample, and the command
-    leaves limited (:func:`.guard_kernel.guard_command`).
+    leaves limited (:func:`.guard_kernel.guard_command`). ``learn``,
+    ``extras``: the stages compiled, as for :func:`controller_update`.
     """
     store = pi[I_STORE]
     r, y, q, u_fb, u, in_loop = _feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q)
     u_ff = 0.0
-    if in_loop:
+    if learn is None:
+        pass
+    elif in_loop:
         pass
     elif store == STORE_FOURIER:
         # the schedule's slope terms included, u_ff stays within max_feedforward_nm
-        u_ff = clamp(_fourier_synthesis(pf, pi, s, q, r), pf[P_WMAX])
+        u_ff = clamp(_fourier_synthesis(pf, pi, s, q, r, extras), pf[P_WMAX])
         u = u_fb + u_ff
-    elif store == STORE_TABLE:
+    elif extras is not None and store == STORE_TABLE:
         u_ff = _table_readout(pi, s, q, off_table(pi))
         if s[S_TABLE_BLEND] > 0.0:  # after a change of direction: from the other table to this
             c = 0.5 + 0.5 * math.cos(math.pi * s[S_TABLE_BLEND])
@@ -271,15 +283,9 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
 
 @nb.njit(**HOT)
 def feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
-    """:func:`controller_output` of a program that learns nothing (``STORE_NONE``).
-
-    The same operations on that program, without the stores' code: the
-    simulator compiles this one for IMC and the DOB alone, so that their first
-    run does not compile the learning stages (see :func:`feedback_update`).
-    """
-    _, _, _, u_fb, u, _ = _feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q)
-    work[W_UFF] = 0.0
-    return guard_command(pf, s, work, u, u_fb)
+    """:func:`controller_output` of a program that learns nothing (``STORE_NONE``): its
+    specialization without the learning stages (``learn`` None)."""
+    return controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, None, None)
 
 
 @nb.njit(cache=True, inline="always")
@@ -326,25 +332,29 @@ def _fourier_accumulate(pf, pi, s, sig, q, dq):
 
 
 @nb.njit(**COLD)  # per revolution
-def _fourier_update(pf, pi, s, speed):
+def _fourier_update(pf, pi, s, speed, extras):
     """w <- (1 - leak) w + K theta per order, eqs. (14), (17); K = 1 in the paper.
 
     With the online loop-gain estimate (:mod:`.gain_est_kernel`) each order's
     pair of revolutions feeds its estimate first, and K is the estimate's
-    phase-compensated inverse once it is confident.
+    phase-compensated inverse once it is confident; ``extras`` None: no online
+    estimate (see :func:`controller_update`).
     """
     nord, w, acc = _fourier_offsets(pi)
     scale = 2.0 / s[S_ACC_LEN]
     leak = pf[P_LEAK]
     online = pi[I_ONLINE] != 0
     total = _theta_rms(pi, s, scale)
-    paired = online and est_consistent(pf, pi, s, speed)
-    max_step = est_max_step(pi, s, speed) if online else 0.0
+    paired = False
+    max_step = 0.0
+    if extras is not None and online:
+        paired = est_consistent(pf, pi, s, speed)
+        max_step = est_max_step(pi, s, speed)
     for j in range(nord):
         a = s[acc + 2 * j] * scale
         b = s[acc + 2 * j + 1] * scale
         kre, kim = _gain_at_speed(pf, pi, j, speed)
-        if online:
+        if extras is not None and online:
             est_observe(pf, pi, s, j, speed, a, b, kre, kim, paired, max_step)
             kre, kim = est_gain(pf, pi, s, j, speed, kre, kim)
         if speed < 0.0:
@@ -354,12 +364,12 @@ def _fourier_update(pf, pi, s, speed):
         db = g * (kre * b - kim * a)
         s[w + 2 * j] = (1.0 - leak) * s[w + 2 * j] + da
         s[w + 2 * j + 1] = (1.0 - leak) * s[w + 2 * j + 1] + db
-        if online and g > 0.0:
+        if extras is not None and online and g > 0.0:
             est_dither(pf, pi, s, j, da, db)
         bound_pair(pf, s, w + 2 * j)
         supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j),
                   pi[I_STORE] == STORE_TABLE, total)  # False, as a runtime value (see below)
-    if online:
+    if extras is not None and online:
         est_done(s, speed)
 
 
@@ -810,24 +820,34 @@ def _feedback_update(A, B, C, D, order, X, pf, pi, s, work, y, q, tmp):
 @nb.njit(**HOT)
 def feedback_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """:func:`controller_update` of a program that learns nothing (``STORE_NONE``): its
-    filters only; returns 0 (no revolution is ever learned). See :func:`feedback_output`."""
-    _feedback_update(A, B, C, D, order, X, pf, pi, s, work, y, q, tmp)
-    return 0
+    filters only (``learn`` None); returns 0 (no revolution is ever learned)."""
+    return controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, None, None)
 
 
 @nb.njit(**HOT)
-def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
+def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, learn, extras):
     """Advance the controller's filters and learning after :func:`controller_output`.
 
     The stages run are the program's flags (:mod:`hdtorque.controllers.stages`):
     the DOB, what is learned from, where it is stored, map and schedule.
     Returns 1 when this sample completed a motor revolution and the learning
     was updated, else 0.
+
+    ``learn`` and ``extras`` choose the stages compiled (numba prunes a branch
+    that tests a None argument before typing it, so a cold compile skips it):
+    ``learn`` None for a program that learns nothing (``STORE_NONE``: the
+    guard and the filters only); ``extras`` None for a program with only the
+    paper's learning stages (:func:`has_extras` False: ``dob-rlc``), whose
+    other stages' branches (tables, continuous adaptation, map, schedule,
+    per-direction weights, the online gain estimate) test it first. Any int:
+    every stage. The stages left out never run for such a program either way.
     """
     store = pi[I_STORE]
     valid, gap, r, y, q, d_hat = _feedback_update(A, B, C, D, order, X, pf, pi, s, work, y, q,
                                                   tmp)
-    if not valid and pi[I_CONTINUOUS] and store == STORE_FOURIER:
+    if learn is None:
+        return 0
+    if extras is not None and not valid and pi[I_CONTINUOUS] and store == STORE_FOURIER:
         _afc_hold(pf, pi, s, d_hat, q)
     if store == STORE_NONE or not valid:
         return 0
@@ -836,7 +856,9 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         s[S_QPREV] = q
         s[S_CELL] = math.floor(q / TWO_PI)
         return 0
-    if store == STORE_TABLE:
+    if extras is None:
+        pass
+    elif store == STORE_TABLE:
         if s[S_TABLE_BLEND] > 0.0:  # the resume's ramp time
             s[S_TABLE_BLEND] = max(s[S_TABLE_BLEND] - pf[P_RAMP_IN_STEP], 0.0)
         _table_direction(pf, pi, s, q - s[S_QPREV])
@@ -848,13 +870,15 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     sig = d_hat if pi[I_SIGNAL] == SIGNAL_DHAT else (r - y if pi[I_SIGNAL] == SIGNAL_ERROR
                                                       else 0.0)
     per_revolution = pi[I_CONTINUOUS] == 0
-    if pi[I_SCHED]:
+    if extras is None:
+        pass
+    elif pi[I_SCHED]:
         schedule_track(pf, s, r, dq, (q - s[S_QPREV]) / steps)
     elif pi[I_NMAP]:
         speed_track(pf, s, (q - s[S_QPREV]) / steps)
-    if pi[I_NMAP] and store == STORE_FOURIER and per_revolution:
+    if extras is not None and pi[I_NMAP] and store == STORE_FOURIER and per_revolution:
         _map_follow(pf, pi, s)
-    if store == STORE_FOURIER and not per_revolution:
+    if extras is not None and store == STORE_FOURIER and not per_revolution:
         # Lu and Lin [5]: weights adapted continuously from the signal
         nord, w, _ = _fourier_offsets(pi)
         mo = off_orders(pi)
@@ -876,7 +900,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
             macc = off_weights_mean_acc(pi)
             for k in range(2 * nord):
                 s[macc + k] += s[w + k] * dq
-    elif store == STORE_FOURIER:
+    elif extras is None or store == STORE_FOURIER:
         _fourier_accumulate(pf, pi, s, sig, q, dq)
     else:
         _table_accumulate(pi, s, sig, q, dq)
@@ -897,23 +921,27 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         speed = math.copysign(s[S_ACC_LEN] / (s[S_NSAMP] * dt), signed)
         s[S_PREV_SPEED] = s[S_LAST_SPEED]
         s[S_LAST_SPEED] = speed
-        if store == STORE_FOURIER and per_revolution and s[S_MAP_JUMP] > 1.5:
+        if extras is not None and store == STORE_FOURIER and per_revolution and (
+                s[S_MAP_JUMP] > 1.5):
             _map_jumped(pf, pi, s)
         elif store == STORE_FOURIER and per_revolution and not (
                 pi[I_DIRW] and s[S_TABLE_SETTLE] != 0.0 and not _settled(s, speed,
                                                                          s[S_PREV_SPEED])):
             s[S_TABLE_SETTLE] = 0.0
-            _fourier_update(pf, pi, s, speed)
-            if pi[I_SCHED]:
+            _fourier_update(pf, pi, s, speed, extras)
+            if extras is not None and pi[I_SCHED]:
                 schedule_update(pf, pi, s, speed)
-            _map_step(pf, pi, s, speed)
-            if pi[I_DIRW]:
+            if extras is not None:
+                _map_step(pf, pi, s, speed)
+            if extras is not None and pi[I_DIRW]:
                 _weights_steady(pi, s, speed, s[S_PREV_SPEED])
         elif store == STORE_FOURIER and per_revolution:
             # after a reversal, not learned until the speed is steady again (the DOB's signal
             # holds the acceleration's torque); the weights hold for this speed
             s[S_MAP_SPEED] = abs(speed)
             s[S_MAP_JUMP] = 0.0
+        elif extras is None:
+            pass
         elif store == STORE_TABLE:
             # the lead looks ahead along the direction of rotation
             lead = pi[I_LEAD] if speed > 0.0 else -pi[I_LEAD]
@@ -932,7 +960,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
         event = 1
     if store == STORE_FOURIER:
         _fourier_reset_acc(pi, s)
-    elif store == STORE_TABLE:
+    elif extras is not None and store == STORE_TABLE:
         _table_reset_acc(pi, s)
     s[S_ENTRY] = boundary
     s[S_ENTRY_VALID] = 1.0
@@ -951,8 +979,11 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
 @nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH)
 def controller_step(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """Output then update: the call a hardware loop makes once per sample."""
-    u = controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q)
-    controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp)
+    # every stage compiled (runtime ints: a literal would compile a specialization of its own)
+    u = controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, np.int64(1),
+                          np.int64(1))
+    controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, np.int64(1),
+                      np.int64(1))
     return u
 
 

@@ -13,12 +13,7 @@ import numba as nb
 import numpy as np
 
 from .._jit import ERROR_MODEL, FASTMATH
-from ..controllers.kernels import (
-    controller_output,
-    controller_update,
-    feedback_output,
-    feedback_update,
-)
+from ..controllers.kernels import controller_output, controller_update
 from ..controllers.layout import N_FIXED_STATES, W_DHAT, W_EVENT, W_UFF, W_URAW
 from ..plant.kernel import (
     dac_write,
@@ -107,7 +102,8 @@ def _reference_sq(rp, t, q, sq):
 # _nrt=False: no reference counting of the array arguments in the hot loop
 # (it cost ~5x); the loop therefore allocates nothing (scratch is passed in).
 @nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH)
-def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp, learn):
+def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp, learn,
+             extras):
     """Run the closed loop up to sample ``n_max`` (from where ``lp`` says it stands).
 
     Parameters
@@ -134,13 +130,16 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
         Where the run stands (``L_*`` of :mod:`hdtorque.sim.layout`; zeros: at the
         start). A run continued call after call with a larger ``n_max`` equals one
         run: the sensor is seeded at sample 0 only.
-    learn : None or int
-        ``None`` for a controller program that learns nothing (``STORE_NONE``):
-        the loop then calls the feedback-only kernels
-        (:func:`~hdtorque.controllers.kernels.feedback_output`), the same
-        operations without the learning stages' code, which numba prunes from
-        this specialization before typing it (its cold compile skips them);
-        any int: the generic kernels.
+    learn, extras : None or int
+        The controller kernels' stages compiled into this specialization
+        (``learn``, ``extras`` of
+        :func:`~hdtorque.controllers.kernels.controller_update`: numba prunes
+        the branches of the stages a None leaves out before typing them, so a
+        cold compile skips them): ``learn`` None (and ``extras`` None) for a
+        program that learns nothing (``STORE_NONE``); ``extras`` None for one
+        with only the paper's learning stages
+        (:func:`~hdtorque.controllers.kernels.has_extras` False: ``dob-rlc``);
+        ints: every stage.
 
     Returns
     -------
@@ -202,10 +201,8 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
                 y_in = y
             else:
                 y_in = float(j)
-            if learn is None:
-                u = feedback_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y_in, q)
-            else:
-                u = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y_in, q)
+            u = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y_in, q,
+                                  learn, extras)
             if j == 2:
                 break
             if j == 0:
@@ -213,10 +210,8 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
             else:
                 u1 = u
             j += 1
-        if learn is None:
-            feedback_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
-        else:
-            controller_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
+        controller_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp, learn,
+                          extras)
         if cwork[W_EVENT] > 0.5:
             if n_upd >= weights_out.shape[0]:
                 status = STATUS_WEIGHTS_FULL

@@ -10,6 +10,7 @@ import time
 import numpy as np
 
 from .._validate import positive
+from ..controllers.kernels import has_extras
 from ..controllers.layout import I_STORE, N_WORK, P_MAX_Y
 from ..controllers.program import (
     ControllerProgram,
@@ -66,11 +67,12 @@ _TRACE_CHUNK = 1 << 16
 #: read between two calls: about 10 ms of simulation).
 _TIMED_CHUNK = 1 << 15
 #: Cold compilation of the first simulate on an empty cache, s of CPU on a quiet machine, per
-#: specialization of the loop (``learn`` of :func:`~hdtorque.sim.core.run_loop`): the generic
-#: loop 65.5 s measured on the 2-core machine (124 s wall at load 4.4, benchmarks/targets.py;
-#: 69-88 s CPU in other cold runs the same day); the feedback-only loop (imc) 38 s CPU at load
-#: 5 where the generic one took 100 s (``simulate quasi-constant -c imc``, session 6).
-COMPILE_SECONDS = {True: 25, False: 70}
+#: specialization of the loop (``learn``, ``extras`` of :func:`~hdtorque.sim.core.run_loop`):
+#: the generic loop 65.5 s measured on the 2-core machine (124 s wall at load 4.4,
+#: benchmarks/targets.py; 69-88 s CPU in other cold runs the same day); the feedback-only loop
+#: (imc) 38 s CPU at load 5 where the generic one took 100 s (``simulate quasi-constant -c
+#: imc``, session 6).
+COMPILE_SECONDS = {"feedback": 25, "paper": 35, "generic": 70}
 
 
 def controller_arrays(program: ControllerProgram) -> tuple:
@@ -83,22 +85,28 @@ def controller_arrays(program: ControllerProgram) -> tuple:
 _announced: set = set()
 
 
-def _feedback_only(sig) -> bool:
-    """Whether a signature of run_loop is its feedback-only specialization (``learn`` None)."""
-    return str(sig[-1]) == "none"
+def _specialization(learn_none: bool, extras_none: bool) -> str:
+    """Name of a specialization of run_loop: "feedback" (``learn`` None), "paper" (``extras``
+    None) or "generic"."""
+    return "feedback" if learn_none else ("paper" if extras_none else "generic")
 
 
-def _announce_compile(dispatcher, learn=None) -> None:
+def _sig_specialization(sig) -> str:
+    """The specialization of a signature of run_loop (its last two arguments)."""
+    return _specialization(str(sig[-2]) == "none", str(sig[-1]) == "none")
+
+
+def _announce_compile(dispatcher, learn=None, extras=None) -> None:
     """Say once per specialization of the loop on stderr that the kernels compile, when
     numba's cache has no entry for it yet."""
-    key = learn is None
-    if key in _announced or any(_feedback_only(sig) == key for sig in dispatcher.signatures):
+    key = _specialization(learn is None, extras is None)
+    if key in _announced or any(_sig_specialization(sig) == key for sig in dispatcher.signatures):
         return
     cache_file = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
     index = getattr(cache_file, "_index_path", None)  # numba's on-disk index of the kernel
     if index is not None and os.path.exists(index):
         try:  # the index maps (signature, target, ...) to the cached code
-            if any(_feedback_only(k[0]) == key for k in cache_file._load_index()):
+            if any(_sig_specialization(k[0]) == key for k in cache_file._load_index()):
                 return
         except Exception:  # noqa: BLE001 - another numba layout: an index is an entry
             return
@@ -201,8 +209,10 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     n_trace = min(n_trace, n_max) if trace else 0
     check_samples(n_trace, "the recorded trace", trace=True)
     rp = reference.array()
-    # a program that learns nothing runs the loop's feedback-only specialization (run_loop)
+    # a program that learns nothing runs the loop's feedback-only specialization, the paper's
+    # learner one without the other stages (run_loop)
     learn = None if int(program.ints[I_STORE]) == STORE_NONE else 1
+    extras = 1 if learn is not None and has_extras(program.ints) else None
     if time_limit_s is not None:
         positive("time_limit_s", time_limit_s, "s")
     deadline = None
@@ -214,8 +224,9 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         rows = np.empty((n_revs, N_ROW_FIXED + N_ORDERS))
         macc = metrics_state(N_ORDERS)
         lp = np.zeros(N_LOOP)
-        _announce_compile(run_loop, learn)
-        run_loop(0, dt, ctrl, parr, rp, stop, out, weights, rows, macc, lp, learn)  # compile/load
+        _announce_compile(run_loop, learn, extras)
+        run_loop(0, dt, ctrl, parr, rp, stop, out, weights, rows, macc, lp, learn,
+                 extras)  # compile/load
         if time_limit_s is not None and deadline is None:
             deadline = time.monotonic() + time_limit_s
         t0 = time.perf_counter()
@@ -223,7 +234,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
         while True:
             n, n_upd, n_rows, div, status = run_loop(min(n_max, int(lp[L_K]) + chunk), dt,
                                                      ctrl, parr, rp, stop, out, weights, rows,
-                                                     macc, lp, learn)
+                                                     macc, lp, learn, extras)
             if lp[L_ENDED] > 0.5 or n >= n_max:
                 break
             if time.monotonic() > deadline:
