@@ -29,7 +29,7 @@ def _run(program, errors, total0=1.0, far=None, speeds=None):
     for i, e in enumerate(errors):
         s[layout.S_LAST_SPEED] = 20.0 * np.pi if speeds is None else speeds[i]
         actions.append(supervise(pf, program.ints, s, 0, e, False, False,
-                                 total0 if i == 0 else e))
+                                 total0 if i == 0 else e, 1))
         s[layout.S_NUPD] += 1.0
     return actions, s
 
@@ -81,7 +81,7 @@ def test_a_second_far_trip_resets_and_restarts_the_schedule(program):
     s[layout.S_SCHED_HAVE] = 1.0
     s[layout.S_R11] = 2.0
     s[layout.S_LAST_SPEED] = 20.0 * np.pi
-    out = [supervise(pf, pi, s, 0, e, False, False, 1.0 if i == 0 else e)
+    out = [supervise(pf, pi, s, 0, e, False, False, 1.0 if i == 0 else e, 1)
            for i, e in enumerate([1.0, 3.5, 4.0])]
     assert out == [0.0, ACTION_HALVE, ACTION_RESET]
     assert np.all(s[so:so + n] == 0.0)

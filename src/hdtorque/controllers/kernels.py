@@ -368,7 +368,7 @@ def _fourier_update(pf, pi, s, speed, extras):
             est_dither(pf, pi, s, j, da, db)
         bound_pair(pf, s, w + 2 * j)
         supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j),
-                  pi[I_STORE] == STORE_TABLE, total)  # False, as a runtime value (see below)
+                  pi[I_STORE] == STORE_TABLE, total, extras)  # False, as a runtime value (below)
     if extras is not None and online:
         est_done(s, speed)
 
@@ -401,7 +401,7 @@ def _supervise_continuous(pf, pi, s):
         a = s[acc + 2 * j] * scale
         b = s[acc + 2 * j + 1] * scale
         supervise(pf, pi, s, j, math.sqrt(a * a + b * b), _at_bound(pf, s, w + 2 * j),
-                  pi[I_STORE] == STORE_TABLE, total)  # False, as a runtime value (see below)
+                  pi[I_STORE] == STORE_TABLE, total, np.int64(1))  # False, a runtime value
 
 
 @nb.njit(**COLD)  # on a speed jump
@@ -527,7 +527,8 @@ def _table_update(pf, pi, s, gain, lead):
     # the table is the supervisor's one unit (0); unit and flag passed as runtime values, as a
     # literal argument would compile a specialization of supervise of its own
     err = math.sqrt(max(err2 / n - (err1 / n) ** 2, 0.0))
-    supervise(pf, pi, s, pi[I_NSUP] - 1, err, at_bound, pi[I_STORE] == STORE_TABLE, err)
+    supervise(pf, pi, s, pi[I_NSUP] - 1, err, at_bound, pi[I_STORE] == STORE_TABLE, err,
+              np.int64(1))
 
 
 #: table store: a revolution whose mean speed is within this fraction of the one before (in

@@ -85,11 +85,8 @@ def sup_gain(pi, s, unit):
 
 
 @nb.njit(cache=True, inline="always")
-def _zero_order(pi, s, j):
-    """Zero order j's weights, its schedule and its map entries."""
-    w = off_weights(pi)
-    s[w + 2 * j] = 0.0
-    s[w + 2 * j + 1] = 0.0
+def _zero_order_extras(pi, s, j):
+    """Zero order j's schedule and its map entries."""
     if pi[I_SCHED]:
         for o in (off_sched_speed_slopes(pi), off_sched_torque_slopes(pi),
                   off_sched_targets(pi), off_sched_speed_cross(pi), off_sched_torque_cross(pi)):
@@ -103,11 +100,13 @@ def _zero_order(pi, s, j):
 
 
 @nb.njit(**COLD)  # per revolution
-def supervise(pf, pi, s, unit, error, at_bound, table, total):
+def supervise(pf, pi, s, unit, error, at_bound, table, total, extras):
     """One unit after a learning update; returns 0, :data:`ACTION_HALVE` or :data:`ACTION_RESET`.
 
     ``total`` is the rms over every unit of this update's errors; the first
-    update's is the reference ``S_SUP_REF``.
+    update's is the reference ``S_SUP_REF``. ``extras`` None: a program with only
+    the paper's stages (no table, schedule or map: their code is pruned, see
+    :func:`~hdtorque.controllers.kernels.controller_update`), else any int.
     """
     if pf[P_SUP_REVS] <= 0.0 or unit >= pi[I_NSUP]:
         return 0.0
@@ -144,13 +143,17 @@ def supervise(pf, pi, s, unit, error, at_bound, table, total):
     else:
         s[g] = 0.0
         action = ACTION_RESET
-        if table:
+        if extras is not None and table:
             t = off_table(pi)
             for k in range(len_table(pi)):
                 s[t + k] = 0.0
-        else:
-            _zero_order(pi, s, unit)
-        if pi[I_SCHED]:
+        else:  # the unit's (cos, sin) weights, its schedule and its map entries
+            w = off_weights(pi)
+            s[w + 2 * unit] = 0.0
+            s[w + 2 * unit + 1] = 0.0
+            if extras is not None:
+                _zero_order_extras(pi, s, unit)
+        if extras is not None and pi[I_SCHED]:
             restart_schedule(pi, s)
     s[S_N_TRIPS] += 1.0
     n = int(s[S_N_EVENTS])
