@@ -9,7 +9,7 @@ the call costs nothing per sample, while inlining them into every loop cost
 compile time. :mod:`hdtorque._numba_cache` hashes this module with the kernels.
 """
 
-__all__ = ["FASTMATH", "ERROR_MODEL", "COLD", "HOT"]
+__all__ = ["FASTMATH", "ERROR_MODEL", "COLD", "HOT", "ONCE"]
 
 #: LLVM fast-math flags of the loops: none. With contraction or reassociation LLVM may round
 #: the same inlined stage differently in ``step()``'s loop and in the simulator's (or the
@@ -31,3 +31,8 @@ COLD = {"cache": True, "_nrt": False, "fastmath": FASTMATH, "forceinline": False
 #: typing per call site.
 HOT = {"cache": True, "_nrt": False, "fastmath": FASTMATH, "forceinline": True,
        "error_model": ERROR_MODEL}
+#: Flags of a per-sample stage called from one place only (a part of a hot stage): inlined into
+#: its caller in numba's IR, typed there once, and not compiled as a function of its own (which
+#: cost a cold compile its own lowering, LLVM optimization, machine code and cache entry, for
+#: code only ever run inlined); it runs with its caller's flags.
+ONCE = {"cache": True, "inline": "always"}

@@ -60,7 +60,7 @@ import math
 
 import numba as nb
 
-from .._jit import HOT
+from .._jit import ONCE
 from .bound_kernel import clamp
 from .layout import (
     P_FAULT_N,
@@ -118,7 +118,7 @@ VALID = 1.0
 REHOMED = 2.0
 
 
-@nb.njit(**HOT)
+@nb.njit(**ONCE)
 def guard_inputs(pf, s, work, r, y, q):
     """Classify the sample and choose the values the controller uses (no state change).
 
@@ -160,7 +160,7 @@ def resume_shape(phase):
     return 0.5 - 0.5 * math.cos(math.pi * phase)
 
 
-@nb.njit(**HOT)
+@nb.njit(**ONCE)
 def guard_command(pf, s, work, u_raw, u_fb):
     """Limit and ramp the command; ``W_UIN`` drives the internal model (no state change).
 
@@ -191,7 +191,7 @@ def guard_command(pf, s, work, u_raw, u_fb):
     return u
 
 
-@nb.njit(**HOT)
+@nb.njit(**ONCE)
 def guard_update(pf, s, work, y, q):
     """Counters, flags, stuck and re-homing tracking, the fault and its ramp.
 

@@ -32,7 +32,7 @@ import math
 import numba as nb
 import numpy as np
 
-from .._jit import COLD, ERROR_MODEL, FASTMATH, HOT
+from .._jit import COLD, ERROR_MODEL, FASTMATH, HOT, ONCE
 from ..lti.kernels import bank_output, bank_update
 from .bound_kernel import bound_pair, clamp
 from .gain_est_kernel import (
@@ -162,7 +162,7 @@ def has_extras(ints) -> bool:
 
 # The filters' indices are passed as np.int64(F_*): a literal int argument would compile one
 # specialization of bank_output / bank_update per filter.
-@nb.njit(**HOT)
+@nb.njit(**ONCE)
 def _imc_output(A, B, C, D, order, X, r, y, work, hold, d_held):
     """u_fb of eqs. (3)-(4); returns it and the y the filters are fed.
 
@@ -189,7 +189,7 @@ def _imc_output(A, B, C, D, order, X, r, y, work, hold, d_held):
     return u_fb, y
 
 
-@nb.njit(**HOT)
+@nb.njit(**ONCE)
 def _fourier_synthesis(pf, pi, s, q, r, extras):
     """CTFS: u_ff = sum_m w_a cos(m q) + w_b sin(m q), eqs. (13), (16).
 
@@ -231,7 +231,7 @@ def _table_readout(pi, s, q, off):
     return (1.0 - frac) * s[off + j0] + frac * s[off + j1]
 
 
-@nb.njit(**HOT)
+@nb.njit(**ONCE)
 def _feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
     """The guard, the IMC and the DOB in the loop of :func:`controller_output`.
 
@@ -320,7 +320,7 @@ def _gain_at_speed(pf, pi, j, speed):
     return kre, kim
 
 
-@nb.njit(**HOT)
+@nb.njit(**ONCE)
 def _fourier_accumulate(pf, pi, s, sig, q, dq):
     """CTFA over the angle: accumulate sig cos(mq) |dq| and sig sin(mq) |dq|, eq. (12)."""
     nord, _, acc = _fourier_offsets(pi)
@@ -783,7 +783,7 @@ def _resume_filters(X, ramp):
         X[F_K, i] *= ramp
 
 
-@nb.njit(**HOT)
+@nb.njit(**ONCE)
 def _feedback_update(A, B, C, D, order, X, pf, pi, s, work, y, q, tmp):
     """The guard's update and the IMC's and the DOB's filters of :func:`controller_update`.
 
