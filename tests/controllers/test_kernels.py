@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from hdtorque.analysis import revolution_bounds
-from hdtorque.controllers import ControllerSettings, design_controller
+from hdtorque.controllers import ControllerSettings, design_controller, registry
+from hdtorque.controllers.kernels import has_extras
+from hdtorque.controllers.layout import I_STORE
 from hdtorque.plant import Harmonic, LinearPlant
 from hdtorque.sim import simulate
 
@@ -55,3 +57,14 @@ def test_multi_cell_jump_sets_the_right_entry_boundary():
     # complete: cell 1 (entered at 1, left at 2); after the jump, cell 0 is entered from its
     # upper boundary 1 and left through 1 again: no revolution; then cells 1 and 2
     assert bounds == [(2, 3), (5, 6), (6, 7)]
+
+
+@pytest.mark.parametrize("name", registry.names())
+def test_only_the_papers_learner_runs_without_the_extra_stages(name):
+    """``extras`` None (the pruned specialization) only for Fourier weights updated per
+    revolution without map, schedule, per-direction weights or online estimate."""
+    program = design_controller(ControllerSettings(name=name)).program()
+    learns = program.ints[I_STORE] != 0
+    assert (learns and not has_extras(program.ints)) == (name == "dob-rlc")
+    online = design_controller(ControllerSettings(name="dob-rlc-pc", pc_online_gain=True))
+    assert has_extras(online.program().ints)

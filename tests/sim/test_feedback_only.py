@@ -1,4 +1,5 @@
-"""The loop's feedback-only specialization (``learn`` None) equals the generic loop bit for bit."""
+"""The loop's pruned specializations (``learn`` None: feedback only; ``extras`` None: the paper's
+learner) equal the generic loop bit for bit."""
 
 import numpy as np
 import pytest
@@ -11,37 +12,46 @@ from hdtorque.sim.core import run_loop
 
 
 class _Generic:
-    """run_loop called with ``learn`` = 1 whatever the program (the generic kernels)."""
+    """run_loop called with ``learn`` = ``extras`` = 1 whatever the program (every stage)."""
 
     def __init__(self):
-        self.learns = []
+        self.flags = []
         self.signatures = run_loop.signatures
         self._cache = run_loop._cache
 
     def __call__(self, *args):
-        self.learns.append(args[-1])
-        return run_loop(*args[:-1], 1)
+        self.flags.append(args[-2:])
+        return run_loop(*args[:-2], 1, 1)
 
 
-@pytest.mark.parametrize("name", ["imc", "dob-feedback"])
-def test_feedback_only_loop_equals_the_generic_one(monkeypatch, name):
-    design = design_controller(ControllerSettings(name=name))
-    plant, ref = PhysicalActuator(), Reference.quasi_constant()  # sensor noise, D/A on
-    fast = simulate(plant, design, ref, revolutions=2)
-    generic = _Generic()
-    monkeypatch.setattr(sim_run, "run_loop", generic)
-    slow = simulate(plant, design, ref, revolutions=2)
-    assert set(generic.learns) == {None}  # simulate chose the feedback-only loop for it
+def _same(fast, slow):
     for ch in ("y", "u", "u_ff", "d_hat", "y_true", "q_m"):
         np.testing.assert_array_equal(getattr(fast, ch), getattr(slow, ch), err_msg=ch)
+    np.testing.assert_array_equal(fast.weights, slow.weights)
     assert [r.order_amplitude_nm for r in fast.revolutions] == [
         r.order_amplitude_nm for r in slow.revolutions]
 
 
-def test_a_learning_program_runs_the_generic_loop(monkeypatch):
+@pytest.mark.parametrize("name, flags, revolutions", [
+    ("imc", (None, None), 2), ("dob-feedback", (None, None), 2), ("dob-rlc", (1, None), 4)])
+def test_pruned_loop_equals_the_generic_one(monkeypatch, name, flags, revolutions):
+    design = design_controller(ControllerSettings(name=name))
+    plant, ref = PhysicalActuator(), Reference.quasi_constant()  # sensor noise, D/A on
+    fast = simulate(plant, design, ref, revolutions=revolutions)
     generic = _Generic()
     monkeypatch.setattr(sim_run, "run_loop", generic)
-    res = simulate(PhysicalActuator(), design_controller(ControllerSettings(name="dob-rlc")),
+    slow = simulate(plant, design, ref, revolutions=revolutions)
+    assert set(generic.flags) == {flags}  # simulate chose that specialization for it
+    _same(fast, slow)
+    if name == "dob-rlc":
+        assert fast.weights.shape[0] >= 2  # it learned
+
+
+def test_a_learner_with_other_stages_runs_the_generic_loop(monkeypatch):
+    generic = _Generic()
+    monkeypatch.setattr(sim_run, "run_loop", generic)
+    res = simulate(PhysicalActuator(),
+                   design_controller(ControllerSettings(name="dob-rlc-memory")),
                    Reference.quasi_constant(), revolutions=3)
-    assert set(generic.learns) == {1}
+    assert set(generic.flags) == {(1, 1)}
     assert res.weights.shape[0] >= 1  # it learned
