@@ -66,13 +66,12 @@ _TRACE_CHUNK = 1 << 16
 #: Samples per call of the compiled loop when the run has a wall-clock limit (the clock is
 #: read between two calls: about 10 ms of simulation).
 _TIMED_CHUNK = 1 << 15
-#: Cold compilation of the first simulate on an empty cache, s of CPU on a quiet machine, per
-#: specialization of the loop (``learn``, ``extras`` of :func:`~hdtorque.sim.core.run_loop`):
-#: the generic loop 65.5 s measured on the 2-core machine (124 s wall at load 4.4,
-#: benchmarks/targets.py; 69-88 s CPU in other cold runs the same day); the feedback-only loop
-#: (imc) 38 s CPU at load 5 where the generic one took 100 s (``simulate quasi-constant -c
-#: imc``, session 6).
-COMPILE_SECONDS = {"feedback": 25, "paper": 35, "generic": 70}
+#: Cold compilation of the first simulate on an empty cache, s, per specialization of the loop
+#: (``learn``, ``extras`` of :func:`~hdtorque.sim.core.run_loop`), measured as the whole first
+#: ``simulate quasi-constant`` on the 2-core machine at load 3-4 (session 7, user + sys CPU):
+#: feedback-only (imc) 25-38 s, the paper's learner (dob-rlc) 38 s, every stage
+#: (dob-rlc-memory) 57 s; of that about 6 s is the import and the design.
+COMPILE_SECONDS = {"feedback": 25, "paper": 35, "generic": 55}
 
 
 def controller_arrays(program: ControllerProgram) -> tuple:
