@@ -55,3 +55,24 @@ def test_a_learner_with_other_stages_runs_the_generic_loop(monkeypatch):
                    Reference.quasi_constant(), revolutions=3)
     assert set(generic.flags) == {(1, 1)}
     assert res.weights.shape[0] >= 1  # it learned
+
+
+def test_the_compile_message_is_said_once_per_specialization(monkeypatch, capsys):
+    class Fresh:  # a loop with nothing compiled nor cached
+        signatures = []
+        _cache = None
+
+    monkeypatch.setattr(sim_run, "_announced", set())
+    for learn, extras in [(None, None), (None, None), (1, None), (1, 1), (1, None)]:
+        sim_run._announce_compile(Fresh(), learn, extras)
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 3 and all("compiling numba kernels" in line for line in err)
+    assert [f"about {sim_run.COMPILE_SECONDS[k]} s" in line
+            for k, line in zip(("feedback", "paper", "generic"), err, strict=True)] == [True] * 3
+
+    class Compiled(Fresh):  # the paper's learner's specialization is compiled already
+        signatures = [("int64",) * 12 + ("int64", "none")]
+
+    monkeypatch.setattr(sim_run, "_announced", set())
+    sim_run._announce_compile(Compiled(), 1, None)
+    assert capsys.readouterr().err == ""
