@@ -7,8 +7,12 @@ Two discrete-time ``control.nlsys`` blocks (sample period ``dt``) connected by
   :mod:`hdtorque.plant.physical_kernel` re-written in plain Python (``math``
   on floats). Output at sample k: the transmitted torque y[k] and the motor
   angle q_m[k], from the state x[k] only (no feedthrough of u). Update:
-  x[k+1] = RK4 over one sample period with ``substeps`` sub-steps and u[k]
-  held (zero-order hold).
+  x[k+1] from x[k] over one sample period with ``substeps`` sub-steps and u[k]
+  held (zero-order hold), by the plant's integrator (``plant.integrator``):
+  classical RK4, or the exponential Adams-Bashforth of order 5 whose history
+  (the nonlinear accelerations of the last samples) is part of the block's
+  state, its tables from :func:`hdtorque.plant.exponential.exponential_tables`
+  (numpy and scipy).
 * ``imc``: the IMC controller of :func:`hdtorque.controllers.kernels._imc_output`
   with numpy state-space filters K = Q_im P_n^-1 and M = P_n. It evaluates the
   reference r[k] = r(t_k, q_m[k]) from the plant's q_m output, then
@@ -23,8 +27,9 @@ operations of hdtorque's compiled core (y, q_m -> r -> u -> advance the plant
 with u held).
 
 None of hdtorque's compiled kernels is called here: only the parameter array
-(:meth:`hdtorque.plant.physical.PhysicalActuator.parameter_array`, plain numpy)
-and the design's matrices are read.
+(:meth:`hdtorque.plant.physical.PhysicalActuator.parameter_array`, plain numpy),
+the exponential integrator's tables (plain numpy) and the design's matrices
+are read.
 """
 
 from __future__ import annotations
@@ -34,7 +39,13 @@ import math
 import control
 import numpy as np
 
+from hdtorque.plant.exponential import exponential_tables
 from hdtorque.plant.layout import (
+    EXP_BA,
+    EXP_BU,
+    EXP_HISTORY,
+    EXP_STRIDE,
+    EXP_W,
     N_PP_FIXED,
     PP_BM,
     PP_C,
@@ -43,6 +54,9 @@ from hdtorque.plant.layout import (
     PP_D2,
     PP_G,
     PP_GEAR,
+    PP_INV_JL,
+    PP_INV_JM,
+    PP_INV_WS,
     PP_JL,
     PP_JM,
     PP_K1,
@@ -65,17 +79,26 @@ __all__ = ["PythonActuator", "imc_block", "actuator_block", "closed_loop", "run"
 TWO_PI = 2.0 * math.pi
 
 
+H = 6  # the history's first state: count, segment, then EXP_HISTORY per array
+H_GM, H_GL, H_D = (H + 2 + i * EXP_HISTORY for i in range(3))
+N_STATES = H_D + EXP_HISTORY
+
+
 class PythonActuator:
-    """The physical actuator's equations and RK4 integrator in plain Python.
+    """The physical actuator's equations and integrators in plain Python.
 
     Parameters
     ----------
     pp : ndarray
         Parameter array of :meth:`PhysicalActuator.parameter_array`.
+    tables : ndarray, optional
+        The exponential integrator's tables for the sub-step (None: RK4).
     """
 
-    def __init__(self, pp):
+    def __init__(self, pp, tables=None):
+        self.tables = None if tables is None else [float(v) for v in tables]
         p = [float(v) for v in pp]
+        self.inv_jm, self.inv_jl, self.inv_ws = p[PP_INV_JM], p[PP_INV_JL], p[PP_INV_WS]
         self.n = p[PP_GEAR]
         self.jm, self.jl = p[PP_JM], p[PP_JL]
         self.bm, self.tc, self.ws = p[PP_BM], p[PP_TC], p[PP_WS]
@@ -152,34 +175,87 @@ class PythonActuator:
             dthl = wl
         return dtm, ddtm, wm, dwm, dthl, dwl
 
-    def advance(self, x, u, dt):
-        """State after one sample period with u held: ``nsub`` classical RK4 steps."""
-        h = dt / self.nsub
+    def rk4(self, x, u, h):
+        """One classical RK4 step of length ``h`` from the 6-state ``x``."""
         f = self.derivative
         x0, x1, x2, x3, x4, x5 = x
+        a0, a1, a2, a3, a4, a5 = f(u, x0, x1, x2, x3, x4, x5)
+        b0, b1, b2, b3, b4, b5 = f(
+            u, x0 + 0.5 * h * a0, x1 + 0.5 * h * a1, x2 + 0.5 * h * a2,
+            x3 + 0.5 * h * a3, x4 + 0.5 * h * a4, x5 + 0.5 * h * a5)
+        c0, c1, c2, c3, c4, c5 = f(
+            u, x0 + 0.5 * h * b0, x1 + 0.5 * h * b1, x2 + 0.5 * h * b2,
+            x3 + 0.5 * h * b3, x4 + 0.5 * h * b4, x5 + 0.5 * h * b5)
+        d0, d1, d2, d3, d4, d5 = f(
+            u, x0 + h * c0, x1 + h * c1, x2 + h * c2, x3 + h * c3, x4 + h * c4,
+            x5 + h * c5)
+        s = h / 6.0
+        return [x0 + s * (a0 + 2 * b0 + 2 * c0 + d0), x1 + s * (a1 + 2 * b1 + 2 * c1 + d1),
+                x2 + s * (a2 + 2 * b2 + 2 * c2 + d2), x3 + s * (a3 + 2 * b3 + 2 * c3 + d3),
+                x4 + s * (a4 + 2 * b4 + 2 * c4 + d4), x5 + s * (a5 + 2 * b5 + 2 * c5 + d5)]
+
+    def segment(self, f):
+        """Stiffness segment (0, 1, 2) of the spring torque f, Nm."""
+        a = abs(f)
+        return 0 if a <= self.t1 else (1 if a <= self.t2 else 2)
+
+    def exponential(self, x, u, h):
+        """One exponential Adams-Bashforth step (order 5) of the full state ``x`` (a list):
+        RK4 while the history fills; the split on the segment of the step before."""
+        tm, dtm, thm, wm, thl, wl = x[:6]
+        ts, dgear = self.transmitted_torque(wm, thl, wl, thm)
+        seg = int(x[H + 1])
+        ks = (self.k1, self.k2, self.k3)
+        k = ks[seg]
+        d = thm - thl
+        tlin = k * d + self.c * (wm - wl)
+        v = wm * self.inv_ws
+        gm = (tlin - self.tc * v / math.sqrt(1.0 + v * v) - dgear * ts) * self.inv_jm
+        gl = 0.0 if self.clamped else (self.g * math.sin(thl) - tlin + ts) * self.inv_jl
+        hm = x[H_GM:H_GM + EXP_HISTORY]
+        hl = x[H_GL:H_GL + EXP_HISTORY]
+        if x[H] >= EXP_HISTORY:
+            T = self.tables
+            o = seg * EXP_STRIDE
+            new = [T[o] * tm + T[o + 1] * dtm + T[o + EXP_BU] * u,
+                   T[o + 6] * tm + T[o + 7] * dtm + T[o + EXP_BU + 1] * u]
+            for i in range(2, 6):
+                e = o + 6 * i
+                w = o + EXP_W + i
+                r = (T[e] * tm + T[e + 1] * dtm + T[e + 2] * thm + T[e + 3] * wm
+                     + T[e + 4] * thl + T[e + 5] * wl)
+                r += (T[w + 12] * hm[0] + T[w + 18] * hl[0] + T[w + 24] * hm[1]
+                      + T[w + 30] * hl[1] + T[w + 36] * hm[2] + T[w + 42] * hl[2]
+                      + T[w + 48] * hm[3] + T[w + 54] * hl[3])
+                r += T[w] * gm + T[w + 6] * gl
+                new.append(r + (T[o + EXP_BU + i] * u + T[o + EXP_BA + i] * 0.0))
+            out = new + list(x[6:])
+        else:
+            out = self.rk4(x[:6], u, h) + list(x[6:])
+            out[H] += 1.0
+        for a, val in ((H_GM, gm), (H_GL, gl), (H_D, d)):
+            out[a:a + EXP_HISTORY] = [val] + list(x[a:a + EXP_HISTORY - 1])
+        new_seg = self.segment(ts - self.c * (dgear * wm - wl))
+        if new_seg != seg:  # the history to the new segment's split
+            dk = ks[new_seg] - k
+            for j in range(EXP_HISTORY):
+                out[H_GM + j] += dk * out[H_D + j] * self.inv_jm
+                if not self.clamped:
+                    out[H_GL + j] -= dk * out[H_D + j] * self.inv_jl
+            out[H + 1] = new_seg
+        return out
+
+    def advance(self, x, u, dt):
+        """State after one sample period with u held: ``nsub`` steps of the integrator."""
+        h = dt / self.nsub
+        x = list(x)
         for _ in range(self.nsub):
-            a0, a1, a2, a3, a4, a5 = f(u, x0, x1, x2, x3, x4, x5)
-            b0, b1, b2, b3, b4, b5 = f(
-                u, x0 + 0.5 * h * a0, x1 + 0.5 * h * a1, x2 + 0.5 * h * a2,
-                x3 + 0.5 * h * a3, x4 + 0.5 * h * a4, x5 + 0.5 * h * a5)
-            c0, c1, c2, c3, c4, c5 = f(
-                u, x0 + 0.5 * h * b0, x1 + 0.5 * h * b1, x2 + 0.5 * h * b2,
-                x3 + 0.5 * h * b3, x4 + 0.5 * h * b4, x5 + 0.5 * h * b5)
-            d0, d1, d2, d3, d4, d5 = f(
-                u, x0 + h * c0, x1 + h * c1, x2 + h * c2, x3 + h * c3, x4 + h * c4,
-                x5 + h * c5)
-            s = h / 6.0
-            x0 = x0 + s * (a0 + 2 * b0 + 2 * c0 + d0)
-            x1 = x1 + s * (a1 + 2 * b1 + 2 * c1 + d1)
-            x2 = x2 + s * (a2 + 2 * b2 + 2 * c2 + d2)
-            x3 = x3 + s * (a3 + 2 * b3 + 2 * c3 + d3)
-            x4 = x4 + s * (a4 + 2 * b4 + 2 * c4 + d4)
-            x5 = x5 + s * (a5 + 2 * b5 + 2 * c5 + d5)
-        return [x0, x1, x2, x3, x4, x5]
+            x = self.rk4(x, u, h) if self.tables is None else self.exponential(x, u, h)
+        return x
 
     def measure(self, x):
         """Sensed torque y (Nm) and motor angle q_m (rad) at state x."""
-        _, _, thm, wm, thl, wl = x
+        _, _, thm, wm, thl, wl = x[:6]
         ts, _ = self.transmitted_torque(wm, thl, wl, thm)
         return ts, self.n * thm
 
@@ -190,7 +266,9 @@ class PythonActuator:
         e, de = self.kinematic_error(q0)
         thl = thm + e
         wl = 0.0 if self.clamped else (1.0 + self.n * de) * wm
-        return np.array([0.0, 0.0, thm, wm, thl, wl])
+        x = np.zeros(6 if self.tables is None else N_STATES)
+        x[:6] = [0.0, 0.0, thm, wm, thl, wl]
+        return x
 
 
 def actuator_block(plant: PythonActuator, dt: float) -> control.NonlinearIOSystem:
@@ -202,9 +280,13 @@ def actuator_block(plant: PythonActuator, dt: float) -> control.NonlinearIOSyste
     def outfcn(t, x, u, params):
         return plant.measure(x.tolist())
 
+    states = ["tau_m", "dtau_m", "theta_m", "omega_m", "theta_L", "omega_L"]
+    if plant.tables is not None:
+        states += ["history_n", "history_segment"] + [
+            f"{name}{j}" for name in ("g_m", "g_L", "twist")
+            for j in range(EXP_HISTORY)]
     return control.nlsys(updfcn, outfcn, inputs=["u"], outputs=["y", "q_m"],
-                         states=["tau_m", "dtau_m", "theta_m", "omega_m", "theta_L", "omega_L"],
-                         dt=dt, name="actuator")
+                         states=states, dt=dt, name="actuator")
 
 
 def imc_block(design, reference, dt: float) -> control.NonlinearIOSystem:
@@ -259,7 +341,11 @@ def closed_loop(actuator, design, reference):
     (control.InterconnectedSystem, ndarray)
     """
     dt = design.dt
-    plant = PythonActuator(actuator.parameter_array())
+    pp = actuator.parameter_array()
+    tables = None
+    if actuator.params.integrator == "exponential":
+        tables = exponential_tables(pp, dt / actuator.params.substeps, actuator.clamped)
+    plant = PythonActuator(pp, tables)
     x0_plant = plant.initial_state(actuator.initial_speed, actuator.q0)
     act_sys = actuator_block(plant, dt)
     imc_sys = imc_block(design, reference, dt)

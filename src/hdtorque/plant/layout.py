@@ -18,6 +18,8 @@ __all__ = [
     "PP_CLAMP", "PP_NKE", "PP_KE_INTEGER", "PP_KE_TRIG", "PP_INV_JM", "PP_INV_JL", "PP_WE2",
     "PP_2ZW", "PP_INV_WS", "PP_KE_MMAX", "PP_NSEG", "PP_SEG", "N_PP_FIXED", "MAX_KE",
     "KE_DENSE_MAX", "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X", "X_SAMPLE",
+    "PP_EXP", "PP_EXP_H", "EXP_ORDER", "EXP_HISTORY", "EXP_E", "EXP_BU", "EXP_BA", "EXP_W",
+    "EXP_STRIDE", "X_HN", "X_HSEG", "X_HGM", "X_HGL", "X_HD",
 ]
 
 PLANT_LINEAR = 0
@@ -75,7 +77,9 @@ PP_KE_MMAX = 58     # integer orders <= KE_DENSE_MAX: the highest (its dense tab
 PP_NSEG = 59        # segments of the dynamometer's speed schedule (0: constant speed)
 PP_SEG = 60         # offset of the schedule's (end sample, mean load acceleration rad/s^2,
 #                     shape) per segment, after the harmonics and their dense table
-N_PP_FIXED = 61     # (order, amplitude rad, phase rad) per harmonic follow
+PP_EXP = 61         # offset of the exponential integrator's tables (0: none, RK4 only)
+PP_EXP_H = 62       # the step they were built for, s (dt / substeps; another step: RK4)
+N_PP_FIXED = 63     # (order, amplitude rad, phase rad) per harmonic follow
 MAX_KE = 16
 KE_DENSE_MAX = 32   # highest integer order of the dense table
 
@@ -96,4 +100,22 @@ X_MEASURED = 12  # 1 from the sensor read to the next step: X_TS, X_DGEAR hold f
 X_QA = 13     # anchor of q_m's sin / cos: (q_m, sin, cos) at 13..15, exact libm values that
 X_LA = 16     # later angles are rotated from; (theta_L, sin, cos) of the load at 16..18
 X_SAMPLE = 19  # samples advanced so far (the clock of the dynamometer's speed schedule)
-N_XS = 20     # length of a plant program's state x
+X_HN = 20     # exponential integrator: points in its history (0 at the start, at most
+X_HSEG = 21   # EXP_HISTORY), the stiffness segment its split uses (0, 1, 2), and per point,
+X_HGM = 22    # the most recent first (EXP_HISTORY each): the nonlinear motor and load
+X_HGL = X_HGM + 4  # accelerations of that split (rad/s^2) and theta_m - theta_L (rad)
+X_HD = X_HGL + 4
+N_XS = X_HD + 4  # length of a plant program's state x
+
+# exponential integrator (:mod:`hdtorque.plant.exponential`): per stiffness segment, a block of
+# EXP_STRIDE numbers from pf[PP_EXP]: the 6 x 6 transition matrix e^{hA} (rows), h phi_1(hA) b
+# (the command's column), h phi_1(hA) e_wL (the dynamometer's acceleration), then for each of
+# the EXP_ORDER points of the history (the current one first) the weights of its motor and
+# load accelerations (6 + 6)
+EXP_ORDER = 5       # the Adams-Bashforth order (the kernel is written out for 5)
+EXP_HISTORY = EXP_ORDER - 1
+EXP_E = 0
+EXP_BU = 36
+EXP_BA = 42
+EXP_W = 48
+EXP_STRIDE = EXP_W + 12 * EXP_ORDER

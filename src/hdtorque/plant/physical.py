@@ -23,7 +23,9 @@ from .._fields import Documented
 from .._fields import documented as _f
 from .._validate import finite, in_range, nonnegative, positive
 from ..errors import ParameterError
+from .exponential import exponential_tables
 from .layout import (
+    EXP_STRIDE,
     KE_DENSE_MAX,
     MAX_KE,
     N_PP_FIXED,
@@ -35,6 +37,8 @@ from .layout import (
     PP_CLAMP,
     PP_D1,
     PP_D2,
+    PP_EXP,
+    PP_EXP_H,
     PP_G,
     PP_GEAR,
     PP_INV_JL,
@@ -69,8 +73,9 @@ from .program import PlantProgram, sensor_array, state, zero_bank
 from .speed_steps import SpeedSteps
 
 LOADS = ("pendulum", "clamped", "constant-speed")
+INTEGRATORS = ("exponential", "rk4")
 
-__all__ = ["LOADS", "ActuatorParams", "PhysicalActuator", "series_stiffness",
+__all__ = ["LOADS", "INTEGRATORS", "ActuatorParams", "PhysicalActuator", "series_stiffness",
            "default_sensor_stiffness"]
 
 _PN_POLES = paper.nominal_plant_zpk()[1]
@@ -154,7 +159,11 @@ class ActuatorParams(Documented):
     dac_bits: int = _f(12, "bits", "D/A converter resolution (paper, section 2.1)")
     dac_range: float = _f(60.0, "Nm", "D/A full scale, +-, load side (assumption)")
     delay_samples: int = _f(0, "samples", "computation delay, 0 or 1 (assumption: none)")
-    substeps: int = _f(1, "-", "RK4 sub-steps per sample period (1 already gives 4e-8 Nm)")
+    integrator: str = _f("exponential", "-",
+                         "the plant's integrator: exponential (Adams-Bashforth of order 5 "
+                         "with the linear part exact per stiffness segment, one evaluation "
+                         "per step) or rk4 (classical Runge-Kutta, four)")
+    substeps: int = _f(1, "-", "integrator steps per sample period (1 already gives 4e-8 Nm)")
     seed: int = _f(1, "-", "seed of the sensor noise")
     stiffness_scale: float = _f(1.0, "-", "factor on gear_k1..k3 and sensor_stiffness, on top "
                                           "of their values (unit-to-unit tolerance)")
@@ -189,6 +198,9 @@ class ActuatorParams(Documented):
             raise ParameterError("ke_orders, ke_amplitudes and ke_phases must have equal "
                                  f"lengths, got {len(self.ke_orders)}, "
                                  f"{len(self.ke_amplitudes)}, {len(self.ke_phases)}")
+        if self.integrator not in INTEGRATORS:
+            raise ParameterError(f"integrator must be one of {', '.join(INTEGRATORS)}, "
+                                 f"got {self.integrator!r}")
         for name in ("dac_bits", "delay_samples", "substeps", "seed"):
             v = getattr(self, name)
             if isinstance(v, bool) or int(v) != v:
@@ -395,6 +407,11 @@ class PhysicalActuator:
             pp[PP_SEG] = len(pp) - seg.size
             pp[PP_NSEG] = len(seg)
             slowest = 2 * math.pi * min(abs(v) for v in self.speed_steps.speeds_rps)
+        if p.integrator == "exponential":
+            h = dt / p.substeps  # as the kernel divides
+            pp = np.concatenate([pp, exponential_tables(pp, h, self.clamped)])
+            pp[PP_EXP] = len(pp) - 3 * EXP_STRIDE
+            pp[PP_EXP_H] = h
         return PlantProgram(io, pp, zero_bank(), state(self.initial_state()), dt,
                             self.initial_speed, slowest)
 

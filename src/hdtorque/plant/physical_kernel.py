@@ -28,6 +28,12 @@ import numpy as np
 
 from .._jit import HOT
 from .layout import (
+    EXP_BA,
+    EXP_BU,
+    EXP_E,
+    EXP_HISTORY,
+    EXP_STRIDE,
+    EXP_W,
     N_PP_FIXED,
     N_XS,
     PP_2ZW,
@@ -36,6 +42,8 @@ from .layout import (
     PP_CLAMP,
     PP_D1,
     PP_D2,
+    PP_EXP,
+    PP_EXP_H,
     PP_G,
     PP_GEAR,
     PP_INV_JL,
@@ -58,6 +66,11 @@ from .layout import (
     PP_WE2,
     X_CQ,
     X_DGEAR,
+    X_HD,
+    X_HGL,
+    X_HGM,
+    X_HN,
+    X_HSEG,
     X_LA,
     X_MEASURED,
     X_QA,
@@ -326,7 +339,13 @@ def load_acceleration(pp, x):
 
 @nb.njit(cache=True, inline="always")
 def physical_advance(pp, x, u, r, dt, ideal):
-    """Advance the state over one sample with the command ``u`` held (RK4 sub-steps).
+    """Advance the state over one sample with the command ``u`` held (zero-order hold).
+
+    ``PP_NSUB`` steps of ``dt / PP_NSUB``: exponential Adams-Bashforth steps
+    (:func:`_exponential_step`) when the parameters carry the exponential
+    integrator's tables for that step and ``x`` is a program state (its first
+    ``EXP_HISTORY`` steps, while the history fills, are RK4); classical RK4
+    steps otherwise (a bare 6-state ``x`` too).
 
     With ``ideal`` the output torque is imposed equal to ``r`` on a rigid
     transmission (theta_L = q_m / N): the check of the pendulum's signs.
@@ -353,10 +372,12 @@ def physical_advance(pp, x, u, r, dt, ideal):
     program = x.shape[0] >= N_XS  # a program state: caches and anchors (else a bare state)
     measured = program and x[X_MEASURED] == 1.0 and x[X_QSC] == x[X_THM]
     acc = load_acceleration(pp, x)
+    # the exponential integrator: a program state and tables built for this step
+    exponential = program and pp[PP_EXP] > 0.0 and pp[PP_EXP_H] == h
     if program:
         x[X_SAMPLE] += 1.0
     for sub in range(nsub):
-        x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
+        x2, x3, x4, x5 = x[2], x[3], x[4], x[5]
         q0 = n * x2
         if not program:
             s0, c0 = math.sin(q0), math.cos(q0)
@@ -371,29 +392,124 @@ def physical_advance(pp, x, u, r, dt, ideal):
             ts, dgear = x[X_TS], x[X_DGEAR]
         else:
             ts, dgear = transmitted_torque_sc(pp, x3, x4, x5, x2, s0, c0)
-        k0, k1, k2, k3, k4, k5 = _derivative_ts(pp, u, x0, x1, x3, x5, ts, dgear, sl0, acc)
-        # stages 2-4 in one loop (one copy of the right-hand side to compile): the stage
-        # input x + f k and the sum k1 + 2 k2 + 2 k3 + k4 in the order written out by hand
-        t0, t1, t2, t3, t4, t5 = k0, k1, k2, k3, k4, k5
-        for stage in range(3):
-            f = 0.5 * h if stage < 2 else h
-            y2, y4 = x2 + f * k2, x4 + f * k4
-            sq, cq = sincos_near(n * y2, q0, s0, c0)
-            sl, _ = sincos_near(y4, x4, sl0, cl0)
-            k0, k1, k2, k3, k4, k5 = physical_derivative_sc(
-                pp, u, x0 + f * k0, x1 + f * k1, y2, x3 + f * k3, y4, x5 + f * k5, sq, cq, sl,
-                acc)
-            if stage < 2:
-                t0, t1, t2, t3, t4, t5 = (t0 + 2 * k0, t1 + 2 * k1, t2 + 2 * k2, t3 + 2 * k3,
-                                          t4 + 2 * k4, t5 + 2 * k5)
-            else:
-                t0, t1, t2, t3, t4, t5 = t0 + k0, t1 + k1, t2 + k2, t3 + k3, t4 + k4, t5 + k5
-        s = h / 6.0
-        x[0] = x0 + s * t0
-        x[1] = x1 + s * t1
-        x[2] = x2 + s * t2
-        x[3] = x3 + s * t3
-        x[4] = x4 + s * t4
-        x[5] = x5 + s * t5
+        if exponential and _exponential_step(pp, x, u, acc, ts, dgear, sl0):
+            continue
+        _rk4_step(pp, x, u, h, acc, ts, dgear, q0, s0, c0, sl0, cl0)
     if program:
         x[X_MEASURED] = 0.0
+
+
+@nb.njit(**HOT)
+def _rk4_step(pp, x, u, h, acc, ts, dgear, q0, s0, c0, sl0, cl0):
+    """One classical RK4 step of length ``h`` from ``x`` (its first stage's transmitted
+    torque, reaction factor and sines given)."""
+    n = pp[PP_GEAR]
+    x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
+    k0, k1, k2, k3, k4, k5 = _derivative_ts(pp, u, x0, x1, x3, x5, ts, dgear, sl0, acc)
+    # stages 2-4 in one loop (one copy of the right-hand side to compile): the stage
+    # input x + f k and the sum k1 + 2 k2 + 2 k3 + k4 in the order written out by hand
+    t0, t1, t2, t3, t4, t5 = k0, k1, k2, k3, k4, k5
+    for stage in range(3):
+        f = 0.5 * h if stage < 2 else h
+        y2, y4 = x2 + f * k2, x4 + f * k4
+        sq, cq = sincos_near(n * y2, q0, s0, c0)
+        sl, _ = sincos_near(y4, x4, sl0, cl0)
+        k0, k1, k2, k3, k4, k5 = physical_derivative_sc(
+            pp, u, x0 + f * k0, x1 + f * k1, y2, x3 + f * k3, y4, x5 + f * k5, sq, cq, sl,
+            acc)
+        if stage < 2:
+            t0, t1, t2, t3, t4, t5 = (t0 + 2 * k0, t1 + 2 * k1, t2 + 2 * k2, t3 + 2 * k3,
+                                      t4 + 2 * k4, t5 + 2 * k5)
+        else:
+            t0, t1, t2, t3, t4, t5 = t0 + k0, t1 + k1, t2 + k2, t3 + k3, t4 + k4, t5 + k5
+    s = h / 6.0
+    x[0] = x0 + s * t0
+    x[1] = x1 + s * t1
+    x[2] = x2 + s * t2
+    x[3] = x3 + s * t3
+    x[4] = x4 + s * t4
+    x[5] = x5 + s * t5
+
+
+@nb.njit(**HOT)
+def _exponential_row(pp, o, i, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4, l1, l2,
+                     l3, l4):
+    """Component ``i`` (2 to 5: the mechanics) of the next state from the segment's tables at
+    ``o``: the terms known at the step's start first, those of the current accelerations
+    ``gm, gl`` and of the command (which wait for the sensor read and the controller) last."""
+    e = o + EXP_E + 6 * i
+    w = o + EXP_W + i
+    r = (pp[e] * x0 + pp[e + 1] * x1 + pp[e + 2] * x2 + pp[e + 3] * x3 + pp[e + 4] * x4
+         + pp[e + 5] * x5)
+    r += (pp[w + 12] * m1 + pp[w + 18] * l1 + pp[w + 24] * m2 + pp[w + 30] * l2
+          + pp[w + 36] * m3 + pp[w + 42] * l3 + pp[w + 48] * m4 + pp[w + 54] * l4)
+    r += pp[w] * gm + pp[w + 6] * gl
+    return r + (pp[o + EXP_BU + i] * u + pp[o + EXP_BA + i] * acc)
+
+
+@nb.njit(**HOT)
+def _segment(pp, f):
+    """Stiffness segment (0, 1, 2) of the spring's torque ``f`` (Nm)."""
+    a = abs(f)
+    return 0 if a <= pp[PP_T1] else (1 if a <= pp[PP_T2] else 2)
+
+
+@nb.njit(**HOT)
+def _exponential_step(pp, x, u, acc, ts, dgear, sl):
+    """One exponential Adams-Bashforth step (:mod:`hdtorque.plant.exponential`, order
+    ``EXP_ORDER`` = 5: four points of history) of a program state; False (the state left as
+    it is, the history extended) while the history is short: the caller takes an RK4 step.
+
+    The split's stiffness segment is the one the spring was in at the step before
+    (``x[X_HSEG]``): any split is exact, the local stiffness's is the accurate one, and one
+    known at the step's start lets the linear part's products start before the sensor read
+    ends. When the spring changes segment (s to s'), the history's accelerations move to the
+    new split with their stored twists theta_m - theta_L, g' = g + (A_s - A_s') x: the same
+    function of time, kink included. (Moving them onto the new segment's law as well, so
+    that the polynomial continues that segment smoothly, made each step after the kink more
+    accurate but the run less: the steps after a kink no longer made up for the error of the
+    step that crosses it.) Every input is read before the first store (the tables and the
+    state are one memory to the compiler).
+    """
+    x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
+    m1, m2, m3, m4 = x[X_HGM], x[X_HGM + 1], x[X_HGM + 2], x[X_HGM + 3]
+    l1, l2, l3, l4 = x[X_HGL], x[X_HGL + 1], x[X_HGL + 2], x[X_HGL + 3]
+    seg = int(x[X_HSEG])
+    k = pp[PP_K1 + seg]
+    d = x2 - x4
+    tlin = k * d + pp[PP_C] * (x3 - x5)
+    v = x3 * pp[PP_INV_WS]
+    gm = (tlin - pp[PP_TC] * v / math.sqrt(1.0 + v * v) - dgear * ts) * pp[PP_INV_JM]
+    clamped = pp[PP_CLAMP] > 0.5
+    gl = 0.0 if clamped else (pp[PP_G] * sl - tlin + ts) * pp[PP_INV_JL]
+    ready = x[X_HN] >= EXP_HISTORY
+    if ready:
+        o = int(pp[PP_EXP]) + seg * EXP_STRIDE
+        # the drive electronics: decoupled, no nonlinear term
+        r0 = pp[o] * x0 + pp[o + 1] * x1 + pp[o + EXP_BU] * u
+        r1 = pp[o + 6] * x0 + pp[o + 7] * x1 + pp[o + EXP_BU + 1] * u
+        r2 = _exponential_row(pp, o, 2, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4,
+                              l1, l2, l3, l4)
+        r3 = _exponential_row(pp, o, 3, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4,
+                              l1, l2, l3, l4)
+        r4 = _exponential_row(pp, o, 4, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4,
+                              l1, l2, l3, l4)
+        r5 = _exponential_row(pp, o, 5, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4,
+                              l1, l2, l3, l4)
+        x[0], x[1], x[2], x[3], x[4], x[5] = r0, r1, r2, r3, r4, r5
+    else:
+        x[X_HN] += 1.0
+    d1, d2, d3 = x[X_HD], x[X_HD + 1], x[X_HD + 2]
+    new = _segment(pp, ts - pp[PP_C] * (dgear * x3 - x5))  # of the spring's torque f(delta)
+    if new != seg:
+        dk = pp[PP_K1 + new] - k
+        fm = dk * pp[PP_INV_JM]
+        fl = 0.0 if clamped else dk * pp[PP_INV_JL]
+        gm, m1, m2, m3 = gm + fm * d, m1 + fm * d1, m2 + fm * d2, m3 + fm * d3
+        gl, l1, l2, l3 = gl - fl * d, l1 - fl * d1, l2 - fl * d2, l3 - fl * d3
+        x[X_HSEG] = new
+    # the history, the most recent first
+    x[X_HGM], x[X_HGM + 1], x[X_HGM + 2], x[X_HGM + 3] = gm, m1, m2, m3
+    x[X_HGL], x[X_HGL + 1], x[X_HGL + 2], x[X_HGL + 3] = gl, l1, l2, l3
+    x[X_HD], x[X_HD + 1], x[X_HD + 2], x[X_HD + 3] = d, d1, d2, d3
+    return ready
