@@ -44,6 +44,7 @@ from hdtorque.plant.layout import (
     EXP_BA,
     EXP_BU,
     EXP_HISTORY,
+    EXP_SLIDING,
     EXP_STRIDE,
     EXP_W,
     N_PP_FIXED,
@@ -80,8 +81,8 @@ TWO_PI = 2.0 * math.pi
 
 
 H = 6  # the history's first state: count, segment, then EXP_HISTORY per array
-H_GM, H_GL, H_D = (H + 2 + i * EXP_HISTORY for i in range(3))
-N_STATES = H_D + EXP_HISTORY
+H_GM, H_GL = (H + 2 + i * EXP_HISTORY for i in range(2))
+N_STATES = H_GL + EXP_HISTORY
 
 
 class PythonActuator:
@@ -200,8 +201,9 @@ class PythonActuator:
         return 0 if a <= self.t1 else (1 if a <= self.t2 else 2)
 
     def exponential(self, x, u, h):
-        """One exponential Adams-Bashforth step (order 5) of the full state ``x`` (a list):
-        RK4 while the history fills; the split on the segment of the step before."""
+        """One exponential Adams-Bashforth step (order 5) of the full state ``x`` (a list), as
+        the kernel takes it: RK4 while the history fills and near the spring's breakpoints;
+        the split on the spring's segment at the step before."""
         tm, dtm, thm, wm, thl, wl = x[:6]
         ts, dgear = self.transmitted_torque(wm, thl, wl, thm)
         seg = int(x[H + 1])
@@ -214,7 +216,13 @@ class PythonActuator:
         gl = 0.0 if self.clamped else (self.g * math.sin(thl) - tlin + ts) * self.inv_jl
         hm = x[H_GM:H_GM + EXP_HISTORY]
         hl = x[H_GL:H_GL + EXP_HISTORY]
-        if x[H] >= EXP_HISTORY:
+        rate = dgear * wm - wl
+        fs = ts - self.c * rate
+        new_seg = self.segment(fs)
+        ahead = self.segment(fs + 2.0 * h * k * rate)
+        out = list(x)
+        if (x[H] >= EXP_HISTORY and new_seg == seg and ahead == seg
+                and abs(v) >= EXP_SLIDING):
             T = self.tables
             o = seg * EXP_STRIDE
             new = [T[o] * tm + T[o + 1] * dtm + T[o + EXP_BU] * u,
@@ -229,20 +237,20 @@ class PythonActuator:
                       + T[w + 48] * hm[3] + T[w + 54] * hl[3])
                 r += T[w] * gm + T[w + 6] * gl
                 new.append(r + (T[o + EXP_BU + i] * u + T[o + EXP_BA + i] * 0.0))
-            out = new + list(x[6:])
+            out[:6] = new
         else:
-            out = self.rk4(x[:6], u, h) + list(x[6:])
-            out[H] += 1.0
-        for a, val in ((H_GM, gm), (H_GL, gl), (H_D, d)):
-            out[a:a + EXP_HISTORY] = [val] + list(x[a:a + EXP_HISTORY - 1])
-        new_seg = self.segment(ts - self.c * (dgear * wm - wl))
-        if new_seg != seg:  # the history to the new segment's split
-            dk = ks[new_seg] - k
-            for j in range(EXP_HISTORY):
-                out[H_GM + j] += dk * out[H_D + j] * self.inv_jm
+            out[:6] = self.rk4(x[:6], u, h)
+            if new_seg != seg:  # the history restarts from this point, in the new split
+                dk = ks[new_seg] - k
+                gm += dk * d * self.inv_jm
                 if not self.clamped:
-                    out[H_GL + j] -= dk * out[H_D + j] * self.inv_jl
-            out[H + 1] = new_seg
+                    gl -= dk * d * self.inv_jl
+                out[H + 1] = new_seg
+                out[H] = 1.0
+            else:
+                out[H] += 1.0
+        out[H_GM:H_GM + EXP_HISTORY] = [gm] + hm[:EXP_HISTORY - 1]
+        out[H_GL:H_GL + EXP_HISTORY] = [gl] + hl[:EXP_HISTORY - 1]
         return out
 
     def advance(self, x, u, dt):
@@ -283,7 +291,7 @@ def actuator_block(plant: PythonActuator, dt: float) -> control.NonlinearIOSyste
     states = ["tau_m", "dtau_m", "theta_m", "omega_m", "theta_L", "omega_L"]
     if plant.tables is not None:
         states += ["history_n", "history_segment"] + [
-            f"{name}{j}" for name in ("g_m", "g_L", "twist")
+            f"{name}{j}" for name in ("g_m", "g_L")
             for j in range(EXP_HISTORY)]
     return control.nlsys(updfcn, outfcn, inputs=["u"], outputs=["y", "q_m"],
                          states=states, dt=dt, name="actuator")

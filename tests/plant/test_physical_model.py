@@ -51,9 +51,10 @@ def test_ideal_tracking_with_wrong_sign_would_not():
     assert np.ptp(res.load_speed) / abs(res.load_speed[0]) > 0.05
 
 
-def _smooth_params(substeps):
+def _smooth_params(substeps, integrator="rk4"):
     # below the first stiffness breakpoint all the time, no noise nor quantization
-    return dataclasses.replace(ActuatorParams(), substeps=substeps, sensor_noise=0.0,
+    return dataclasses.replace(ActuatorParams(), substeps=substeps, integrator=integrator,
+                               sensor_noise=0.0,
                                sensor_resolution=0.0, dac_bits=0, gear_t1=60.0, gear_t2=80.0)
 
 

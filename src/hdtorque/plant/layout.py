@@ -18,8 +18,9 @@ __all__ = [
     "PP_CLAMP", "PP_NKE", "PP_KE_INTEGER", "PP_KE_TRIG", "PP_INV_JM", "PP_INV_JL", "PP_WE2",
     "PP_2ZW", "PP_INV_WS", "PP_KE_MMAX", "PP_NSEG", "PP_SEG", "N_PP_FIXED", "MAX_KE",
     "KE_DENSE_MAX", "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X", "X_SAMPLE",
-    "PP_EXP", "PP_EXP_H", "EXP_ORDER", "EXP_HISTORY", "EXP_E", "EXP_BU", "EXP_BA", "EXP_W",
-    "EXP_STRIDE", "X_HN", "X_HSEG", "X_HGM", "X_HGL", "X_HD",
+    "PP_EXP", "PP_EXP_H", "EXP_ORDER", "EXP_HISTORY", "EXP_SLIDING", "EXP_E", "EXP_BU",
+    "EXP_BA", "EXP_W",
+    "EXP_STRIDE", "X_HN", "X_HSEG", "X_HGM", "X_HGL",
 ]
 
 PLANT_LINEAR = 0
@@ -100,12 +101,11 @@ X_MEASURED = 12  # 1 from the sensor read to the next step: X_TS, X_DGEAR hold f
 X_QA = 13     # anchor of q_m's sin / cos: (q_m, sin, cos) at 13..15, exact libm values that
 X_LA = 16     # later angles are rotated from; (theta_L, sin, cos) of the load at 16..18
 X_SAMPLE = 19  # samples advanced so far (the clock of the dynamometer's speed schedule)
-X_HN = 20     # exponential integrator: points in its history (0 at the start, at most
-X_HSEG = 21   # EXP_HISTORY), the stiffness segment its split uses (0, 1, 2), and per point,
+X_HN = 20     # exponential integrator: points in its history (0 at the start; it steps with
+X_HSEG = 21   # EXP_HISTORY of them), the stiffness segment of its split (0, 1, 2), and per point,
 X_HGM = 22    # the most recent first (EXP_HISTORY each): the nonlinear motor and load
-X_HGL = X_HGM + 4  # accelerations of that split (rad/s^2) and theta_m - theta_L (rad)
-X_HD = X_HGL + 4
-N_XS = X_HD + 4  # length of a plant program's state x
+X_HGL = X_HGM + 4  # accelerations of that split (rad/s^2)
+N_XS = X_HGL + 4  # length of a plant program's state x
 
 # exponential integrator (:mod:`hdtorque.plant.exponential`): per stiffness segment, a block of
 # EXP_STRIDE numbers from pf[PP_EXP]: the 6 x 6 transition matrix e^{hA} (rows), h phi_1(hA) b
@@ -114,6 +114,7 @@ N_XS = X_HD + 4  # length of a plant program's state x
 # load accelerations (6 + 6)
 EXP_ORDER = 5       # the Adams-Bashforth order (the kernel is written out for 5)
 EXP_HISTORY = EXP_ORDER - 1
+EXP_SLIDING = 32.0  # below this |omega_m| / coulomb_speed (the friction's sigmoid) steps are RK4
 EXP_E = 0
 EXP_BU = 36
 EXP_BA = 42

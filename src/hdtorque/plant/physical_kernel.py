@@ -32,6 +32,7 @@ from .layout import (
     EXP_BU,
     EXP_E,
     EXP_HISTORY,
+    EXP_SLIDING,
     EXP_STRIDE,
     EXP_W,
     N_PP_FIXED,
@@ -66,7 +67,6 @@ from .layout import (
     PP_WE2,
     X_CQ,
     X_DGEAR,
-    X_HD,
     X_HGL,
     X_HGM,
     X_HN,
@@ -343,9 +343,9 @@ def physical_advance(pp, x, u, r, dt, ideal):
 
     ``PP_NSUB`` steps of ``dt / PP_NSUB``: exponential Adams-Bashforth steps
     (:func:`_exponential_step`) when the parameters carry the exponential
-    integrator's tables for that step and ``x`` is a program state (its first
-    ``EXP_HISTORY`` steps, while the history fills, are RK4); classical RK4
-    steps otherwise (a bare 6-state ``x`` too).
+    integrator's tables for that step and ``x`` is a program state (RK4 while
+    its history fills and near the spring's breakpoints); classical RK4 steps
+    otherwise (a bare 6-state ``x`` too).
 
     With ``ideal`` the output torque is imposed equal to ``r`` on a rigid
     transmission (theta_L = q_m / N): the check of the pendulum's signs.
@@ -392,7 +392,7 @@ def physical_advance(pp, x, u, r, dt, ideal):
             ts, dgear = x[X_TS], x[X_DGEAR]
         else:
             ts, dgear = transmitted_torque_sc(pp, x3, x4, x5, x2, s0, c0)
-        if exponential and _exponential_step(pp, x, u, acc, ts, dgear, sl0):
+        if exponential and _exponential_step(pp, x, u, acc, h, ts, dgear, sl0):
             continue
         _rk4_step(pp, x, u, h, acc, ts, dgear, q0, s0, c0, sl0, cl0)
     if program:
@@ -455,21 +455,22 @@ def _segment(pp, f):
 
 
 @nb.njit(**HOT)
-def _exponential_step(pp, x, u, acc, ts, dgear, sl):
+def _exponential_step(pp, x, u, acc, h, ts, dgear, sl):
     """One exponential Adams-Bashforth step (:mod:`hdtorque.plant.exponential`, order
     ``EXP_ORDER`` = 5: four points of history) of a program state; False (the state left as
-    it is, the history extended) while the history is short: the caller takes an RK4 step.
+    it is, the history extended) when the caller must take an RK4 step instead.
 
-    The split's stiffness segment is the one the spring was in at the step before
-    (``x[X_HSEG]``): any split is exact, the local stiffness's is the accurate one, and one
-    known at the step's start lets the linear part's products start before the sensor read
-    ends. When the spring changes segment (s to s'), the history's accelerations move to the
-    new split with their stored twists theta_m - theta_L, g' = g + (A_s - A_s') x: the same
-    function of time, kink included. (Moving them onto the new segment's law as well, so
-    that the polynomial continues that segment smoothly, made each step after the kink more
-    accurate but the run less: the steps after a kink no longer made up for the error of the
-    step that crosses it.) Every input is read before the first store (the tables and the
-    state are one memory to the compiler).
+    The split's stiffness segment is the spring's at the step before (``x[X_HSEG]``: known at
+    the step's start, so that the linear part's products start before the sensor read ends).
+    A polynomial through the kink of the spring would be wrong for several steps, so near a
+    breakpoint the steps are RK4 (one-step, as accurate as RK4 is there): the step whose
+    linear prediction of the spring's torque two steps ahead is on another segment, and,
+    when the spring has changed segment, the ``EXP_HISTORY`` steps after, while the history
+    restarts in the new split from the current point (moved to it: g' = g + (A_s - A_s') x).
+    Likewise while the motor turns slower than ``EXP_SLIDING`` times the Coulomb smoothing
+    speed, where the friction's steep sigmoid is the kink (a clamped load).
+    Every input is read before the first store (the tables and the state are one memory to
+    the compiler).
     """
     x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
     m1, m2, m3, m4 = x[X_HGM], x[X_HGM + 1], x[X_HGM + 2], x[X_HGM + 3]
@@ -482,7 +483,12 @@ def _exponential_step(pp, x, u, acc, ts, dgear, sl):
     gm = (tlin - pp[PP_TC] * v / math.sqrt(1.0 + v * v) - dgear * ts) * pp[PP_INV_JM]
     clamped = pp[PP_CLAMP] > 0.5
     gl = 0.0 if clamped else (pp[PP_G] * sl - tlin + ts) * pp[PP_INV_JL]
-    ready = x[X_HN] >= EXP_HISTORY
+    rate = dgear * x3 - x5  # the twist's rate
+    fs = ts - pp[PP_C] * rate  # the spring's torque f(delta)
+    new = _segment(pp, fs)
+    ahead = _segment(pp, fs + 2.0 * h * k * rate)
+    ready = (x[X_HN] >= EXP_HISTORY and new == seg and ahead == seg
+             and abs(v) >= EXP_SLIDING)
     if ready:
         o = int(pp[PP_EXP]) + seg * EXP_STRIDE
         # the drive electronics: decoupled, no nonlinear term
@@ -497,19 +503,16 @@ def _exponential_step(pp, x, u, acc, ts, dgear, sl):
         r5 = _exponential_row(pp, o, 5, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4,
                               l1, l2, l3, l4)
         x[0], x[1], x[2], x[3], x[4], x[5] = r0, r1, r2, r3, r4, r5
+    elif new != seg:  # the history restarts from this point, in the new split
+        dk = pp[PP_K1 + new] - k
+        gm += dk * d * pp[PP_INV_JM]
+        if not clamped:
+            gl -= dk * d * pp[PP_INV_JL]
+        x[X_HSEG] = new
+        x[X_HN] = 1.0
     else:
         x[X_HN] += 1.0
-    d1, d2, d3 = x[X_HD], x[X_HD + 1], x[X_HD + 2]
-    new = _segment(pp, ts - pp[PP_C] * (dgear * x3 - x5))  # of the spring's torque f(delta)
-    if new != seg:
-        dk = pp[PP_K1 + new] - k
-        fm = dk * pp[PP_INV_JM]
-        fl = 0.0 if clamped else dk * pp[PP_INV_JL]
-        gm, m1, m2, m3 = gm + fm * d, m1 + fm * d1, m2 + fm * d2, m3 + fm * d3
-        gl, l1, l2, l3 = gl - fl * d, l1 - fl * d1, l2 - fl * d2, l3 - fl * d3
-        x[X_HSEG] = new
     # the history, the most recent first
     x[X_HGM], x[X_HGM + 1], x[X_HGM + 2], x[X_HGM + 3] = gm, m1, m2, m3
     x[X_HGL], x[X_HGL + 1], x[X_HGL + 2], x[X_HGL + 3] = gl, l1, l2, l3
-    x[X_HD], x[X_HD + 1], x[X_HD + 2], x[X_HD + 3] = d, d1, d2, d3
     return ready
