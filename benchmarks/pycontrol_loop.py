@@ -42,6 +42,7 @@ import numpy as np
 from hdtorque.plant.exponential import exponential_tables
 from hdtorque.plant.layout import (
     EXP_BA,
+    EXP_BAND,
     EXP_BU,
     EXP_HISTORY,
     EXP_SLIDING,
@@ -219,10 +220,11 @@ class PythonActuator:
         rate = dgear * wm - wl
         fs = ts - self.c * rate
         new_seg = self.segment(fs)
-        ahead = self.segment(fs + 2.0 * h * k * rate)
+        a = abs(fs)
+        band = 2.0 * h * abs(k * rate) + EXP_BAND
         out = list(x)
-        if (x[H] >= EXP_HISTORY and new_seg == seg and ahead == seg
-                and abs(v) >= EXP_SLIDING):
+        if (x[H] >= EXP_HISTORY and new_seg == seg and abs(v) >= EXP_SLIDING
+                and abs(a - self.t1) > band and abs(a - self.t2) > band):
             T = self.tables
             o = seg * EXP_STRIDE
             new = [T[o] * tm + T[o + 1] * dtm + T[o + EXP_BU] * u,

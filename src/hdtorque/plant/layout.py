@@ -18,7 +18,7 @@ __all__ = [
     "PP_CLAMP", "PP_NKE", "PP_KE_INTEGER", "PP_KE_TRIG", "PP_INV_JM", "PP_INV_JL", "PP_WE2",
     "PP_2ZW", "PP_INV_WS", "PP_KE_MMAX", "PP_NSEG", "PP_SEG", "N_PP_FIXED", "MAX_KE",
     "KE_DENSE_MAX", "X_TM", "X_DTM", "X_THM", "X_WM", "X_THL", "X_WL", "N_X", "X_SAMPLE",
-    "PP_EXP", "PP_EXP_H", "EXP_ORDER", "EXP_HISTORY", "EXP_SLIDING", "EXP_E", "EXP_BU",
+    "PP_EXP", "PP_EXP_H", "EXP_ORDER", "EXP_HISTORY", "EXP_SLIDING", "EXP_BAND", "EXP_E", "EXP_BU",
     "EXP_BA", "EXP_W",
     "EXP_STRIDE", "X_HN", "X_HSEG", "X_HGM", "X_HGL",
 ]
@@ -114,6 +114,7 @@ N_XS = X_HGL + 4  # length of a plant program's state x
 # load accelerations (6 + 6)
 EXP_ORDER = 5       # the Adams-Bashforth order (the kernel is written out for 5)
 EXP_HISTORY = EXP_ORDER - 1
+EXP_BAND = 0.05     # Nm: steps are RK4 within two steps' motion and this of a spring breakpoint
 EXP_SLIDING = 32.0  # below this |omega_m| / coulomb_speed (the friction's sigmoid) steps are RK4
 EXP_E = 0
 EXP_BU = 36

@@ -29,6 +29,7 @@ import numpy as np
 from .._jit import HOT
 from .layout import (
     EXP_BA,
+    EXP_BAND,
     EXP_BU,
     EXP_E,
     EXP_HISTORY,
@@ -463,8 +464,8 @@ def _exponential_step(pp, x, u, acc, h, ts, dgear, sl):
     The split's stiffness segment is the spring's at the step before (``x[X_HSEG]``: known at
     the step's start, so that the linear part's products start before the sensor read ends).
     A polynomial through the kink of the spring would be wrong for several steps, so near a
-    breakpoint the steps are RK4 (one-step, as accurate as RK4 is there): the step whose
-    linear prediction of the spring's torque two steps ahead is on another segment, and,
+    breakpoint the steps are RK4 (one-step, as accurate as RK4 is there): while the spring's
+    torque is within what it moves by in two steps (and ``EXP_BAND``) of a breakpoint, and,
     when the spring has changed segment, the ``EXP_HISTORY`` steps after, while the history
     restarts in the new split from the current point (moved to it: g' = g + (A_s - A_s') x).
     Likewise while the motor turns slower than ``EXP_SLIDING`` times the Coulomb smoothing
@@ -486,9 +487,10 @@ def _exponential_step(pp, x, u, acc, h, ts, dgear, sl):
     rate = dgear * x3 - x5  # the twist's rate
     fs = ts - pp[PP_C] * rate  # the spring's torque f(delta)
     new = _segment(pp, fs)
-    ahead = _segment(pp, fs + 2.0 * h * k * rate)
-    ready = (x[X_HN] >= EXP_HISTORY and new == seg and ahead == seg
-             and abs(v) >= EXP_SLIDING)
+    a = abs(fs)
+    band = 2.0 * h * abs(k * rate) + EXP_BAND  # what f moves by in two steps, and a margin
+    ready = (x[X_HN] >= EXP_HISTORY and new == seg and abs(v) >= EXP_SLIDING
+             and abs(a - pp[PP_T1]) > band and abs(a - pp[PP_T2]) > band)
     if ready:
         o = int(pp[PP_EXP]) + seg * EXP_STRIDE
         # the drive electronics: decoupled, no nonlinear term
