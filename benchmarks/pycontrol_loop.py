@@ -223,7 +223,8 @@ class PythonActuator:
         a = abs(fs)
         band = 2.0 * h * abs(k * rate) + EXP_BAND
         out = list(x)
-        if (x[H] >= EXP_HISTORY and new_seg == seg and abs(v) >= EXP_SLIDING
+        sliding = abs(v) < EXP_SLIDING and self.tc > 0.0
+        if (x[H] >= EXP_HISTORY and new_seg == seg and not sliding
                 and abs(a - self.t1) > band and abs(a - self.t2) > band):
             T = self.tables
             o = seg * EXP_STRIDE

@@ -469,7 +469,7 @@ def _exponential_step(pp, x, u, acc, h, ts, dgear, sl):
     when the spring has changed segment, the ``EXP_HISTORY`` steps after, while the history
     restarts in the new split from the current point (moved to it: g' = g + (A_s - A_s') x).
     Likewise while the motor turns slower than ``EXP_SLIDING`` times the Coulomb smoothing
-    speed, where the friction's steep sigmoid is the kink (a clamped load).
+    speed, where Coulomb friction's steep sigmoid is the kink (a clamped load).
     Every input is read before the first store (the tables and the state are one memory to
     the compiler).
     """
@@ -489,7 +489,8 @@ def _exponential_step(pp, x, u, acc, h, ts, dgear, sl):
     new = _segment(pp, fs)
     a = abs(fs)
     band = 2.0 * h * abs(k * rate) + EXP_BAND  # what f moves by in two steps, and a margin
-    ready = (x[X_HN] >= EXP_HISTORY and new == seg and abs(v) >= EXP_SLIDING
+    sliding = abs(v) < EXP_SLIDING and pp[PP_TC] > 0.0
+    ready = (x[X_HN] >= EXP_HISTORY and new == seg and not sliding
              and abs(a - pp[PP_T1]) > band and abs(a - pp[PP_T2]) > band)
     if ready:
         o = int(pp[PP_EXP]) + seg * EXP_STRIDE
