@@ -114,7 +114,8 @@ def main(argv=None) -> int:
     summary = {
         "scenario": {"controller": "imc", "plant": "physical (no noise, no quantization)",
                      "reference": "quasi_constant", "initial_speed_rps": act.initial_speed_rps,
-                     "dt_s": dt, "substeps": act.params.substeps},
+                     "dt_s": dt, "integrator": act.params.integrator,
+                     "substeps": act.params.substeps},
         "agreement": {"samples": int(n), "sim_time_s": sim_s, "max_abs_y_nm": scale,
                       "rel_err_y": err_y,
                       "rel_err_u": err_u, "rel_err_r": err_r, "tolerance": TOLERANCE,
