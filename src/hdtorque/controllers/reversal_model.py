@@ -99,14 +99,13 @@ def reversal_model(orders, dt: float, *, actuator=None, speeds_rps=REV_SPEEDS_RP
 @functools.lru_cache(maxsize=32)
 def _cached(orders, dt, actuator, speeds_rps):
     from ..lti.realize import discretize
-    from ..plant.physical import ActuatorParams
-    from .pc_loop_gain import LoadOperatingPoints, loop_plants
+    from ..plant.physical import ActuatorParams, PhysicalActuator
 
     params = actuator or ActuatorParams()
     sp = np.asarray(speeds_rps, float)
-    ops = LoadOperatingPoints("clamped", (_LINEAR_TORQUE,), (0.0,), float(sp[len(sp) // 2]),
-                              (float(sp[0]), float(sp[-1])))
-    plant = loop_plants(params, ops)[0]
+    plant = PhysicalActuator(params).linear_model(
+        operating_torque=_LINEAR_TORQUE, operating_speed_rps=float(sp[len(sp) // 2]),
+        load="clamped", load_angle=0.0)
     pd = discretize(plant, dt, method="zoh", name="P")
     m0, p0 = (_wstar(plant, pd, params, orders, sp, s, 0.0, dt) for s in (-1.0, 1.0))
     m1, p1 = (_wstar(plant, pd, params, orders, sp, s, 1.0, dt) for s in (-1.0, 1.0))
