@@ -281,3 +281,46 @@ def test_sigkill_while_saving_leaves_a_loadable_file(designs, tmp_path):
         assert np.array_equal(got, _expected(i, template))
     # some kills landed inside a write: their temporary files are left, the target is whole
     assert [p for p in os.listdir(tmp_path) if p.endswith(".tmp")]
+
+
+@pytest.mark.parametrize("kind", ["dob-rlc-memory", "dob-rlc-pc"])
+def test_a_file_saved_before_the_reversal_model_loads(designs, tmp_path, kind):
+    """A file of session 6 (no steady speed, ``gains`` without the reversal model) loads: the
+    model predicts a store at a first reversal, it gives no learned value its meaning."""
+    ctrl = _learned(designs[kind])
+    p = ctrl.save(tmp_path / "old.npz")
+    pi = ctrl.program.ints
+    n_model = int(layout.len_rev_speeds.py_func(pi) + layout.len_rev_model.py_func(pi))
+    assert n_model > 0
+    pf = ctrl.program.floats  # the gains as session 6 wrote them: the floats' tail, no model
+    old = np.concatenate([[pf[layout.P_GAIN], pf[layout.P_LEAK], float(pi[layout.I_LEAD])],
+                          pf[int(layout.off_gain_speeds.py_func(pi)):pf.size - n_model]])
+    with np.load(p) as f:
+        state = f["state"].copy()
+    state[layout.S_STEADY_SPEED] = 0.0
+    _rewrite(p, state=state, gains=old)
+    other = designs[kind].controller()
+    other.load(p)
+    assert np.array_equal(other.learned_state(), state)
+
+
+@pytest.mark.parametrize("bad", [-1.0, 1e6])
+def test_steady_speed_out_of_range(designs, tmp_path, bad):
+    ctrl = _learned(designs["dob-rlc-memory"])
+    p = ctrl.save(tmp_path / "v.npz")
+    with np.load(p) as f:
+        state = f["state"].copy()
+    state[layout.S_STEADY_SPEED] = bad
+    _rewrite(p, state=state)
+    _assert_refused(_learned(designs["dob-rlc-memory"], 0.1), p, "steady_speed", "rad/s")
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_steady_speed_non_finite(designs, tmp_path, bad):
+    ctrl = _learned(designs["dob-rlc-pc"])
+    p = ctrl.save(tmp_path / "v.npz")
+    with np.load(p) as f:
+        state = f["state"].copy()
+    state[layout.S_STEADY_SPEED] = bad
+    _rewrite(p, state=state)
+    _assert_refused(_learned(designs["dob-rlc-pc"], 0.1), p, "finite", "steady_speed")

@@ -6,7 +6,8 @@
 * ``format`` (``"hdtorque-learned-state"``) and ``version`` (2);
 * the design's fingerprint: ``kind``, ``dt``, ``orders``, ``q_do`` (the
   discrete realization of Q_do, eq. (6)), ``gains`` (learning-gain table,
-  gain, leakage and the memory forms' alpha kernel), ``table_cells``,
+  gain, leakage and the memory forms' alpha kernel; not the reversal model,
+  :mod:`.reversal_model`), ``table_cells``,
   ``map_bins``, ``map_range`` and ``bound`` (largest learned component, Nm);
 * ``state``, the learning state array.
 
@@ -106,7 +107,9 @@ def fingerprint(program) -> dict:
     else:
         q_do = np.zeros(0)
     pf, pi = program.floats, program.ints
-    tail = pf[int(L.off_gain_speeds.py_func(pi)):]  # gain table, then the alpha kernel
+    # gain table, then the alpha kernel (up to the reversal model: it predicts a store at a
+    # first reversal and gives none its meaning; files saved before it load)
+    tail = pf[int(L.off_gain_speeds.py_func(pi)):int(L.off_rev_speeds.py_func(pi))]
     gains = np.concatenate([[pf[L.P_GAIN], pf[L.P_LEAK], float(pi[L.I_LEAD])], tail])
     return {"kind": str(program.name), "dt": np.float64(program.dt),
             "orders": np.asarray(program.orders, float), "q_do": q_do, "gains": gains,
@@ -192,7 +195,8 @@ def load(controller, path) -> None:
     DataError
         See :func:`read`; a fingerprint field that differs from the
         controller's design, a state of the wrong shape or dtype, a
-        non-finite entry, a learned component beyond the bound.
+        non-finite entry, a learned component beyond the bound, a table direction
+        or a steady revolution's speed (``S_STEADY_SPEED``) out of range.
     """
     data = read(path)
     where = repr(str(resolve_path(path)))
@@ -299,6 +303,13 @@ def _check_bounds(where, state, program) -> None:
         if float(state[L.S_TABLE_DIR]) not in (-2.0, -1.0, 0.0, 1.0, 2.0):
             raise DataError(f"{where}: {_entry(program, L.S_TABLE_DIR)} must be -2, -1, 0, 1 "
                             f"or 2, got {float(state[L.S_TABLE_DIR]):g}")
+        # a revolution's |mean speed|: 0 (none kept, or a file saved before it) up to the
+        # fastest the guard lets through (P_MAX_DQ per sample)
+        fastest = pf[L.P_MAX_DQ] / pf[L.P_DT] if pf[L.P_MAX_DQ] > 0.0 else np.inf
+        speed = float(state[L.S_STEADY_SPEED])
+        if not 0.0 <= speed <= fastest:
+            raise DataError(f"{where}: {_entry(program, L.S_STEADY_SPEED)} must be within 0 and "
+                            f"{fastest:.6g} rad/s, got {speed:g}")
     for name in ("table", "table_other", "table_steady"):  # both directions' tables
         toff, n = _block(name, pi)
         if not n:
