@@ -115,3 +115,95 @@ def test_no_steady_speed_is_the_mirror():
     off = layout.off_table(prog.ints)
     assert np.allclose(s[off:off + steady.size], steady - 2 * steady.mean(), rtol=0.0,
                        atol=1e-12)
+
+
+def _with_model(prog, b0, a0=1.0):
+    """``prog``'s floats with every (speed, order) of its model ``a0 / b0`` (no torque terms)."""
+    pf, ints = prog.floats.copy(), prog.ints
+    raw = pf[layout.off_rev_model(ints):][:layout.len_rev_model(ints)].reshape(-1, 4, 2)
+    raw[:] = 0.0
+    raw[:, 0, 0] = a0
+    raw[:, 2, 0] = b0
+    return pf
+
+
+@pytest.mark.parametrize("to_back", [True, False])
+@pytest.mark.parametrize("b0", [1e-160, 1e-300, 1e3])
+def test_a_ratio_beyond_the_model_is_the_mirror(to_back, b0):
+    """Near a zero of w*_+ (or of conj(w*_-): the inverse) the ratio (1e160 or an overflow to
+    inf, 1e-3) is outside REV_MAX_RATIO: the other direction's weights are this one's, finite,
+    never pushed to the bound by a huge ratio (nor the table's bins to its clamp)."""
+    prog = _program("dob-rlc-pc")
+    pf = _with_model(prog, b0)
+    have = 1.0 if to_back else -1.0
+    s, steady = _state(prog, have, "weights")
+    kernels._weights_direction(pf, prog.ints, s, -have)
+    w = layout.off_weights(prog.ints)
+    assert np.array_equal(s[w:w + steady.size], steady)
+    tprog = _program("dob-rlc-memory")
+    s, steady = _state(tprog, have, "table")
+    kernels._table_direction(_with_model(tprog, b0), tprog.ints, s, -have)
+    off = layout.off_table(tprog.ints)
+    assert np.allclose(s[off:off + steady.size], steady - 2 * steady.mean(), rtol=0.0,
+                       atol=1e-12)
+
+
+def test_a_ratio_within_the_model_is_applied():
+    """The guard's counterpart: a ratio of 7.9 (within REV_MAX_RATIO) is applied."""
+    prog = _program("dob-rlc-pc")
+    s, steady = _state(prog, 1.0, "weights")
+    kernels._weights_direction(_with_model(prog, 1.0 / 7.9), prog.ints, s, -1.0)
+    w = layout.off_weights(prog.ints)
+    assert np.allclose(s[w:w + steady.size], 7.9 * steady, rtol=1e-12, atol=0.0)
+
+
+def test_the_predicted_store_stays_within_the_bound():
+    """A ratio of magnitude 1.56 (order 1, 8 rev/s, 10 Nm) applied to weights at 0.9 of the bound
+    would put them at 1.4 x the bound: each pair is scaled back to it (and a table's cells are
+    clamped to it)."""
+    prog = _program("dob-rlc-pc")
+    wmax = prog.floats[layout.P_WMAX]
+    s, _ = _state(prog, 1.0, "weights")
+    s[layout.S_STEADY_SPEED] = 2 * math.pi * 8.0
+    s[layout.S_VALID_R] = 10.0
+    st = layout.off_weights_steady(prog.ints)
+    n = layout.len_weights_steady(prog.ints)
+    s[st:st + n] = 0.9 * wmax / math.sqrt(2.0)
+    kernels._weights_direction(prog.floats, prog.ints, s, -1.0)
+    w = layout.off_weights(prog.ints)
+    mag = np.hypot(s[w:w + n:2], s[w + 1:w + n:2])
+    assert np.all(mag <= wmax * (1 + 1e-12)), mag
+    assert mag[0] == pytest.approx(wmax, rel=1e-12)  # order 1 grew to the bound, scaled back
+    tprog = _program("dob-rlc-memory")
+    twmax = tprog.floats[layout.P_WMAX]
+    s, _ = _state(tprog, 1.0, "table")
+    s[layout.S_STEADY_SPEED] = 2 * math.pi * 8.0
+    s[layout.S_VALID_R] = 10.0
+    st = layout.off_table_steady(tprog.ints)
+    n = layout.len_table_steady(tprog.ints)
+    s[st:st + n] = 0.9 * twmax * np.cos(2 * math.pi * (np.arange(n) + 0.5) / n)
+    kernels._table_direction(tprog.floats, tprog.ints, s, -1.0)
+    off = layout.off_table(tprog.ints)
+    assert np.max(np.abs(s[off:off + n])) == twmax  # the order 1 grown beyond, clamped
+
+
+@pytest.mark.parametrize("name, kw, model", [
+    ("dob-rlc-pc", {"orders": (1.0, 2.0, 4.0)}, ((5.0, 6.0), (2, 2))),  # 2 orders for 3
+    ("dob-rlc-memory", {"n_grid": 8}, ((5.0, 6.0), (2, 4))),  # order 4 is the Nyquist bin
+    ("dob-rlc-memory", {"n_grid": 8}, ((6.0, 5.0), (2, 3))),  # not increasing
+    ("dob-rlc-memory", {"n_grid": 8}, ((0.0, 5.0), (2, 3))),  # a speed of 0
+    ("dob-rlc-memory", {"n_grid": 8}, ((5.0, math.nan), (2, 3))),
+    ("dob-rlc-memory", {"n_grid": 8}, ((5.0, 6.0), (2,))),  # not (speeds, orders, 4)
+])
+def test_a_model_that_does_not_fit_the_store_is_refused(name, kw, model):
+    speeds, shape = model
+    m = np.ones((*shape, 4), complex) if len(shape) == 2 else np.ones(shape, complex)
+    with pytest.raises(ParameterError, match="reversal"):
+        build_program(name, [], DT, reversal=(np.asarray(speeds), m), **kw)
+
+
+def test_a_non_finite_model_is_refused():
+    m = np.ones((2, 3, 4), complex)
+    m[1, 2, 3] = complex(math.inf, 0.0)
+    with pytest.raises(ParameterError, match="reversal model must be finite"):
+        build_program("dob-rlc-memory", [], DT, n_grid=8, reversal=(np.array([5.0, 6.0]), m))

@@ -218,7 +218,8 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
         (``dob-rlc-pc``, :mod:`.gain_est_kernel`); its bins span ``map_range``.
     reversal : (speeds, model), optional
         The reversal model (:func:`.reversal_model.reversal_model`: |speed| grid, rad/s,
-        and per (speed, order) ``a0, a1, b0, b1``) of a store kept per direction of
+        increasing, and per (speed, order) ``a0, a1, b0, b1``, finite) of a store kept
+        per direction of
         rotation, updated per revolution: at a first reversal the other direction's
         store is predicted from it. Default: none (that store starts as the mirror).
     """
@@ -260,13 +261,21 @@ def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=
     if reversal is not None:
         rev_speeds = np.asarray(reversal[0], float)
         rev_model = np.asarray(reversal[1], complex)
-        n_orders = nord if stages.store == "fourier" else rev_model.shape[1]
+        n_orders = nord if stages.store == "fourier" else (
+            rev_model.shape[1] if rev_model.ndim == 3 else -1)
         if (not stages.per_direction or stages.continuous or rev_speeds.ndim != 1
                 or rev_model.shape != (rev_speeds.size, n_orders, 4)
                 or (stages.store == "table" and 2 * (n_orders + 1) > n_grid)):
             raise ParameterError(f"reversal must be a model of a per-direction store updated "
                                  f"per revolution, (speeds, model of shape (speeds, orders, 4)), "
                                  f"got {rev_speeds.shape} and {rev_model.shape} for {name}")
+        if not (np.all(np.isfinite(rev_speeds)) and np.all(rev_speeds > 0.0)
+                and np.all(np.diff(rev_speeds) > 0.0)):
+            raise ParameterError(f"reversal speeds must be finite, > 0 and increasing, got "
+                                 f"{rev_speeds}")
+        if not np.all(np.isfinite(rev_model)):
+            raise ParameterError(f"reversal model must be finite, got "
+                                 f"{np.count_nonzero(~np.isfinite(rev_model))} non-finite values")
         ints[layout.I_NREV] = rev_speeds.size
         ints[layout.I_NRORD] = rev_model.shape[1]
     fixed = np.zeros(N_FIXED_FLOATS)

@@ -7,7 +7,9 @@ The model (:mod:`.reversal_model`) gives per (|speed|, order) the ratio
 (``S_STEADY_SPEED``) and the last valid reference (``S_VALID_R``), interpolated
 linearly in |speed| (held beyond the grid). A table's orders 1..``NRORD`` are
 its discrete Fourier bins over the cells; its other bins and its mean keep the
-mirror's rule (the mean negated).
+mirror's rule (the mean negated). A ratio whose magnitude is beyond
+:data:`REV_MAX_RATIO` or below its inverse (near a zero of ``a0 + tau a1`` or
+``b0 + tau b1``; non-finite) is the mirror's, 1.
 """
 
 import math
@@ -30,9 +32,14 @@ from .layout import (
     off_weights_steady,
 )
 
-__all__ = ["reversal_ratio", "predict_table", "predict_weights"]
+__all__ = ["REV_MAX_RATIO", "reversal_ratio", "predict_table", "predict_weights"]
 
 TWO_PI = 2.0 * math.pi
+#: Largest |ratio| (and 1 / the smallest) the prediction applies (beyond: the mirror, 1). On
+#: the built-in actuator |ratio| and its inverse stay within 4.02 over the model's grid at every
+#: reference the guard lets through (|r| <= max_measurement_nm, 120 Nm; 1.59 at 10 Nm); a larger
+#: one comes from a reference near a zero of conj(w*_-) or w*_+, where the model predicts nothing
+REV_MAX_RATIO = 8.0
 
 
 @nb.njit(cache=True, inline="always")
@@ -71,7 +78,12 @@ def reversal_ratio(pf, pi, s, j, to_back):
     den = dr * dr + di * di
     if not (den > 0.0):  # (a model of zeros: the mirror)
         return 1.0, 0.0
-    return (nr * dr + ni * di) / den, (ni * dr - nr * di) / den
+    rr = (nr * dr + ni * di) / den
+    ri = (ni * dr - nr * di) / den
+    mag2 = rr * rr + ri * ri
+    if not (REV_MAX_RATIO ** -2 <= mag2 <= REV_MAX_RATIO ** 2):  # (NaN, inf too): the mirror
+        return 1.0, 0.0
+    return rr, ri
 
 
 @nb.njit(**COLD)  # once per reversal

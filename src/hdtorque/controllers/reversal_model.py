@@ -115,10 +115,17 @@ def _cached(orders, dt, actuator, speeds_rps):
 
 
 def reversal_ratio(speeds, model, speed: float, torque: float) -> np.ndarray:
-    """``c_- / c_+`` per order at |speed| (rad/s) and ``torque`` (Nm), as the kernel has it."""
+    """``c_- / c_+`` per order at |speed| (rad/s) and ``torque`` (Nm), as the kernel has it
+    (:func:`.reversal_kernel.reversal_ratio`: 1, the mirror, where its magnitude is beyond
+    :data:`.reversal_kernel.REV_MAX_RATIO` or below its inverse, or not finite)."""
+    from .reversal_kernel import REV_MAX_RATIO
+
     sp = np.asarray(speeds, float)
     parts = [np.interp(abs(speed), sp, model[:, j, k].real)
              + 1j * np.interp(abs(speed), sp, model[:, j, k].imag)
              for j in range(model.shape[1]) for k in range(4)]
     a0, a1, b0, b1 = np.asarray(parts).reshape(model.shape[1], 4).T
-    return (a0 + torque * a1) / (b0 + torque * b1)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        r = (a0 + torque * a1) / (b0 + torque * b1)
+    ok = (np.abs(r) <= REV_MAX_RATIO) & (np.abs(r) >= 1.0 / REV_MAX_RATIO)
+    return np.where(ok, r, 1.0 + 0.0j)

@@ -1278,9 +1278,18 @@ static int hdt__kept_steady(hdt_controller *c, hdt_real speed, hdt_real prev)
 #endif
 
 #if HDT_SAFE_RUNTIME && HDT_NREV > 0
-/* reversal_kernel.py: reversal_ratio. The ratio of order j (index) from this direction's store
- * to the other's, (a0 + tau a1) / (b0 + tau b1) turning forward (to_back), its inverse turning
- * back, at S_STEADY_SPEED (linear in |speed|, held beyond the grid) and tau = S_VALID_R. */
+#if HDT__FOURIER && HDT_NRORD != HDT_NORD
+#error "the reversal model of a Fourier store covers its learned orders (HDT_NRORD == HDT_NORD)"
+#endif
+#if HDT__TABLE && 2 * (HDT_NRORD + 1) > HDT_NGRID
+#error "the reversal model of a table covers bins below its Nyquist bin (2 (HDT_NRORD + 1) <= HDT_NGRID)"
+#endif
+/* reversal_kernel.py: REV_MAX_RATIO, reversal_ratio. The ratio of order j (index) from this
+ * direction's store to the other's, (a0 + tau a1) / (b0 + tau b1) turning forward (to_back), its
+ * inverse turning back, at S_STEADY_SPEED (linear in |speed|, held beyond the grid) and
+ * tau = S_VALID_R; of a magnitude beyond HDT__REV_MAX_RATIO or below its inverse (or not
+ * finite) the mirror's, 1. */
+#define HDT__REV_MAX_RATIO R(8.0)
 static hdt_real hdt__rev_lerp(int lo, int hi, int i, hdt_real frac)
 {
     return (R(1.0) - frac) * PF[lo + i] + frac * PF[hi + i];
@@ -1330,6 +1339,12 @@ static void hdt__reversal_ratio(const hdt_controller *c, int j, int to_back, hdt
     }
     *rr = (nr * dr + ni * di) / den;
     *ri = (ni * dr - nr * di) / den;
+    t = *rr * *rr + *ri * *ri;
+    if (!(t <= HDT__REV_MAX_RATIO * HDT__REV_MAX_RATIO
+          && t * HDT__REV_MAX_RATIO * HDT__REV_MAX_RATIO >= R(1.0))) { /* NaN, inf too */
+        *rr = R(1.0);
+        *ri = R(0.0);
+    }
 }
 #endif
 
