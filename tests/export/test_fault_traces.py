@@ -171,3 +171,40 @@ def test_reversal_back_to_back(kind, c_controller):
     _, counters, rel = assert_same(ctrl, c_controller(kind), r, y, q)
     print(f"REVERSAL {kind} max|du|/max|u|={rel:.3e} counters={counters}")
     assert abs(ctrl._s[layout.S_TABLE_DIR]) == 2.0  # the tables were exchanged
+
+
+@pytest.mark.parametrize("kind", ["dob-rlc-memory", "dob-rlc-pc"])
+def test_reversal_beyond_the_model_back_to_back(kind, tmp_path):
+    """A reversal model whose ratio is 1e6 at every point (``b0`` 1e-6, a near-zero w*_+): C
+    and Python both fall back to the mirror (reversal_kernel.REV_MAX_RATIO) and agree, the
+    commands those of the program without a model bit for bit; the store in use after the turn
+    is within the bound."""
+    import dataclasses
+
+    prog = program_of(kind)
+    pf, pi = prog.floats.copy(), prog.ints
+    raw = pf[layout.off_rev_model(pi):][:layout.len_rev_model(pi)].reshape(-1, 4, 2)
+    raw[:] = 0.0
+    raw[:, 0, 0] = 1.0
+    raw[:, 2, 0] = 1e-6
+    prog = dataclasses.replace(prog, floats=pf)
+    r, y, q = golden_trace(kind, "quasi-constant")
+    k = 2 * q.size // 3
+    q = q.copy()
+    q[k:] = 2 * q[k] - q[k:]
+    write_c(prog, tmp_path)
+    lib = compile_shared([tmp_path / f for f in LIBRARY_FILES], tmp_path / "libhdt.so",
+                         compiler=COMPILERS[0], flags=STRICT_FLAGS)
+    ctrl = Controller(prog)
+    assert_same(ctrl, CController(lib, "double"), r, y, q)
+    assert abs(ctrl._s[layout.S_TABLE_DIR]) == 2.0 and ctrl._s[layout.S_STEADY_SPEED] > 0.0
+    ints = pi.copy()  # the same program without its model: the mirror, bit for bit
+    ints[layout.I_NREV] = 0
+    ints[layout.I_NRORD] = 0
+    u_mirror, _ = python_run(Controller(dataclasses.replace(prog, ints=ints)), r, y, q)
+    u, _ = python_run(Controller(prog), r, y, q)
+    np.testing.assert_array_equal(u, u_mirror)
+    block = "table" if kind == "dob-rlc-memory" else "weights"
+    off = getattr(layout, f"off_{block}")(pi)
+    store = ctrl._s[off:off + getattr(layout, f"len_{block}")(pi)]
+    assert np.all(np.abs(store) <= prog.floats[layout.P_WMAX])
