@@ -130,9 +130,9 @@ def _with_model(prog, b0, a0=1.0):
 @pytest.mark.parametrize("to_back", [True, False])
 @pytest.mark.parametrize("b0", [1e-160, 1e-300, 1e3])
 def test_a_ratio_beyond_the_model_is_the_mirror(to_back, b0):
-    """Near a zero of w*_+ (or of conj(w*_-): the inverse) the ratio (1e160 or an overflow to
-    inf, 1e-3) is outside REV_MAX_RATIO: the other direction's weights are this one's, finite,
-    never pushed to the bound by a huge ratio (nor the table's bins to its clamp)."""
+    """Near a zero of w*_+ (or of conj(w*_-): the inverse) the ratio (1e160; 1e-300: |b|^2
+    underflows to 0; 1e-3) is outside REV_MAX_RATIO: the other direction's weights are this
+    one's, never pushed to the bound by a huge ratio (nor the table's bins to its clamp)."""
     prog = _program("dob-rlc-pc")
     pf = _with_model(prog, b0)
     have = 1.0 if to_back else -1.0
