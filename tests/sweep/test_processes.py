@@ -58,18 +58,20 @@ def test_scheduler_and_worker_processes(tmp_path):
 def test_kill_and_resume(tmp_path, address):
     out = tmp_path / "kr"
     parts_dir = out / "results.parquet"
-    cmd = [str(BIN / "hdtorque"), "sweep", "constant-speed", "-c", "dob-rlc", "--n", "10",
+    # killed after the first part file: its chunk holds half the cases, so the other half (10
+    # cases, several times the 50 ms poll even on a fast plant) is still running then
+    cmd = [str(BIN / "hdtorque"), "sweep", "constant-speed", "-c", "dob-rlc", "--n", "20",
            "--sample", "plant.stiffness_scale=uniform:0.9:1.1", "--last", "1",
            "--set", "scenario.revolutions=2", "--scheduler", address, "--out", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        _wait(lambda: len(list(parts_dir.glob("part-*.parquet"))) >= 2, 300, "two part files")
+        _wait(lambda: len(list(parts_dir.glob("part-*.parquet"))) >= 1, 300, "a part file")
     finally:
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
     first = {p.name for p in parts_dir.glob("part-*.parquet")}
     done = pd.concat([pd.read_parquet(parts_dir / p) for p in first])
-    assert 0 < done["case"].nunique() < 10, "the sweep must be killed mid-run"
+    assert 0 < done["case"].nunique() < 20, "the sweep must be killed mid-run"
     res = subprocess.run(cmd + ["--json"], capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr
     parts = {p.name for p in parts_dir.glob("part-*.parquet")}
@@ -77,6 +79,6 @@ def test_kill_and_resume(tmp_path, address):
     again = pd.concat([pd.read_parquet(parts_dir / p) for p in parts - first])
     assert set(again["case"]).isdisjoint(done["case"])  # only the missing cases ran
     rows = pd.read_parquet(parts_dir)
-    assert len(rows) == 20 and not rows.duplicated(["case", "controller"]).any()
-    assert sorted(rows["case"].unique()) == list(range(10))
+    assert len(rows) == 40 and not rows.duplicated(["case", "controller"]).any()
+    assert sorted(rows["case"].unique()) == list(range(20))
     assert not list(parts_dir.glob(".*"))  # no temporary file left behind
