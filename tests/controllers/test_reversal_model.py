@@ -207,3 +207,27 @@ def test_a_non_finite_model_is_refused():
     m[1, 2, 3] = complex(math.inf, 0.0)
     with pytest.raises(ParameterError, match="reversal model must be finite"):
         build_program("dob-rlc-memory", [], DT, n_grid=8, reversal=(np.array([5.0, 6.0]), m))
+
+
+def test_a_design_on_its_own_nominal_plant_keeps_the_mirror():
+    """The model comes from the actuator model the design assumes: a design on an identified
+    P_n without an actuator model has none (the mirror); with an ``actuator`` it is that
+    actuator's, and the built-in design's is the built-in actuator's."""
+    from hdtorque import paper
+    from hdtorque.plant.physical import ActuatorParams
+
+    def n_rev(design):
+        return int(design.program().ints[layout.I_NREV])
+
+    settings = ControllerSettings(name="dob-rlc-memory")
+    built_in = design_controller(settings)
+    own = design_controller(settings, nominal=paper.nominal_plant_zpk())
+    stiff = ActuatorParams().scaled(stiffness=1.3)
+    with_actuator = design_controller(settings, nominal=paper.nominal_plant_zpk(),
+                                      actuator=stiff)
+    assert n_rev(built_in) > 0 and n_rev(own) == 0 and n_rev(with_actuator) > 0
+    base = layout.off_rev_model(built_in.program().ints)
+    size = layout.len_rev_model(built_in.program().ints)
+    m_built_in = built_in.program().floats[base:base + size]
+    m_stiff = with_actuator.program().floats[base:base + size]
+    assert not np.array_equal(m_built_in, m_stiff)  # the model of the actuator given

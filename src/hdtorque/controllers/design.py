@@ -39,6 +39,13 @@ class ControllerDesign:
         |motor speed| grid of the learning-gain table, rad/s.
     gain : ndarray
         Complex learning gain per (speed, order); 1 for the paper's eq. (14).
+    actuator : ActuatorParams or None
+        The actuator model the design assumes (``design_controller(actuator=...)``); None:
+        the built-in one, which P_n of eq. (1) describes.
+    nominal_given : bool
+        Whether P_n is the caller's (an identified model) rather than eq. (1). Without an
+        ``actuator`` to go with it, nothing describes that actuator's kinematic-error path,
+        so the reversal model (:mod:`.reversal_model`) is left out: the mirror.
     """
 
     settings: ControllerSettings
@@ -46,6 +53,8 @@ class ControllerDesign:
     dob: DobDesign
     gain_speeds: np.ndarray
     gain: np.ndarray
+    actuator: object = None
+    nominal_given: bool = False
 
     @property
     def name(self) -> str:
@@ -129,7 +138,8 @@ def design_controller(settings: ControllerSettings | None = None, nominal=None,
                      method=s.method)
     speeds = np.zeros(1)
     gain = np.ones((1, len(kind.orders(s))), complex)
-    design = ControllerDesign(s, imc, dob, speeds, gain)
+    design = ControllerDesign(s, imc, dob, speeds, gain, actuator=actuator,
+                              nominal_given=nominal is not None)
     if kind.gain_table is not None and load is not None and s.name == "dob-rlc-pc":
         from .pc_loop_gain import design_on_load
 

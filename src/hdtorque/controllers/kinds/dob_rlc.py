@@ -16,7 +16,9 @@ def learner_program(design, **kw):
 
     A store kept per direction of rotation, updated per revolution from d_hat
     (dob-rlc-memory's table, dob-rlc-pc's weights), carries the reversal model of
-    its orders (:mod:`..reversal_model`; a table's: the kinematic error's orders).
+    its orders (:mod:`..reversal_model`; a table's: the kinematic error's orders), on
+    the actuator model the design assumes; a design on the caller's own P_n without an
+    actuator model keeps the mirror (nothing describes its kinematic-error path).
     rlc-error keeps the mirror: learning from the tracking error through its lead
     at a gain below 1 its table is not the cancellation value the model predicts
     (0.63 Nm rms left at 11.4 rev/s); predicted, its first reversal measured 0.77x
@@ -25,11 +27,12 @@ def learner_program(design, **kw):
     s = design.settings
     reals = [design.imc.k, design.imc.model, design.dob.q_do, design.dob.q_do_pinv]
     st = lookup(design.name).stages
-    if st.per_direction and not st.continuous and st.learns_from == "d_hat":
+    modelled = design.actuator is not None or not design.nominal_given
+    if st.per_direction and not st.continuous and st.learns_from == "d_hat" and modelled:
         orders = kw.get("orders", ())
         if st.store == "table":
             orders = range(1, min(TABLE_ORDERS, kw["n_grid"] // 2 - 1) + 1)
-        kw["reversal"] = reversal_model(tuple(orders), s.dt)
+        kw["reversal"] = reversal_model(tuple(orders), s.dt, actuator=design.actuator)
     return build_program(design.name, reals, s.dt, bound=s.max_feedforward_nm, leak=s.leak,
                          safety=Safety.from_settings(s), **kw)
 
