@@ -43,6 +43,7 @@ from .gain_est_kernel import (
     est_max_step,
     est_observe,
 )
+from .grid_kernel import bracket
 from .guard_kernel import guard_command, guard_inputs, guard_update
 from .layout import (
     F_K,
@@ -301,25 +302,13 @@ def _gain_at_speed(pf, pi, j, speed):
     """Complex learning gain of order j at |speed| (rad/s), interpolated in the table."""
     nord = pi[I_NORD]
     ns = pi[I_NSPEED]
-    so = off_gain_speeds(pi)
     ro = off_gain_re(pi)
     io = off_gain_im(pi)
-    sp = abs(speed)
-    if ns == 1 or sp <= pf[so]:
-        k = 0
-        frac = 0.0
-    elif sp >= pf[so + ns - 1]:
-        k = ns - 2
-        frac = 1.0
-    else:
-        k = 0
-        while pf[so + k + 1] < sp:
-            k += 1
-        frac = (sp - pf[so + k]) / (pf[so + k + 1] - pf[so + k])
     if ns == 1:
         return pf[ro + j], pf[io + j]
-    kre = (1 - frac) * pf[ro + k * nord + j] + frac * pf[ro + (k + 1) * nord + j]
-    kim = (1 - frac) * pf[io + k * nord + j] + frac * pf[io + (k + 1) * nord + j]
+    k, k1, frac = bracket(pf, off_gain_speeds(pi), ns, abs(speed))
+    kre = (1 - frac) * pf[ro + k * nord + j] + frac * pf[ro + k1 * nord + j]
+    kim = (1 - frac) * pf[io + k * nord + j] + frac * pf[io + k1 * nord + j]
     return kre, kim
 
 

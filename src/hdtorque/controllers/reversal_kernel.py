@@ -18,6 +18,7 @@ import numba as nb
 
 from .._jit import COLD
 from .bound_kernel import bound_pair, clamp
+from .grid_kernel import bracket
 from .layout import (
     I_NGRID,
     I_NORD,
@@ -51,21 +52,10 @@ def _lerp(pf, lo, hi, i, frac):
 def reversal_ratio(pf, pi, s, j, to_back):
     """``(re, im)`` of the ratio of order ``j`` (index) from this direction's store to the
     other's: ``c_- / c_+`` turning forward (``to_back``), its inverse turning back."""
-    ns = pi[I_NREV]
-    so = off_rev_speeds(pi)
     sp = s[S_STEADY_SPEED]
     if not (sp > 0.0):  # no steady revolution recorded (a state saved before the model): mirror
         return 1.0, 0.0
-    k = 0
-    frac = 0.0
-    if ns > 1 and sp >= pf[so + ns - 1]:
-        k = ns - 2
-        frac = 1.0
-    elif ns > 1 and sp > pf[so]:
-        while pf[so + k + 1] < sp:
-            k += 1
-        frac = (sp - pf[so + k]) / (pf[so + k + 1] - pf[so + k])
-    k1 = k + 1 if ns > 1 else k
+    k, k1, frac = bracket(pf, off_rev_speeds(pi), pi[I_NREV], sp)
     lo = off_rev_model(pi) + 8 * (k * pi[I_NRORD] + j)  # a0, a1, b0, b1 (re, im)
     hi = off_rev_model(pi) + 8 * (k1 * pi[I_NRORD] + j)
     tau = s[S_VALID_R]

@@ -721,36 +721,49 @@ static void hdt__supervise_continuous(hdt_controller *c)
 }
 #endif
 
+#if (HDT__FOURIER && HDT__PER_REVOLUTION) || (HDT_SAFE_RUNTIME && HDT_NREV > 0)
+/* grid_kernel.py: bracket. Interval [k, k1] and fraction of x in the increasing grid
+ * PF[off .. off + n - 1], clamped at its ends (k1 = k + 1; one point: k = k1 = 0, frac 0). */
+static void hdt__bracket(int off, int n, hdt_real x, int *k, int *k1, hdt_real *frac)
+{
+    int i = 0;
+    if (n == 1 || x <= PF[off]) {
+        *k = 0;
+        *k1 = n > 1 ? 1 : 0;
+        *frac = R(0.0);
+        return;
+    }
+    if (x >= PF[off + n - 1]) {
+        *k = n - 2;
+        *k1 = n - 1;
+        *frac = R(1.0);
+        return;
+    }
+    while (PF[off + i + 1] < x) {
+        ++i;
+    }
+    *k = i;
+    *k1 = i + 1;
+    *frac = (x - PF[off + i]) / (PF[off + i + 1] - PF[off + i]);
+}
+#endif
+
 #if HDT__FOURIER && HDT__PER_REVOLUTION
 static void hdt__gain_at_speed(int j, hdt_real speed, hdt_real *kre, hdt_real *kim)
 {
     const int ns = HDT_NSPEED;
-    const int so = HDT_OFF_GAIN_SPEEDS;
     const int ro = HDT_OFF_GAIN_RE;
     const int io = HDT_OFF_GAIN_IM;
-    hdt_real sp = HDT__FABS(speed);
     hdt_real frac;
-    int k;
-    if (ns == 1 || sp <= PF[so]) {
-        k = 0;
-        frac = R(0.0);
-    } else if (sp >= PF[so + ns - 1]) {
-        k = ns - 2;
-        frac = R(1.0);
-    } else {
-        k = 0;
-        while (PF[so + k + 1] < sp) {
-            ++k;
-        }
-        frac = (sp - PF[so + k]) / (PF[so + k + 1] - PF[so + k]);
-    }
+    int k, k1;
     if (ns == 1) {
         *kre = PF[ro + j];
         *kim = PF[io + j];
         return;
     }
-    *kre = (R(1.0) - frac) * PF[ro + k * HDT_NORD + j] + frac * PF[ro + (k + 1) * HDT_NORD + j];
-    *kim = (R(1.0) - frac) * PF[io + k * HDT_NORD + j] + frac * PF[io + (k + 1) * HDT_NORD + j];
+    hdt__bracket(HDT_OFF_GAIN_SPEEDS, ns, HDT__FABS(speed), &k, &k1, &frac);
+    *kre = (R(1.0) - frac) * PF[ro + k * HDT_NORD + j] + frac * PF[ro + k1 * HDT_NORD + j];
+    *kim = (R(1.0) - frac) * PF[io + k * HDT_NORD + j] + frac * PF[io + k1 * HDT_NORD + j];
 }
 
 /* CTFA over the angle, eq. (12). */
@@ -1298,29 +1311,17 @@ static hdt_real hdt__rev_lerp(int lo, int hi, int i, hdt_real frac)
 static void hdt__reversal_ratio(const hdt_controller *c, int j, int to_back, hdt_real *rr,
                                 hdt_real *ri)
 {
-    const int ns = HDT_NREV;
-    const int so = HDT_OFF_REV_SPEEDS;
     hdt_real sp = S[HDT_S_STEADY_SPEED];
-    hdt_real frac = R(0.0);
+    hdt_real frac;
     hdt_real tau = S[HDT_S_VALID_R];
     hdt_real nr, ni, dr, di, t, den;
-    int k = 0;
-    int k1, lo, hi;
+    int k, k1, lo, hi;
     if (!(sp > R(0.0))) { /* no steady revolution recorded (a state saved before the model) */
         *rr = R(1.0);
         *ri = R(0.0);
         return;
     }
-    if (ns > 1 && sp >= PF[so + ns - 1]) {
-        k = ns - 2;
-        frac = R(1.0);
-    } else if (ns > 1 && sp > PF[so]) {
-        while (PF[so + k + 1] < sp) {
-            ++k;
-        }
-        frac = (sp - PF[so + k]) / (PF[so + k + 1] - PF[so + k]);
-    }
-    k1 = ns > 1 ? k + 1 : k;
+    hdt__bracket(HDT_OFF_REV_SPEEDS, HDT_NREV, sp, &k, &k1, &frac);
     lo = HDT_OFF_REV_MODEL + 8 * (k * HDT_NRORD + j); /* a0, a1, b0, b1 (re, im) */
     hi = HDT_OFF_REV_MODEL + 8 * (k1 * HDT_NRORD + j);
     nr = hdt__rev_lerp(lo, hi, 0, frac) + tau * hdt__rev_lerp(lo, hi, 2, frac);
