@@ -15,12 +15,12 @@ from hdtorque.sweep import run_sweep
 BIN = Path(sys.executable).parent
 
 
-def _wait(pred, timeout, what):
+def _wait(pred, timeout, what, poll=0.05):
     t0 = time.monotonic()
     while not pred():
         if time.monotonic() - t0 > timeout:
             raise AssertionError(f"timed out waiting for {what}")
-        time.sleep(0.05)
+        time.sleep(poll)
 
 
 def test_scheduler_and_worker_processes(tmp_path):
@@ -55,20 +55,34 @@ def test_scheduler_and_worker_processes(tmp_path):
                     p.wait()
 
 
+def _worker_pids(address):
+    from distributed import Client
+
+    with Client(address, timeout="30s") as client:
+        return list(client.run(os.getpid).values())
+
+
 def test_kill_and_resume(tmp_path, address):
     out = tmp_path / "kr"
     parts_dir = out / "results.parquet"
-    # killed after the first part file: its chunk holds half the cases, so the other half (10
-    # cases, several times the 50 ms poll even on a fast plant) is still running then
     cmd = [str(BIN / "hdtorque"), "sweep", "constant-speed", "-c", "dob-rlc", "--n", "20",
            "--sample", "plant.stiffness_scale=uniform:0.9:1.1", "--last", "1",
-           "--set", "scenario.revolutions=2", "--scheduler", address, "--out", str(out)]
+           "--set", "scenario.revolutions=4", "--scheduler", address, "--out", str(out)]
+    # At the first part file the workers are frozen (SIGSTOP) before the sweep is killed, so
+    # that no chunk can finish in between: the first chunk holds a quarter of the cases, and
+    # the other chunks need several times the 10 ms poll. (Without the freeze, a sweep whose
+    # chunks all finished within one poll wrote every part before the kill.)
+    workers = _worker_pids(address)
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        _wait(lambda: len(list(parts_dir.glob("part-*.parquet"))) >= 1, 300, "a part file")
+        _wait(lambda: any(parts_dir.glob("part-*.parquet")), 300, "a part file", poll=0.01)
+        for pid in workers:
+            os.kill(pid, signal.SIGSTOP)
     finally:
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
+        for pid in workers:
+            os.kill(pid, signal.SIGCONT)
     first = {p.name for p in parts_dir.glob("part-*.parquet")}
     done = pd.concat([pd.read_parquet(parts_dir / p) for p in first])
     assert 0 < done["case"].nunique() < 20, "the sweep must be killed mid-run"
