@@ -9,7 +9,7 @@ A. the plant alone (``plant.kernel.run_open_loop`` under a constant command);
 B. the plant in closed loop with u = -0.001 y (a feedback of no cost);
 C. the plant and the IMC controller kernel (``feedback_output`` / ``_update``);
 D. C with the reference r = -35.4 sin(q_m / N) (``sim.core._reference_sq``);
-E. D with the per-revolution metrics (``sim.revolutions.revolution_step``);
+E. D with the per-revolution metrics (``sim.revolutions.revolution_record``, as the simulator);
 F. the simulator's loop (``hdtorque.simulate``, no trace).
 
 The loops run in turns, ``--repeats`` rounds; the best thread CPU time of
@@ -37,7 +37,7 @@ from hdtorque.plant.kernel import dac_write, plant_advance, plant_read, run_open
 from hdtorque.plant.physical_kernel import sincos_anchored
 from hdtorque.sim import simulate
 from hdtorque.sim.core import _reference_sq
-from hdtorque.sim.revolutions import metrics_state, revolution_step
+from hdtorque.sim.revolutions import metrics_state, revolution_record
 from hdtorque.sim.run import controller_arrays
 
 
@@ -62,7 +62,7 @@ def _closed(plant, ctrl, n, dt, rp, lp, part, macc, rows):
         else:
             u = -0.001 * y
         if part >= 4:
-            n_rows = revolution_step(macc, rows, n_rows, k, t, q, r - y)
+            n_rows = revolution_record(macc, rows, n_rows, k, q, r - y, dt)
         acc += y
         plant_advance(io, pf, A, B, C, D, order, X, x, tmp, dac_write(io, x, u), d, r, dt,
                       False)

@@ -69,7 +69,7 @@ from .layout import (
     STOP_REVOLUTIONS,
     STOP_VARIABLE_SPEED,
 )
-from .revolutions import revolution_step
+from .revolutions import revolution_record
 
 __all__ = ["reference", "run_loop", "linear_disturbance"]  # linear_disturbance: re-exported
 
@@ -238,7 +238,7 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
             out[CH_DHAT, k] = cwork[W_DHAT]
             out[CH_YTRUE, k] = y_true
             out[CH_LOAD_SPEED, k] = load_speed
-        n_rows = revolution_step(macc, rows, n_rows, k, t, q, r - y)
+        n_rows = revolution_record(macc, rows, n_rows, k, q, r - y, dt)
         if n_rows < 0:
             status = STATUS_ROWS_FULL
             k += 1
