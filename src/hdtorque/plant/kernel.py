@@ -13,9 +13,10 @@ Every loop (closed, open, the bench) calls the same four kernels:
 * :func:`dac_write`: the D/A converter (quantization, one-sample delay);
 * :func:`plant_advance`: one sample period with the command held.
 
-The sensor noise is numba's generator (MT19937 in the compiled thread),
-seeded by :func:`sensor_seed` from ``io[IO_SEED]``: a closed-loop run, an
-open-loop run and a bench with the same seed see the same noise sequence.
+The sensor noise is a ziggurat (:func:`hdtorque.plant.normal_kernel.standard_normal`)
+over numba's generator (MT19937 in the compiled thread), seeded by
+:func:`sensor_seed` from ``io[IO_SEED]``: a closed-loop run, an open-loop run
+and a bench with the same seed see the same noise sequence.
 """
 
 import math
@@ -42,6 +43,7 @@ from .layout import (
     PP_GEAR,
     X_HELD,
 )
+from .normal_kernel import standard_normal
 from .physical_kernel import physical_advance, physical_measure_cached, physical_motion
 
 __all__ = ["FASTMATH", "TWO_PI", "quantize", "linear_disturbance", "sensor_seed", "sensor_read",
@@ -91,11 +93,12 @@ def sensor_seed(io):
 def sensor_read(io, y_true):
     """Torque sensor: ``y_true`` plus noise, rounded to the resolution, Nm.
 
-    One normal draw per call when the noise is on, none otherwise.
+    One standard-normal draw per call when the noise is on (std ``io[IO_NOISE_STD]``,
+    Nm), none otherwise.
     """
     y = y_true
     if io[IO_NOISE_STD] > 0.0:
-        y += io[IO_NOISE_STD] * np.random.standard_normal()  # noqa: NPY002
+        y += io[IO_NOISE_STD] * standard_normal()
     res = io[IO_RESOLUTION]
     if res > 0.0:
         y = math.floor(y / res + 0.5) * res
