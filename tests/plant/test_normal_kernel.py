@@ -49,6 +49,14 @@ def test_mean_and_variance(draws):
     assert abs(draws.var() - 1.0) < 4.0 * math.sqrt(2.0 / N)
 
 
+@pytest.mark.parametrize("lag", [1, 2])
+def test_draws_and_their_squares_are_uncorrelated(draws, lag):
+    """White noise: no correlation of x, nor of x^2 (a rejection that leaks into the next
+    draw), between draws ``lag`` apart."""
+    for z in (draws, draws ** 2):
+        assert abs(np.corrcoef(z[:-lag], z[lag:])[0, 1]) < 4.0 / math.sqrt(N)
+
+
 def test_kolmogorov_smirnov_against_the_normal(draws):
     assert stats.kstest(draws, "norm").pvalue > 1e-3
 

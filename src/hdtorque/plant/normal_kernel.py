@@ -38,6 +38,8 @@ References
    Random Variables", Journal of Statistical Software 5(8), 2000.
 .. [2] J. A. Doornik, "An Improved Ziggurat Method to Generate Normal Random
    Samples", University of Oxford, 2005.
+.. [3] G. Marsaglia, "Generating a Variable from the Tail of the Normal
+   Distribution", Technometrics 6(1), 1964.
 """
 
 import math
@@ -47,6 +49,7 @@ import numpy as np
 from llvmlite import ir
 from numba.core import types
 from numba.core.extending import intrinsic
+from numba.cpython.randomimpl import get_next_int32, get_state_ptr  # numba's MT19937 in LLVM IR
 
 from .._jit import COLD, HOT
 
@@ -103,7 +106,6 @@ def _bits53(typingcontext):
     ``np.random.random()`` (``(a >> 5) * 2^26 + (b >> 6)``), generated inline: numba
     compiles ``np.random.random()`` as a function of its own and calls it.
     """
-    from numba.cpython.randomimpl import get_next_int32, get_state_ptr
 
     def codegen(context, builder, sig, args):
         state = get_state_ptr(context, builder, "np")
@@ -126,7 +128,7 @@ def _slow(k):
         x = j * _W[i]
         if j < _K[i]:
             break
-        if i == 0:  # the tail x > R (Marsaglia 1964)
+        if i == 0:  # the tail x > R: Marsaglia's method (1964, ref. [3])
             while True:
                 e1 = -math.log1p(-np.random.random()) / R  # noqa: NPY002 (numba's generator)
                 e2 = -math.log1p(-np.random.random())  # noqa: NPY002
@@ -154,7 +156,25 @@ def standard_normal():
 
 @nb.njit(cache=True)
 def standard_normal_fill(seed, out):
-    """Seed numba's generator with ``seed`` (< 0: do not seed) and fill ``out`` with draws."""
+    """Seed numba's generator with ``seed`` (< 0: do not seed) and fill ``out`` with draws.
+
+    Parameters
+    ----------
+    seed : int
+        Seed of numba's generator (as :func:`hdtorque.plant.kernel.sensor_seed`), or < 0
+        to go on with the generator's current state.
+    out : ndarray of float64, shape (n,)
+        Written with n standard-normal draws.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hdtorque.plant.normal_kernel import standard_normal_fill
+    >>> out = np.empty(100_000)
+    >>> standard_normal_fill(1, out)
+    >>> bool(abs(out.mean()) < 0.02 and abs(out.std() - 1.0) < 0.02)
+    True
+    """
     if seed >= 0:
         np.random.seed(seed)  # noqa: NPY002
     for n in range(out.shape[0]):
