@@ -46,10 +46,14 @@ import math
 
 import numba as nb
 import numpy as np
-from llvmlite import ir
-from numba.core import types
-from numba.core.extending import intrinsic
-from numba.cpython.randomimpl import get_next_int32, get_state_ptr  # numba's MT19937 in LLVM IR
+
+try:  # numba's MT19937 in LLVM IR (internal to numba: a numba without it takes the call below)
+    from llvmlite import ir
+    from numba.core import types
+    from numba.core.extending import intrinsic
+    from numba.cpython.randomimpl import get_next_int32, get_state_ptr
+except ImportError:  # pragma: no cover - another numba layout
+    intrinsic = None
 
 from .._jit import COLD, HOT
 
@@ -98,25 +102,31 @@ _K = np.floor(_X[1:] / _X[:N_LAYERS] * 2.0 ** _BITS).astype(np.int64)
 _F = np.exp(-0.5 * _X * _X)
 
 
-@intrinsic
-def _bits53(typingcontext):
-    """The 53-bit integer ``np.random.random() * 2^53`` of numba's next draw, as an int64.
+if intrinsic is not None:
+    @intrinsic
+    def _bits53(typingcontext):
+        """The 53-bit integer ``np.random.random() * 2^53`` of numba's next draw, as an int64.
 
-    The same two MT19937 words of numba's NumPy-state generator in the same order as
-    ``np.random.random()`` (``(a >> 5) * 2^26 + (b >> 6)``), generated inline: numba
-    compiles ``np.random.random()`` as a function of its own and calls it.
-    """
+        The same two MT19937 words of numba's NumPy-state generator in the same order as
+        ``np.random.random()`` (``(a >> 5) * 2^26 + (b >> 6)``), generated inline: numba
+        compiles ``np.random.random()`` as a function of its own and calls it.
+        """
 
-    def codegen(context, builder, sig, args):
-        state = get_state_ptr(context, builder, "np")
-        i64 = ir.IntType(64)
-        a = builder.zext(builder.lshr(get_next_int32(context, builder, state),
-                                      ir.Constant(ir.IntType(32), 5)), i64)
-        b = builder.zext(builder.lshr(get_next_int32(context, builder, state),
-                                      ir.Constant(ir.IntType(32), 6)), i64)
-        return builder.or_(builder.shl(a, ir.Constant(i64, 26)), b)
+        def codegen(context, builder, sig, args):
+            state = get_state_ptr(context, builder, "np")
+            i64 = ir.IntType(64)
+            a = builder.zext(builder.lshr(get_next_int32(context, builder, state),
+                                          ir.Constant(ir.IntType(32), 5)), i64)
+            b = builder.zext(builder.lshr(get_next_int32(context, builder, state),
+                                          ir.Constant(ir.IntType(32), 6)), i64)
+            return builder.or_(builder.shl(a, ir.Constant(i64, 26)), b)
 
-    return types.int64(), codegen
+        return types.int64(), codegen
+else:  # pragma: no cover - the same bits through numba's own (called) np.random.random()
+    @nb.njit(cache=True)
+    def _bits53():
+        """The 53-bit integer ``np.random.random() * 2^53`` of numba's next draw."""
+        return np.int64(np.random.random() * 9007199254740992.0)  # noqa: NPY002
 
 
 @nb.njit(**COLD)
