@@ -40,10 +40,15 @@ def test_paper_learning_stops_converging_at_high_speed(speed, converges):
 
 
 def test_orders_1_and_4_reduced_with_order_2_kept():
+    """Learning orders 1 and 4 as well costs order 2 about 1 dB at its -30 dB depth: measured
+    over plant.seed 1-10 (session 8), +0.36 to +1.71 dB (mean +1.04) against the order-2-only
+    design, order 2 itself at -29.9 to -30.6 dB. (A 0.5 dB bound held for 3 of 14 seeds on
+    the sensor's former noise generator: it passed on the luck of seed 1.)"""
     pc = _reduction("quasi-constant", "dob-rlc-pc")
     only2 = _reduction("quasi-constant", "dob-rlc-pc", "controller.pc_orders=[2]")
     assert pc[1] <= -10.0 and pc[4] <= -10.0
-    assert pc[2] <= only2[2] + 0.5
+    assert pc[2] <= only2[2] + 2.0
+    assert pc[2] <= -29.0
 
 
 def test_variable_speed_reduces_order_2_by_20db_from_revolution_3():

@@ -260,7 +260,8 @@ def guard_update(pf, s, work, y, q):
     s[S_GAP] = 0.0
     s[S_INVALID] = 0.0
     if s[S_HAVE_VALID] != 0.0 and flag != REHOMED:
-        s[S_VALID_DQ] = (work[W_Q] - s[S_VALID_Q]) / (gap + 1.0)
+        dq = work[W_Q] - s[S_VALID_Q]
+        s[S_VALID_DQ] = dq / (gap + 1.0) if gap != 0.0 else dq  # (no division per sample)
     else:
         s[S_VALID_DQ] = 0.0
     s[S_HAVE_VALID] = 1.0

@@ -27,7 +27,7 @@ import numpy as np
 from .._jit import ERROR_MODEL, FASTMATH
 from ..lti.kernels import bank_output, bank_update
 from .layout import (
-    IO_DAC_BITS,
+    IO_DAC_LSB,
     IO_DAC_RANGE,
     IO_DELAY,
     IO_KIND,
@@ -46,8 +46,8 @@ from .layout import (
 from .normal_kernel import standard_normal
 from .physical_kernel import physical_advance, physical_measure_cached, physical_motion
 
-__all__ = ["FASTMATH", "TWO_PI", "quantize", "linear_disturbance", "sensor_seed", "sensor_read",
-           "dac_write", "plant_read", "plant_advance", "plant_mean_speed",
+__all__ = ["FASTMATH", "TWO_PI", "quantize", "quantize_step", "linear_disturbance", "sensor_seed",
+           "sensor_read", "dac_write", "plant_read", "plant_advance", "plant_mean_speed",
            "bench_read", "bench_apply", "run_open_loop"]
 
 TWO_PI = 2.0 * math.pi
@@ -59,7 +59,13 @@ def quantize(u, bits, full_scale):
     """D/A quantization of ``u`` (Nm) to ``bits`` over +- ``full_scale`` (0 bits: ideal)."""
     if bits <= 0:
         return u
-    lsb = 2.0 * full_scale / (2.0 ** bits)
+    return quantize_step(u, 2.0 * full_scale / (2.0 ** bits), full_scale)
+
+
+# no fast math: as the D/A rounds
+@nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, forceinline=True)
+def quantize_step(u, lsb, full_scale):
+    """:func:`quantize` given its step ``lsb`` = 2 ``full_scale`` / 2^bits (> 0), Nm."""
     if u > full_scale - lsb:
         u = full_scale - lsb
     elif u < -full_scale:
@@ -112,7 +118,8 @@ def dac_write(io, x, u):
     With a one-sample computation delay the command applied is the one
     written at the previous sample (held in ``x[X_HELD]``).
     """
-    u_q = quantize(u, int(io[IO_DAC_BITS]), io[IO_DAC_RANGE])
+    lsb = io[IO_DAC_LSB]  # (the step computed once, in sensor_array)
+    u_q = quantize_step(u, lsb, io[IO_DAC_RANGE]) if lsb > 0.0 else u
     u_apply = x[X_HELD] if io[IO_DELAY] > 0.5 else u_q
     x[X_HELD] = u_q
     return u_apply

@@ -10,7 +10,7 @@
 __all__ = [
     "PLANT_LINEAR", "PLANT_PHYSICAL",
     "IO_NOISE_STD", "IO_RESOLUTION", "IO_DAC_BITS", "IO_DAC_RANGE", "IO_DELAY", "IO_SEED",
-    "IO_IDEAL_TRACKING", "IO_KIND", "N_IO",
+    "IO_IDEAL_TRACKING", "IO_KIND", "IO_DAC_LSB", "N_IO",
     "LP_Q0", "LP_SPEED", "LP_STEP", "LP_T_STEP", "LP_NHARM", "X_HELD", "X_SQ", "X_CQ", "X_QSC",
     "X_TS", "X_DGEAR", "X_MEASURED", "X_QA", "X_LA", "N_XS",
     "PP_GEAR", "PP_JM", "PP_JL", "PP_BM", "PP_TC", "PP_WS", "PP_C", "PP_WE", "PP_ZE",
@@ -35,7 +35,8 @@ IO_DELAY = 4         # samples of computation delay (0 or 1)
 IO_SEED = 5          # noise seed
 IO_IDEAL_TRACKING = 6  # 1: the sensed torque is forced to equal r (physical plant only)
 IO_KIND = 7          # PLANT_LINEAR or PLANT_PHYSICAL
-N_IO = 8
+IO_DAC_LSB = 8       # D/A step, Nm: 2 x range / 2^bits (0: ideal)
+N_IO = 9
 
 # linear plant: [q0, speed, step, t_step, n_harm, (order, amp, phase) * n_harm,
 #                n_sin, (amp, freq_hz, phase) * n_sin]

@@ -15,6 +15,7 @@ import numpy as np
 from ..lti.kernels import make_bank
 from .layout import (
     IO_DAC_BITS,
+    IO_DAC_LSB,
     IO_DAC_RANGE,
     IO_DELAY,
     IO_KIND,
@@ -42,6 +43,7 @@ def sensor_array(kind: int, *, noise: float = 0.0, resolution: float = 0.0, dac_
     io[IO_RESOLUTION] = resolution
     io[IO_DAC_BITS] = dac_bits
     io[IO_DAC_RANGE] = dac_range
+    io[IO_DAC_LSB] = 2.0 * dac_range / 2.0 ** dac_bits if dac_bits > 0 else 0.0  # as quantize
     io[IO_DELAY] = delay
     io[IO_SEED] = seed
     io[IO_KIND] = kind
