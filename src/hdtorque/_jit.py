@@ -9,7 +9,7 @@ the call costs nothing per sample, while inlining them into every loop cost
 compile time. :mod:`hdtorque._numba_cache` hashes this module with the kernels.
 """
 
-__all__ = ["FASTMATH", "ERROR_MODEL", "COLD", "HOT", "ONCE"]
+__all__ = ["FASTMATH", "ERROR_MODEL", "COLD", "HOT", "ONCE", "NONNEG"]
 
 #: LLVM fast-math flags of the loops: none. With contraction or reassociation LLVM may round
 #: the same inlined stage differently in ``step()``'s loop and in the simulator's (or the
@@ -36,3 +36,7 @@ HOT = {"cache": True, "_nrt": False, "fastmath": FASTMATH, "forceinline": True,
 #: cost a cold compile its own lowering, LLVM optimization, machine code and cache entry, for
 #: code only ever run inlined); it runs with its caller's flags.
 ONCE = {"cache": True, "inline": "always"}
+#: Mask of a runtime array offset that is never negative: numba wraps a negative index around
+#: (a compare and a conditional move per access, where the index is not a constant), and
+#: ``a[(o & NONNEG) + k]`` shows LLVM that ``o`` is not negative, so it drops that code.
+NONNEG = (1 << 62) - 1

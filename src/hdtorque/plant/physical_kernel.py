@@ -26,7 +26,7 @@ import math
 import numba as nb
 import numpy as np
 
-from .._jit import HOT
+from .._jit import HOT, NONNEG
 from .layout import (
     EXP_BA,
     EXP_BAND,
@@ -194,8 +194,9 @@ def kinematic_error_sc(pp, q, s1, c1):
         sk, ck = s1, c1  # sin(m q), cos(m q)
         for _ in range(mmax):
             # a sin(m q + phi) = sin(mq) a cos(phi) + cos(mq) a sin(phi), and its m-fold derivative
-            e += sk * pp[o] + ck * pp[o + 1]
-            de += ck * pp[o + 2] - sk * pp[o + 3]
+            t = o & NONNEG  # (no negative-index code on the four reads)
+            e += sk * pp[t] + ck * pp[t + 1]
+            de += ck * pp[t + 2] - sk * pp[t + 3]
             sk, ck = sk * c1 + ck * s1, ck * c1 - sk * s1
             o += 4
         return e, de
@@ -493,7 +494,7 @@ def _exponential_step(pp, x, u, acc, h, ts, dgear, sl):
     ready = (x[X_HN] >= EXP_HISTORY and new == seg and not sliding
              and abs(a - pp[PP_T1]) > band and abs(a - pp[PP_T2]) > band)
     if ready:
-        o = int(pp[PP_EXP]) + seg * EXP_STRIDE
+        o = (int(pp[PP_EXP]) + seg * EXP_STRIDE) & NONNEG  # (no negative-index code per read)
         # the drive electronics: decoupled, no nonlinear term
         r0 = pp[o] * x0 + pp[o + 1] * x1 + pp[o + EXP_BU] * u
         r1 = pp[o + 6] * x0 + pp[o + 7] * x1 + pp[o + EXP_BU + 1] * u

@@ -12,7 +12,7 @@ import math
 import numba as nb
 import numpy as np
 
-from .._jit import ERROR_MODEL, FASTMATH
+from .._jit import ERROR_MODEL, FASTMATH, NONNEG
 from ..controllers.kernels import controller_output, controller_update
 from ..controllers.layout import N_FIXED_STATES, W_DHAT, W_EVENT, W_UFF, W_URAW
 from ..plant.kernel import (
@@ -228,16 +228,17 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
                 k += 1
                 ended = True
                 break
-            out[CH_T, k] = t
-            out[CH_Q, k] = q
-            out[CH_SPEED, k] = speed
-            out[CH_R, k] = r
-            out[CH_Y, k] = y
-            out[CH_U, k] = u_apply
-            out[CH_UFF, k] = cwork[W_UFF]
-            out[CH_DHAT, k] = cwork[W_DHAT]
-            out[CH_YTRUE, k] = y_true
-            out[CH_LOAD_SPEED, k] = load_speed
+            kt = k & NONNEG  # (no negative-index code on the ten writes)
+            out[CH_T, kt] = t
+            out[CH_Q, kt] = q
+            out[CH_SPEED, kt] = speed
+            out[CH_R, kt] = r
+            out[CH_Y, kt] = y
+            out[CH_U, kt] = u_apply
+            out[CH_UFF, kt] = cwork[W_UFF]
+            out[CH_DHAT, kt] = cwork[W_DHAT]
+            out[CH_YTRUE, kt] = y_true
+            out[CH_LOAD_SPEED, kt] = load_speed
         n_rows = revolution_record(macc, rows, n_rows, k, q, r - y, dt)
         if n_rows < 0:
             status = STATUS_ROWS_FULL

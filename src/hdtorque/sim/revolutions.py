@@ -30,7 +30,7 @@ import math
 import numba as nb
 import numpy as np
 
-from .._jit import ERROR_MODEL
+from .._jit import ERROR_MODEL, NONNEG
 from ..plant.physical_kernel import sincos_near
 
 __all__ = ["FOLD_BUFFER", "FOLD_SPAN", "N_ROW_FIXED", "metrics_state", "revolution_fold",
@@ -161,8 +161,8 @@ def revolution_record(m, rows, n_rows, k, q, e, dt):
     """
     n = int(m[M_NB]) + 1
     b = _buffer(m)
-    m[b + n] = q
-    m[b + 1 + int(m[M_CAP]) + n] = e
+    m[(b + n) & NONNEG] = q
+    m[(b + 1 + int(m[M_CAP]) + n) & NONNEG] = e
     m[M_NB] = n
     if q >= m[M_LO] and q < m[M_HI] and n < m[M_CAP]:  # (NaN folds)
         return n_rows
