@@ -121,7 +121,8 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
     rp, stop : ndarray
         Reference and stop rule (:mod:`hdtorque.sim.layout`).
     out : ndarray
-        Trace (channels ``CH_*``, samples); zero columns: no trace.
+        Trace (samples, channels ``CH_*``: a sample's channels side by side, one cache line
+        written per sample); zero rows: no trace.
     weights_out : ndarray
         Learned state after each revolution (updates, n_weights).
     rows, macc : ndarray
@@ -165,7 +166,7 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
     mode = int(stop[ST_MODE])
     y_limit = stop[ST_Y_LIMIT]
     n_weights = int(stop[ST_N_WEIGHTS])
-    n_trace = out.shape[1]
+    n_trace = out.shape[0]
     feedthrough = pD[0]
     n_upd = int(lp[L_NUPD])
     n_rows = int(lp[L_NROWS])
@@ -229,16 +230,16 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
                 ended = True
                 break
             kt = k & NONNEG  # (no negative-index code on the ten writes)
-            out[CH_T, kt] = t
-            out[CH_Q, kt] = q
-            out[CH_SPEED, kt] = speed
-            out[CH_R, kt] = r
-            out[CH_Y, kt] = y
-            out[CH_U, kt] = u_apply
-            out[CH_UFF, kt] = cwork[W_UFF]
-            out[CH_DHAT, kt] = cwork[W_DHAT]
-            out[CH_YTRUE, kt] = y_true
-            out[CH_LOAD_SPEED, kt] = load_speed
+            out[kt, CH_T] = t
+            out[kt, CH_Q] = q
+            out[kt, CH_SPEED] = speed
+            out[kt, CH_R] = r
+            out[kt, CH_Y] = y
+            out[kt, CH_U] = u_apply
+            out[kt, CH_UFF] = cwork[W_UFF]
+            out[kt, CH_DHAT] = cwork[W_DHAT]
+            out[kt, CH_YTRUE] = y_true
+            out[kt, CH_LOAD_SPEED] = load_speed
         n_rows = revolution_record(macc, rows, n_rows, k, q, r - y, dt)
         if n_rows < 0:
             status = STATUS_ROWS_FULL

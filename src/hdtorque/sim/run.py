@@ -218,7 +218,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     while True:  # a buffer sized too small: grow it and run again (rare, deterministic)
         ctrl = controller_arrays(program)
         parr = pprog.arrays(ideal_tracking=ideal_tracking)
-        out = np.empty((N_CH, n_trace))
+        out = np.empty((n_trace, N_CH))
         weights = np.empty((n_revs + 2, max(1, program.n_weights)))
         rows = np.empty((n_revs, N_ROW_FIXED + N_ORDERS))
         macc = metrics_state(N_ORDERS)
@@ -249,7 +249,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
             n_revs *= 2
     signals = {}
     if trace:
-        o = out[:, :n]
+        o = out[:n].T  # (each channel copied out contiguous)
         signals = dict(t=o[CH_T].copy(), q_m=o[CH_Q].copy(), speed=o[CH_SPEED].copy(),
                        r=o[CH_R].copy(), y=o[CH_Y].copy(), u=o[CH_U].copy(),
                        u_ff=o[CH_UFF].copy(), d_hat=o[CH_DHAT].copy(), y_true=o[CH_YTRUE].copy(),
