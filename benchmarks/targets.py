@@ -8,9 +8,11 @@
    it depends less on what else the machine runs. The difference is taken
    within each round (the runs of one round follow each other, so the
    machine's drift between rounds cancels): the factor is that of the
-   median paired difference, with the range of the rounds' own factors; when
-   a round's difference is not positive, the difference is inside the
-   startup's noise and the factor is nan, not a large number. The 240-revolution loop
+   median paired difference, with a 95 % bootstrap interval of that median;
+   when the median difference is not positive, it is inside the startup's
+   noise and the factor is nan, not a large number. The startup's noise is
+   several tenths of a second against the 240 revolutions' fraction of a
+   second, so it takes tens of rounds (``--repeats 30``). The 240-revolution loop
    takes a fraction of a second against several seconds of startup, so the
    same ratio at ``--long-revolutions`` (2400) and the loop's own factor
    (``simulate --json``) are reported with it.
@@ -37,6 +39,7 @@ import argparse
 import json
 import math
 import os
+import random
 import statistics
 import subprocess
 import sys
@@ -109,16 +112,19 @@ def marginal(repeats: int, long: int = 2400) -> dict:
                   for k in ("wall_s", "cpu_s")} for n in lengths[1:]}
 
     def factor(n, key):
-        # a round whose difference is not positive: inside the startup's noise, no factor
-        # (rather than a large one that says "met")
-        d = paired[n][key]
-        return (sim[n] - sim[12]) / statistics.median(d) if min(d) > 0.0 else math.nan
+        # the median of the paired differences (robust to the startup's outliers); not
+        # positive: inside the startup's noise, no factor (rather than one that says "met")
+        d = statistics.median(paired[n][key])
+        return (sim[n] - sim[12]) / d if d > 0.0 else math.nan
 
     def factor_range(n, key):
+        # 95 % bootstrap interval of the median difference, as factors (nan: not positive)
         d = paired[n][key]
-        if min(d) <= 0.0:
-            return [math.nan, math.nan]
-        return [(sim[n] - sim[12]) / max(d), (sim[n] - sim[12]) / min(d)]
+        rng = random.Random(0)
+        meds = sorted(statistics.median(rng.choices(d, k=len(d))) for _ in range(2000))
+        lo, hi = meds[int(0.025 * len(meds))], meds[int(0.975 * len(meds)) - 1]
+        return [(sim[n] - sim[12]) / hi if hi > 0.0 else math.nan,
+                (sim[n] - sim[12]) / lo if lo > 0.0 else math.nan]
 
     return {"sim_time_s": sim, "median": med, "min_max": spread, "paired_difference_s": paired,
             "repeats": repeats, "long": long,
@@ -190,10 +196,10 @@ def main(argv=None) -> int:
           f"{res['loadavg_after'][0]:.1f} on {os.cpu_count()} cores")
     lo, hi = m["rtf_wall_range"]
     print(f"marginal real-time factor (240 - 12 revolutions, median of {m['repeats']} paired "
-          f"rounds): {m['rtf_wall']:.0f}x wall (rounds {lo:.0f}-{hi:.0f}x), "
+          f"rounds): {m['rtf_wall']:.0f}x wall (95 % interval {lo:.0f}-{hi:.0f}x), "
           f"{m['rtf_cpu']:.0f}x CPU "
-          f"(target >= {goal:.0f}: {met(m['rtf_wall'] >= goal)}; nan: a round's difference "
-          f"was not positive, inside the startup's noise); walls "
+          f"(target >= {goal:.0f}: {met(m['rtf_wall'] >= goal)}; nan: the median difference "
+          f"is not positive, inside the startup's noise); walls "
           f"{m['median'][12]['wall_s']:.2f} s and {m['median'][240]['wall_s']:.2f} s")
     print(f"  {m['long']} - 12 revolutions: {m['rtf_wall_long']:.0f}x wall, "
           f"{m['rtf_cpu_long']:.0f}x CPU (walls {m['median'][m['long']]['wall_s']:.2f} s); "
