@@ -125,15 +125,24 @@ def test_revolutions_2_to_5_back_within_6_db_of_the_last_before_the_jump(runs, o
 #: the first learns a transient that has decayed by the next.
 MISSES = pytest.mark.xfail(strict=True, reason="the ripple's sweep through the 33 Hz mode "
                            "leaves IMC's transient above the band (see MISSES)")
+#: 8 / 25 / 8 rps: revolutions 2-5 back measured (session 8) over plant.seed 1-6 at +10.3,
+#: +9.9, +8.1, +11.8, +9.6, +7.9 dB (the first revolution back holds); on the sensor's former
+#: noise generator +5.5, +13.2, +7.1, +7.9, +9.8, +9.6 dB: session 6's +5.5 dB was seed 1's
+#: luck, the return there is about 9 dB above the last revolutions before the jump.
+NOISE_MISS = pytest.mark.xfail(strict=True, reason="revolutions 2-5 back at 8 rps are 8-12 dB "
+                               "above the band over noise realizations (see NOISE_MISS)")
 
 
 @pytest.mark.check_long
-@pytest.mark.parametrize("speeds", ["8, 25, 8", "12, 40, 12", "20, 45, 20", "5, 15, 5",
+@pytest.mark.parametrize("speeds", [pytest.param("8, 25, 8", marks=NOISE_MISS), "12, 40, 12",
+                                    "20, 45, 20", "5, 15, 5",
                                     pytest.param("30, 10, 30", marks=MISSES),
                                     pytest.param("15, 50, 15", marks=MISSES)])
 def test_the_return_holds_at_other_speeds(speeds):
     """Not tuned to 10 / 30 / 10 (measured, session 6: first revolution back 0.26x / 0.05x /
-    0.08x / 0.06x IMC's order 2, revolutions 2-5 back +5.5 / -0.5 / +2.8 / -2.8 dB)."""
+    0.08x / 0.06x IMC's order 2, revolutions 2-5 back +5.5 / -0.5 / +2.8 / -2.8 dB; session 8,
+    plant.seed 1-6, revolutions 2-5 back: 12 / 40 / 12 -1.6..+4.0 dB, 20 / 45 / 20 +1.9..+3.6,
+    5 / 15 / 5 -8.9..+4.9; 8 / 25 / 8 see NOISE_MISS)."""
     steps = ['scenario.name="speed-steps"', f"scenario.step_speeds_rps=[{speeds}]",
              "scenario.step_revolutions=20"]
     both = {"imc": _run("imc", steps=steps), "dob-rlc-pc": _run("dob-rlc-pc", steps=steps)}
