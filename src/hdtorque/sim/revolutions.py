@@ -82,6 +82,40 @@ def metrics_state(n_orders: int = 6, n_buffer: int = FOLD_BUFFER) -> np.ndarray:
     return m
 
 
+@nb.njit(cache=True, inline="always")
+def _boundary(m, rows, n_rows, k, t, q, e, cell):
+    """Sample ``k`` (time ``t``, angle ``q``, error ``e``) entered revolution cell ``cell``:
+    write the row of the revolution it completes, if any, and start the next one. Returns
+    the rows written so far, ``-1`` (and nothing changed) when ``rows`` is full."""
+    nord = int(m[M_NORD])
+    boundary = cell if cell > m[M_CELL] else cell + 1.0  # the last boundary crossed
+    if m[M_HAVE] == 1.0 and m[M_ENTRY] != boundary and abs(cell - m[M_CELLA]) == 1.0:
+        if n_rows >= rows.shape[0]:
+            return -1
+        rows[n_rows, 0] = m[M_A]
+        rows[n_rows, 1] = k
+        dur = t - m[M_TA]
+        rows[n_rows, 2] = abs(q - m[M_QA]) / TWO_PI / dur if dur > 0 else 0.0
+        rows[n_rows, 3] = math.sqrt(m[M_E2] / m[M_N])
+        g = 2.0 / m[M_LEN]
+        for j in range(nord):
+            rows[n_rows, N_ROW_FIXED + j] = math.hypot(g * m[M_ACC + 2 * j],
+                                                       g * m[M_ACC + 2 * j + 1])
+        n_rows += 1
+    m[M_HAVE] = 1.0
+    m[M_ENTRY] = boundary
+    m[M_CELLA] = cell
+    m[M_A] = k
+    m[M_TA] = t
+    m[M_QA] = q
+    m[M_LEN] = 0.0
+    m[M_E2] = e * e
+    m[M_N] = 1.0
+    for j in range(2 * nord):
+        m[M_ACC + j] = 0.0
+    return n_rows
+
+
 @nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, forceinline=True)
 def revolution_step(m, rows, n_rows, k, t, q, e):
     """Add sample ``k`` (time s, angle rad, error Nm); returns the rows written so far.
@@ -114,32 +148,10 @@ def revolution_step(m, rows, n_rows, k, t, q, e):
             m[M_ACC + 2 * j + 1] += w * sk
             ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
     if cell != m[M_CELL]:
-        boundary = cell if cell > m[M_CELL] else cell + 1.0  # the last boundary crossed
-        if m[M_HAVE] == 1.0 and m[M_ENTRY] != boundary and abs(cell - m[M_CELLA]) == 1.0:
-            if n_rows >= rows.shape[0]:
-                return -1
-            rows[n_rows, 0] = m[M_A]
-            rows[n_rows, 1] = k
-            dur = t - m[M_TA]
-            rows[n_rows, 2] = abs(q - m[M_QA]) / TWO_PI / dur if dur > 0 else 0.0
-            rows[n_rows, 3] = math.sqrt(m[M_E2] / m[M_N])
-            g = 2.0 / m[M_LEN]
-            for j in range(nord):
-                rows[n_rows, N_ROW_FIXED + j] = math.hypot(g * m[M_ACC + 2 * j],
-                                                           g * m[M_ACC + 2 * j + 1])
-            n_rows += 1
-        m[M_HAVE] = 1.0
-        m[M_ENTRY] = boundary
-        m[M_CELLA] = cell
-        m[M_A] = k
-        m[M_TA] = t
-        m[M_QA] = q
-        m[M_LEN] = 0.0
-        m[M_E2] = e * e
-        m[M_N] = 1.0
+        n_rows = _boundary(m, rows, n_rows, k, t, q, e, cell)
+        if n_rows < 0:
+            return -1
         m[M_QM] = np.nan  # the next midpoint calls sin and cos
-        for j in range(2 * nord):
-            m[M_ACC + j] = 0.0
     m[M_CELL] = cell
     m[M_QP] = q
     m[M_EP] = e
@@ -315,32 +327,9 @@ def revolution_fold(m, rows, n_rows, k, dt):
         m[M_N] += n
     cell = np.floor(q / TWO_PI)
     if n > 0 and cell != m[M_CELL]:
-        boundary = cell if cell > m[M_CELL] else cell + 1.0  # the last boundary crossed
-        if m[M_HAVE] == 1.0 and m[M_ENTRY] != boundary and abs(cell - m[M_CELLA]) == 1.0:
-            if n_rows >= rows.shape[0]:
-                return -1
-            rows[n_rows, 0] = m[M_A]
-            rows[n_rows, 1] = k
-            t = k * dt
-            dur = t - m[M_TA]
-            rows[n_rows, 2] = abs(q - m[M_QA]) / TWO_PI / dur if dur > 0 else 0.0
-            rows[n_rows, 3] = math.sqrt(m[M_E2] / m[M_N])
-            g = 2.0 / m[M_LEN]
-            for j in range(nord):
-                rows[n_rows, N_ROW_FIXED + j] = math.hypot(g * m[M_ACC + 2 * j],
-                                                           g * m[M_ACC + 2 * j + 1])
-            n_rows += 1
-        m[M_HAVE] = 1.0
-        m[M_ENTRY] = boundary
-        m[M_CELLA] = cell
-        m[M_A] = k
-        m[M_TA] = k * dt
-        m[M_QA] = q
-        m[M_LEN] = 0.0
-        m[M_E2] = e * e
-        m[M_N] = 1.0
-        for j in range(2 * nord):
-            m[M_ACC + j] = 0.0
+        n_rows = _boundary(m, rows, n_rows, k, k * dt, q, e, cell)
+        if n_rows < 0:
+            return -1
     m[M_CELL] = cell
     m[M_QP] = q
     m[M_EP] = e
