@@ -210,6 +210,17 @@ def _sincos_series(d):
     return sd, cd
 
 
+@nb.njit(cache=True, inline="always")
+def _pair(qb, eb, j):
+    """The pair (j - 1, j) of the buffer by the midpoint rule: e_j, |dq|, the weight
+    e_mid |dq| and the midpoint angle (as :func:`revolution_step`)."""
+    q = qb[j]
+    qp = qb[j - 1]
+    e = eb[j]
+    dq = abs(q - qp)
+    return e, dq, 0.5 * (e + eb[j - 1]) * dq, 0.5 * (q + qp)
+
+
 # the sums reassociated, so that the samples' loop vectorizes (its result a few ulp from the
 # sample-by-sample sums); NaN and inf keep their meaning (no "nnan", "ninf")
 _FOLD_MATH = {"reassoc", "contract", "nsz"}
@@ -224,12 +235,8 @@ def _fold_sums6(qb, eb, n, qa, sa, ca, out):
     e2 = 0.0
     far = 0.0
     for j in range(1, n + 1):
-        q = qb[j]
-        qp = qb[j - 1]
-        e = eb[j]
-        dq = abs(q - qp)
-        w = 0.5 * (e + eb[j - 1]) * dq
-        d = 0.5 * (q + qp) - qa
+        e, dq, w, qm = _pair(qb, eb, j)
+        d = qm - qa
         far += 1.0 if abs(d) > _SERIES_MAX else 0.0
         sd, cd = _sincos_series(d)
         s1 = sa * cd + ca * sd
@@ -267,12 +274,7 @@ def _fold_sums(qb, eb, n, nord, out):
     for j in range(2 * nord + 2):
         out[j] = 0.0
     for j in range(1, n + 1):
-        q = qb[j]
-        qp = qb[j - 1]
-        e = eb[j]
-        dq = abs(q - qp)
-        w = 0.5 * (e + eb[j - 1]) * dq
-        qm = 0.5 * (q + qp)
+        e, dq, w, qm = _pair(qb, eb, j)
         s1, c1 = math.sin(qm), math.cos(qm)
         ck, sk = c1, s1
         for i in range(nord):
