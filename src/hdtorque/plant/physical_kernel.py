@@ -86,7 +86,7 @@ from .layout import (
     X_WM,
 )
 
-__all__ = ["sincos_near", "sincos_anchored", "spring_torque", "kinematic_error",
+__all__ = ["INV_FACTORIAL", "sincos_near", "sincos_anchored", "spring_torque", "kinematic_error",
            "kinematic_error_sc", "load_acceleration",
            "transmitted_torque_sc", "physical_derivative_sc", "transmitted_torque",
            "physical_measure", "physical_measure_cached", "physical_motion", "physical_advance",
@@ -106,14 +106,11 @@ def spring_torque(pp, delta):
     return f if delta >= 0.0 else -f
 
 
-# 1 / n! of the series of sin and cos (multiplications: without fast-math a division by a
-# constant stays a division, 14 cycles on the divider where a product takes one)
-_S3 = 1.0 / 6.0
-_S5 = 1.0 / 120.0
-_S7 = 1.0 / 5040.0
-_C4 = 1.0 / 24.0
-_C6 = 1.0 / 720.0
-_C8 = 1.0 / 40320.0
+#: 1 / n!, n = 0..16, for the series of sin and cos (products: without fast-math a division
+#: by a constant stays a division, 14 cycles on the divider where a product takes one); a
+#: global tuple, so numba folds ``INV_FACTORIAL[n]`` into a constant
+INV_FACTORIAL = tuple(1.0 / math.factorial(n) for n in range(17))
+_F = INV_FACTORIAL
 
 
 @nb.njit(cache=True, inline="always")
@@ -121,8 +118,8 @@ def _rotation(d):
     """sin(d), cos(d) for |d| < 0.05 rad by their series to d^7 and d^8 (the first term
     left out is below 5e-18: exact to rounding)."""
     d2 = d * d
-    sd = d * (1.0 - d2 * (_S3 - d2 * (_S5 - d2 * _S7)))
-    cd = 1.0 - d2 * (0.5 - d2 * (_C4 - d2 * (_C6 - d2 * _C8)))
+    sd = d * (1.0 - d2 * (_F[3] - d2 * (_F[5] - d2 * _F[7])))
+    cd = 1.0 - d2 * (0.5 - d2 * (_F[4] - d2 * (_F[6] - d2 * _F[8])))
     return sd, cd
 
 

@@ -31,7 +31,7 @@ import numba as nb
 import numpy as np
 
 from .._jit import ERROR_MODEL, NONNEG
-from ..plant.physical_kernel import sincos_near
+from ..plant.physical_kernel import INV_FACTORIAL, sincos_near
 
 __all__ = ["FOLD_BUFFER", "FOLD_SPAN", "N_ROW_FIXED", "metrics_state", "revolution_fold",
            "revolution_record", "revolution_step", "rows_to_metrics"]
@@ -181,32 +181,17 @@ def revolution_record(m, rows, n_rows, k, q, e, dt):
     return revolution_fold(m, rows, n_rows, k, dt)
 
 
-# sin d, cos d by their series: 1 / n! (products: without fast-math a division by a constant
-# stays a division)
-_F3 = 1.0 / 6.0
-_F5 = 1.0 / 120.0
-_F7 = 1.0 / 5040.0
-_F9 = 1.0 / 362880.0
-_F11 = 1.0 / 39916800.0
-_F13 = 1.0 / 6227020800.0
-_F15 = 1.0 / 1307674368000.0
-_F4 = 1.0 / 24.0
-_F6 = 1.0 / 720.0
-_F8 = 1.0 / 40320.0
-_F10 = 1.0 / 3628800.0
-_F12 = 1.0 / 479001600.0
-_F14 = 1.0 / 87178291200.0
-_F16 = 1.0 / 20922789888000.0
+_F = INV_FACTORIAL  # 1 / n! (products, not divisions)
 
 
 @nb.njit(cache=True, inline="always")
 def _sincos_series(d):
     """sin d, cos d for |d| <= 0.75 (the first term left out is below 3e-17)."""
     d2 = d * d
-    sd = d * (1.0 - d2 * (_F3 - d2 * (_F5 - d2 * (_F7 - d2 * (_F9 - d2 * (
-        _F11 - d2 * (_F13 - d2 * _F15)))))))
-    cd = 1.0 - d2 * (0.5 - d2 * (_F4 - d2 * (_F6 - d2 * (_F8 - d2 * (_F10 - d2 * (
-        _F12 - d2 * (_F14 - d2 * _F16)))))))
+    sd = d * (1.0 - d2 * (_F[3] - d2 * (_F[5] - d2 * (_F[7] - d2 * (_F[9] - d2 * (
+        _F[11] - d2 * (_F[13] - d2 * _F[15])))))))
+    cd = 1.0 - d2 * (0.5 - d2 * (_F[4] - d2 * (_F[6] - d2 * (_F[8] - d2 * (_F[10] - d2 * (
+        _F[12] - d2 * (_F[14] - d2 * _F[16])))))))
     return sd, cd
 
 
