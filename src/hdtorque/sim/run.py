@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 
+from .._memory import scratch_empty
 from .._validate import positive
 from ..controllers.kernels import has_extras
 from ..controllers.layout import I_STORE, N_WORK, P_MAX_Y
@@ -218,7 +219,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     while True:  # a buffer sized too small: grow it and run again (rare, deterministic)
         ctrl = controller_arrays(program)
         parr = pprog.arrays(ideal_tracking=ideal_tracking)
-        out = np.empty((n_trace, N_CH))
+        out = scratch_empty((n_trace, N_CH))
         weights = np.empty((n_revs + 2, max(1, program.n_weights)))
         rows = np.empty((n_revs, N_ROW_FIXED + N_ORDERS))
         macc = metrics_state(N_ORDERS)
