@@ -149,7 +149,9 @@ def _tables(pp_bytes: bytes, h: float, clamped: bool) -> np.ndarray:
         phi = phi_functions(h * A, EXP_ORDER)
         w = adams_weights(phi, EXP_ORDER)
         o = s * EXP_STRIDE
-        out[o + EXP_E:o + EXP_E + 36] = phi[0].ravel()
+        # by columns: a column's rows side by side, as the W's, so that the kernel's four
+        # mechanical rows read each term's four coefficients as one vector
+        out[o + EXP_E:o + EXP_E + 36] = phi[0].T.ravel()
         out[o + EXP_BU:o + EXP_BU + 6] = h * phi[1] @ b
         out[o + EXP_BA:o + EXP_BA + 6] = h * phi[1][:, X_WL]
         for j in range(EXP_ORDER):

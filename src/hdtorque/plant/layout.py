@@ -109,7 +109,7 @@ X_HGL = X_HGM + 4  # accelerations of that split (rad/s^2)
 N_XS = X_HGL + 4  # length of a plant program's state x
 
 # exponential integrator (:mod:`hdtorque.plant.exponential`): per stiffness segment, a block of
-# EXP_STRIDE numbers from pf[PP_EXP]: the 6 x 6 transition matrix e^{hA} (rows), h phi_1(hA) b
+# EXP_STRIDE numbers from pf[PP_EXP]: the 6 x 6 transition matrix e^{hA} (by columns), h phi_1(hA) b
 # (the command's column), h phi_1(hA) e_wL (the dynamometer's acceleration), then for each of
 # the EXP_ORDER points of the history (the current one first) the weights of its motor and
 # load accelerations (6 + 6)

@@ -27,6 +27,7 @@ import numba as nb
 import numpy as np
 
 from .._jit import HOT, NONNEG
+from .._simd import add4, mul4, mul_add4, store4
 from .layout import (
     EXP_BA,
     EXP_BAND,
@@ -431,19 +432,24 @@ def _rk4_step(pp, x, u, h, acc, ts, dgear, q0, s0, c0, sl0, cl0):
 
 
 @nb.njit(**HOT)
-def _exponential_row(pp, o, i, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4, l1, l2,
-                     l3, l4):
-    """Component ``i`` (2 to 5: the mechanics) of the next state from the segment's tables at
-    ``o``: the terms known at the step's start first, those of the current accelerations
-    ``gm, gl`` and of the command (which wait for the sensor read and the controller) last."""
-    e = o + EXP_E + 6 * i
-    w = o + EXP_W + i
-    r = (pp[e] * x0 + pp[e + 1] * x1 + pp[e + 2] * x2 + pp[e + 3] * x3 + pp[e + 4] * x4
-         + pp[e + 5] * x5)
-    r += (pp[w + 12] * m1 + pp[w + 18] * l1 + pp[w + 24] * m2 + pp[w + 30] * l2
-          + pp[w + 36] * m3 + pp[w + 42] * l3 + pp[w + 48] * m4 + pp[w + 54] * l4)
-    r += pp[w] * gm + pp[w + 6] * gl
-    return r + (pp[o + EXP_BU + i] * u + pp[o + EXP_BA + i] * acc)
+def _mechanics_rows(pp, o, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4, l1, l2,
+                    l3, l4):
+    """Components 2 to 5 (the mechanics) of the next state from the segment's tables at ``o``,
+    as one four-lane vector (:mod:`hdtorque._simd`; each lane rounds as the scalar sums
+    ``(e^{hA} x) + (W g history) + (W_0 g_m + W_0 g_L) + (b u + e a)`` would): the terms
+    known at the step's start first, those of the current accelerations ``gm, gl`` and of the
+    command (which wait for the sensor read and the controller) last."""
+    e = o + EXP_E + 2  # e^{hA} by columns: rows 2..5 of column j at e + 6 j
+    w = o + EXP_W + 2
+    ex = mul_add4(mul_add4(mul_add4(mul_add4(mul_add4(mul4(
+        pp, e, x0), pp, e + 6, x1), pp, e + 12, x2), pp, e + 18, x3), pp, e + 24, x4),
+        pp, e + 30, x5)
+    hist = mul_add4(mul_add4(mul_add4(mul_add4(mul_add4(mul_add4(mul_add4(mul4(
+        pp, w + 12, m1), pp, w + 18, l1), pp, w + 24, m2), pp, w + 30, l2), pp, w + 36, m3),
+        pp, w + 42, l3), pp, w + 48, m4), pp, w + 54, l4)
+    now = mul_add4(mul4(pp, w, gm), pp, w + 6, gl)
+    drive = mul_add4(mul4(pp, o + EXP_BU + 2, u), pp, o + EXP_BA + 2, acc)
+    return add4(add4(add4(ex, hist), now), drive)
 
 
 @nb.njit(**HOT)
@@ -493,17 +499,13 @@ def _exponential_step(pp, x, u, acc, h, ts, dgear, sl):
     if ready:
         o = (int(pp[PP_EXP]) + seg * EXP_STRIDE) & NONNEG  # (no negative-index code per read)
         # the drive electronics: decoupled, no nonlinear term
-        r0 = pp[o] * x0 + pp[o + 1] * x1 + pp[o + EXP_BU] * u
-        r1 = pp[o + 6] * x0 + pp[o + 7] * x1 + pp[o + EXP_BU + 1] * u
-        r2 = _exponential_row(pp, o, 2, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4,
-                              l1, l2, l3, l4)
-        r3 = _exponential_row(pp, o, 3, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4,
-                              l1, l2, l3, l4)
-        r4 = _exponential_row(pp, o, 4, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4,
-                              l1, l2, l3, l4)
-        r5 = _exponential_row(pp, o, 5, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4,
-                              l1, l2, l3, l4)
-        x[0], x[1], x[2], x[3], x[4], x[5] = r0, r1, r2, r3, r4, r5
+        r0 = pp[o] * x0 + pp[o + 6] * x1 + pp[o + EXP_BU] * u  # (e^{hA} by columns)
+        r1 = pp[o + 1] * x0 + pp[o + 7] * x1 + pp[o + EXP_BU + 1] * u
+        mech = _mechanics_rows(pp, o, x0, x1, x2, x3, x4, x5, u, acc, gm, gl, m1, m2, m3, m4,
+                               l1, l2, l3, l4)
+        x[0] = r0
+        x[1] = r1
+        store4(x, np.int64(2), mech)
     elif new != seg:  # the history restarts from this point, in the new split
         dk = pp[PP_K1 + new] - k
         gm += dk * d * pp[PP_INV_JM]
