@@ -42,10 +42,20 @@ def test_lanes_round_as_scalar_code(seed):
         assert got[0] == -7.0 and got[5] == -7.0  # four lanes written, no more
 
 
-def test_an_array_that_is_not_1d_float64_is_refused():
+def test_flat_offsets_of_a_3d_array():
     @nb.njit(cache=False)
-    def bad(a):
+    def row(a, o):
+        return load4(a, o)
+
+    a = np.arange(2 * 3 * 4, dtype=float).reshape(2, 3, 4)
+    assert row(a, 1 * 12 + 2 * 4) == tuple(a[1, 2])
+
+
+@pytest.mark.parametrize("bad", [np.zeros(8)[::2], np.zeros(8, np.float32), np.zeros(8, int)])
+def test_an_array_that_is_not_c_contiguous_float64_is_refused(bad):
+    @nb.njit(cache=False)
+    def read(a):
         return load4(a, 0)
 
-    with pytest.raises(nb.core.errors.TypingError, match="1-d C-contiguous float64"):
-        bad(np.zeros((2, 4)))
+    with pytest.raises(nb.core.errors.TypingError, match="C-contiguous float64"):
+        read(bad)

@@ -3,7 +3,8 @@
 numba runs LLVM without its straight-line (SLP) vectorizer, so four rows of a
 matrix-vector product written out as scalar sums stay scalar: per row and term a
 load, a product and a sum. These intrinsics give a kernel LLVM's ``<4 x double>``
-directly: :func:`load4` reads four consecutive numbers of an array,
+directly: :func:`load4` reads four consecutive numbers of a C-contiguous array
+(``off`` counts elements from its first, whatever its shape),
 :func:`mul4` and :func:`mul_add4` multiply them by a scalar (and add), :func:`add4`
 adds two vectors, :func:`store4` writes four consecutive numbers. A vector is a
 ``UniTuple(float64, 4)`` between two calls (LLVM folds the conversions away).
@@ -54,9 +55,8 @@ def _pointer(context, builder, arrtype, arr, off):
 
 
 def _check_array(arr):
-    if not (isinstance(arr, types.Array) and arr.ndim == 1 and arr.dtype == types.float64
-            and arr.layout == "C"):
-        raise TypingError(f"a 1-d C-contiguous float64 array is needed, got {arr}")
+    if not (isinstance(arr, types.Array) and arr.dtype == types.float64 and arr.layout == "C"):
+        raise TypingError(f"a C-contiguous float64 array is needed, got {arr}")
 
 
 @intrinsic

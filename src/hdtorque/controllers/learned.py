@@ -58,7 +58,7 @@ def fingerprint(program) -> tuple:
     A, B, C, D, order = program.bank
     for f in (F_QU, F_QY):
         if f < D.size:
-            for a in (A[f], B[f], C[f], D[f:f + 1]):
+            for a in (A[f].T, B[f], C[f], D[f:f + 1]):  # (A by columns: hashed by rows)
                 h.update(np.ascontiguousarray(a, "<f8").tobytes())
     h.update(np.asarray(program.floats[N_FIXED_FLOATS:], "<f8").tobytes())
     h.update(np.asarray(program.ints, "<i8").tobytes())

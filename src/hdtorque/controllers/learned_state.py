@@ -32,6 +32,7 @@ import numpy as np
 
 from .._atomic import atomic_writer
 from ..errors import DataError, ParameterError
+from ..lti.kernels import transition_matrix
 from . import layout as L
 
 __all__ = ["FORMAT", "VERSION", "resolve_path", "fingerprint", "save", "load", "read"]
@@ -102,7 +103,8 @@ def fingerprint(program) -> dict:
     A, B, C, D, order = program.bank
     if A.shape[0] > L.F_QU:
         n = int(order[L.F_QU])
-        q_do = np.concatenate([A[L.F_QU, :n, :n].ravel(), B[L.F_QU, :n], C[L.F_QU, :n],
+        q_do = np.concatenate([transition_matrix(A, order, L.F_QU).ravel(), B[L.F_QU, :n],
+                               C[L.F_QU, :n],
                                [D[L.F_QU]]])
     else:
         q_do = np.zeros(0)

@@ -13,7 +13,7 @@ import numpy as np
 
 from .._validate import in_range, nonnegative, positive
 from ..errors import ParameterError
-from ..lti.kernels import make_bank
+from ..lti.kernels import make_bank, transition_matrix
 from . import kind_table, schema
 from . import layout as _compiled_layout
 from .kernels import controller_step
@@ -396,7 +396,7 @@ def _bank_dc(bank) -> np.ndarray:
         if n == 0:
             continue
         try:
-            x = np.linalg.solve(np.eye(n) - A[f, :n, :n], B[f, :n])
+            x = np.linalg.solve(np.eye(n) - transition_matrix(A, order, f), B[f, :n])
         except np.linalg.LinAlgError:
             continue
         if np.all(np.isfinite(x)):

@@ -106,7 +106,9 @@ def _params(program, precision: str, settings_lines, version: str) -> str:
     return _template("hdtorque_params.c.in").format(
         name=program.name, version=version, fingerprint=f"{hi:06x}{lo:06x}",
         settings=comment, precision=precision,
-        A=_nested(A, precision), B=_nested(B, precision), C=_nested(C, precision),
+        # the C runtime reads A[f][i][j] = a_ij (the bank stores it by columns)
+        A=_nested(A.transpose(0, 2, 1), precision), B=_nested(B, precision),
+        C=_nested(C, precision),
         D=_array(D, precision), pf=_array(program.floats, precision),
         s0=_array(program.state0, precision))
 

@@ -4,14 +4,21 @@ A filter bank stores several SISO filters padded to a common order, so that a
 controller kernel can step any of them by index with no allocation:
 ``A[f]`` is (nmax, nmax), ``B[f]``, ``C[f]``, ``X[f]`` are (nmax,), ``D[f]``
 scalar, ``order[f]`` the true order.
+
+``A[f]`` holds the transition matrix by columns: ``A[f, j, i]`` is a_ij, so that
+the coefficients of x_j in the rows of x <- A x + B u are side by side and a
+fourth-order update is four vector products (:mod:`hdtorque._simd`).
+:func:`transition_matrix` gives a filter's matrix back.
 """
 
 import numba as nb
 import numpy as np
 
 from .._jit import ERROR_MODEL, HOT
+from .._simd import mul4, mul_add4, store4
 
-__all__ = ["bank_step", "bank_output", "bank_update", "filter_run", "make_bank"]
+__all__ = ["bank_step", "bank_output", "bank_update", "filter_run", "make_bank",
+           "transition_matrix"]
 
 
 # HOT (compiled once, inlined by LLVM), not numba-inlined: every call site of a numba-inlined
@@ -33,25 +40,23 @@ def bank_output(A, B, C, D, order, X, f, u):
 def bank_update(A, B, C, D, order, X, f, u, tmp):
     """Advance filter ``f``: x <- A x + B u (``tmp`` is scratch of length nmax)."""
     n = order[f]
-    if n == 4:  # every controller filter today: written out (no scratch round trip), the
-        # sums in the order of the loop below
+    if n == 4:  # every controller filter today: the four rows as one vector per term (no
+        # scratch round trip), each row's sum in the order of the loop below
+        nmax = B.shape[1]
+        fo = f * nmax
+        ao = fo * nmax
         x0 = X[f, 0]
         x1 = X[f, 1]
         x2 = X[f, 2]
         x3 = X[f, 3]
-        X[f, 0] = (B[f, 0] * u + A[f, 0, 0] * x0 + A[f, 0, 1] * x1 + A[f, 0, 2] * x2
-                   + A[f, 0, 3] * x3)
-        X[f, 1] = (B[f, 1] * u + A[f, 1, 0] * x0 + A[f, 1, 1] * x1 + A[f, 1, 2] * x2
-                   + A[f, 1, 3] * x3)
-        X[f, 2] = (B[f, 2] * u + A[f, 2, 0] * x0 + A[f, 2, 1] * x1 + A[f, 2, 2] * x2
-                   + A[f, 2, 3] * x3)
-        X[f, 3] = (B[f, 3] * u + A[f, 3, 0] * x0 + A[f, 3, 1] * x1 + A[f, 3, 2] * x2
-                   + A[f, 3, 3] * x3)
+        store4(X, fo, mul_add4(mul_add4(mul_add4(mul_add4(mul4(
+            B, fo, u), A, ao, x0), A, ao + nmax, x1), A, ao + 2 * nmax, x2),
+            A, ao + 3 * nmax, x3))
         return
     for i in range(n):
         acc = B[f, i] * u
         for j in range(n):
-            acc += A[f, i, j] * X[f, j]
+            acc += A[f, j, i] * X[f, j]  # (by columns: a_ij)
         tmp[i] = acc
     for i in range(n):
         X[f, i] = tmp[i]
@@ -90,9 +95,15 @@ def make_bank(realizations):
     order = np.zeros(nf, np.int64)
     for f, r in enumerate(realizations):
         n = r.order
-        A[f, :n, :n] = r.A
+        A[f, :n, :n] = np.asarray(r.A).T  # by columns (see the module notes)
         B[f, :n] = r.B
         C[f, :n] = r.C
         D[f] = r.D
         order[f] = n
     return A, B, C, D, order
+
+
+def transition_matrix(A, order, f) -> np.ndarray:
+    """The transition matrix of filter ``f`` of a bank (``A`` stores it by columns), (n, n)."""
+    n = int(order[f])
+    return np.ascontiguousarray(A[f, :n, :n].T)
