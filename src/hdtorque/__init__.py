@@ -5,26 +5,29 @@ the torque ripple (section 3), with the analysis, simulation and
 identification tools to design and check them.
 """
 
-from . import (
-    _numba_cache,  # noqa: F401  (first: drops a stale kernel cache on import)
-    paper,
-)
-from ._deprecated import install as _install_deprecated
-from .controllers import Controller, ImcParams, design_imc
-from .errors import (
-    ConfigError,
-    DataError,
-    DesignError,
-    HdtorqueError,
-    LearningWarning,
-    NumericalWarning,
-    ParameterError,
-    SimulationDiverged,
-    StabilityWarning,
-)
-from .lti import DiscreteFilter, DiscreteLTI, discretize
-from .plant import Harmonic, LinearPlant
-from .sim import Reference, SimulationResult, simulate
+from ._gc import collections_paused as _collections_paused
+
+with _collections_paused():  # no collection while numpy, numba and scipy load
+    from . import (
+        _numba_cache,  # noqa: F401  (first: drops a stale kernel cache on import)
+        paper,
+    )
+    from ._deprecated import install as _install_deprecated
+    from .controllers import Controller, ImcParams, design_imc
+    from .errors import (
+        ConfigError,
+        DataError,
+        DesignError,
+        HdtorqueError,
+        LearningWarning,
+        NumericalWarning,
+        ParameterError,
+        SimulationDiverged,
+        StabilityWarning,
+    )
+    from .lti import DiscreteFilter, DiscreteLTI, discretize
+    from .plant import Harmonic, LinearPlant
+    from .sim import Reference, SimulationResult, simulate
 
 _install_deprecated()
 

@@ -11,6 +11,7 @@ import sys
 
 import typer
 
+from .._gc import collections_paused
 from ..errors import HdtorqueError
 
 __all__ = ["app", "main"]
@@ -38,7 +39,8 @@ def _register() -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
-    _register()
+    with collections_paused():
+        _register()
     # The imports (scipy, python-control, numba) leave ~150k objects that every full garbage
     # collection would scan again; a run's per-revolution records then cost 10x more.
     gc.freeze()
