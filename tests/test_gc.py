@@ -70,15 +70,16 @@ import gc
 n = [0]
 gc.callbacks.append(lambda phase, info: n.__setitem__(0, n[0] + (phase == "start")))
 import hdtorque
+hdtorque.simulate  # the package's numerics load on first use (numpy, numba, scipy)
 print(n[0], gc.isenabled())
 """
 
 
-def test_importing_the_package_runs_no_collection():
+def test_loading_the_package_runs_no_collection():
     proc = subprocess.run([sys.executable, "-c", _CHILD], capture_output=True, text=True,
                           timeout=300)
     assert proc.returncode == 0, proc.stderr
     collections, enabled = proc.stdout.split()
     assert enabled == "True"
-    # a few while __init__ itself compiles, before the pause; ~170 without it
+    # a few while the light part compiles, before the pause; ~170 without it
     assert int(collections) < 20, f"{collections} collections during the import"

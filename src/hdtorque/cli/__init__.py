@@ -7,6 +7,7 @@ Errors of hdtorque become one line on stderr and exit code 2.
 from __future__ import annotations
 
 import gc
+import os
 import sys
 
 import typer
@@ -37,8 +38,31 @@ def _register() -> None:
                 raise
 
 
+#: Variables by which OpenBLAS (numpy's and scipy's) takes its number of threads.
+BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")
+
+
+def _one_blas_thread() -> None:
+    """One OpenBLAS thread for this process, unless a number was chosen or numpy is loaded.
+
+    hdtorque's linear algebra is on small matrices (designs, discretization,
+    linearization, fits); the OpenBLAS threads, one per core in numpy's and in scipy's
+    copy of the library, start with the import and spin: 0.25 s of CPU in a
+    ``simulate`` run, 0.3 s of its wall time on a busy 2-core machine. The results are
+    the same (``simulate``, ``stability`` and ``identify --json`` compared byte for
+    byte). A number set in any of :data:`BLAS_THREAD_VARIABLES` is kept; the variable
+    must be set before numpy loads, so an already loaded numpy (a caller that imported
+    it, the tests) is left as it is. Child processes (the sweep's workers) inherit it,
+    as Dask's own workers set it.
+    """
+    if "numpy" in sys.modules or any(v in os.environ for v in BLAS_THREAD_VARIABLES):
+        return
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
+    _one_blas_thread()
     with collections_paused():
         _register()
     # The imports (scipy, python-control, numba) leave ~150k objects that every full garbage

@@ -1,5 +1,6 @@
 """IMC, DOB and learning controllers: parameters, designs, runtime."""
 
+from .. import _numba_cache  # noqa: F401  (first: drops a stale kernel cache, see there)
 from . import registry
 from .design import ControllerDesign, design_controller
 from .dob import DobDesign, design_dob

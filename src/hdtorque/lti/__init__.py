@@ -1,5 +1,6 @@
 """Continuous design -> discrete realization -> runtime filter kernels."""
 
+from .. import _numba_cache  # noqa: F401  (first: drops a stale kernel cache, see there)
 from .filter import DiscreteFilter
 from .realize import (
            METHODS,
