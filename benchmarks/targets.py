@@ -26,7 +26,11 @@
 4. Peak resident memory of a 1000-revolution ``simulate`` (``ru_maxrss``).
 
 Every number runs the hdtorque that this interpreter imports (``PYTHONPATH``
-picks the tree). Writes ``out/bench_targets.json``.
+picks the tree). Its modules are compiled to bytecode first (``compileall``), as
+an installed package's are: where the environment sets ``PYTHONDONTWRITEBYTECODE``
+(this machine does), every command line would otherwise compile some hundred
+modules from source (0.2 s); ``--no-bytecode`` measures without. Writes
+``out/bench_targets.json``.
 
 Usage::
 
@@ -173,11 +177,17 @@ def main(argv=None) -> int:
                     help="best-of repeats of the bench loop (default 5)")
     ap.add_argument("--skip-cold", action="store_true",
                     help="skip the cold compile (about 40-80 s of CPU)")
+    ap.add_argument("--no-bytecode", action="store_true",
+                    help="do not compile the package's modules to bytecode first")
     ap.add_argument("--out", type=Path, default=OUT, help=f"JSON output (default {OUT})")
     args = ap.parse_args(argv)
     import hdtorque
 
-    res = {"hdtorque": hdtorque.__file__, "loadavg_before": os.getloadavg()}
+    if not args.no_bytecode:
+        subprocess.run([sys.executable, "-m", "compileall", "-q",
+                        str(Path(hdtorque.__file__).parent)], check=True)
+    res = {"hdtorque": hdtorque.__file__, "bytecode": not args.no_bytecode,
+           "loadavg_before": os.getloadavg()}
     if not args.skip_cold:
         res["cold"] = cold()  # first: the other measurements then find the cache warm
     _run(SIMULATE + ["scenario.revolutions=1"])  # warm this tree's own cache
