@@ -228,13 +228,14 @@ class PythonActuator:
                 and abs(a - self.t1) > band and abs(a - self.t2) > band):
             T = self.tables
             o = seg * EXP_STRIDE
-            new = [T[o] * tm + T[o + 1] * dtm + T[o + EXP_BU] * u,
-                   T[o + 6] * tm + T[o + 7] * dtm + T[o + EXP_BU + 1] * u]
+            # e^{hA} by columns: a_ij at o + 6 j + i
+            new = [T[o] * tm + T[o + 6] * dtm + T[o + EXP_BU] * u,
+                   T[o + 1] * tm + T[o + 7] * dtm + T[o + EXP_BU + 1] * u]
             for i in range(2, 6):
-                e = o + 6 * i
+                e = o + i
                 w = o + EXP_W + i
-                r = (T[e] * tm + T[e + 1] * dtm + T[e + 2] * thm + T[e + 3] * wm
-                     + T[e + 4] * thl + T[e + 5] * wl)
+                r = (T[e] * tm + T[e + 6] * dtm + T[e + 12] * thm + T[e + 18] * wm
+                     + T[e + 24] * thl + T[e + 30] * wl)
                 r += (T[w + 12] * hm[0] + T[w + 18] * hl[0] + T[w + 24] * hm[1]
                       + T[w + 30] * hl[1] + T[w + 36] * hm[2] + T[w + 42] * hl[2]
                       + T[w + 48] * hm[3] + T[w + 54] * hl[3])
