@@ -81,7 +81,8 @@ def main(argv=None) -> int:
                     help="simulated time of hdtorque's real-time-factor run, s (default 20)")
     ap.add_argument("--repeats", type=int, default=10,
                     help="hdtorque repeats of the comparison run, best taken (default 10)")
-    ap.add_argument("--long-repeats", type=int, default=3, help="repeats of the long run")
+    ap.add_argument("--long-repeats", type=int, default=10,
+                    help="repeats of the long run, best taken (default 10: 0.5 s of loop)")
     ap.add_argument("--pc-repeats", type=int, default=2, help="python-control repeats")
     ap.add_argument("--out", type=Path, default=OUT, help=f"JSON output (default {OUT})")
     args = ap.parse_args(argv)
