@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hdtorque._memory import HUGE_FROM, HUGE_PAGE, scratch_empty
+from hdtorque import _memory
+from hdtorque._memory import HUGE_FROM, HUGE_PAGE, SPARE_MAX, borrowed_scratch, scratch_empty
 
 THP = Path("/sys/kernel/mm/transparent_hugepage/enabled")
 
@@ -47,3 +48,38 @@ def test_filling_faults_per_huge_page_not_per_page():
     a[:] = 1.0
     faults = resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
     assert faults <= 16  # against 1024 on 4 KiB pages (madvise: the kernel compacts for it)
+
+
+def test_borrowed_scratch_lends_the_spare_again():
+    shape = (19531, 10)  # the traced 2 s bench run: 1.6 MB
+    with borrowed_scratch(shape) as a:
+        assert a.shape == shape and a.dtype == np.float64 and a.flags.c_contiguous
+        a[...] = 3.0
+        first = a.ctypes.data
+    with borrowed_scratch((19000, 10)) as b:  # shorter: the same memory, not zeroed again
+        assert b.ctypes.data == first
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+        b[...] = 1.0
+        assert resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before <= 2
+
+
+def test_borrowed_scratch_nested_blocks_get_their_own_memory():
+    shape = (HUGE_FROM // 8,)
+    with borrowed_scratch(shape) as a, borrowed_scratch(shape) as b:
+        a[...] = 1.0
+        b[...] = 2.0
+        assert not np.shares_memory(a, b) and np.all(a == 1.0)
+
+
+def test_borrowed_scratch_keeps_the_larger_and_not_beyond_the_cap():
+    with borrowed_scratch((HUGE_FROM // 8,)):
+        pass
+    with borrowed_scratch((3 * HUGE_PAGE // 8,)) as big:
+        big_at = big.ctypes.data
+    with borrowed_scratch((HUGE_FROM // 8,)) as small:  # the larger spare serves it
+        assert small.ctypes.data == big_at
+    with borrowed_scratch((SPARE_MAX // 8 + 1,)):  # beyond the cap (mapped, never touched)
+        pass
+    assert [b.nbytes for b in _memory._spare] == [3 * HUGE_PAGE]  # not kept
+    with borrowed_scratch((5, 3)) as tiny:  # below HUGE_FROM: a plain array
+        assert tiny.shape == (5, 3)

@@ -100,3 +100,13 @@ def test_a_run_longer_than_its_time_limit_stops():
                  trace=False, time_limit_s=0.2)
     with pytest.raises(ParameterError, match="time_limit_s must be > 0 s, got 0"):
         simulate(PhysicalActuator(), design, revolutions=1, time_limit_s=0)
+
+
+def test_runs_that_share_the_lent_trace_buffer_keep_their_own_signals(dob_rlc, traced):
+    y, u = traced.y.copy(), traced.u.copy()
+    # the next runs are lent the same scratch (tests/test_memory.py): a shorter one first
+    short = simulate(PhysicalActuator(), dob_rlc, Reference(const=3.0), duration=0.6)
+    again = simulate(PhysicalActuator(), dob_rlc, Reference.quasi_constant(), revolutions=5)
+    assert np.array_equal(traced.y, y) and np.array_equal(traced.u, u)
+    assert np.array_equal(again.y, traced.y) and again.revolutions == traced.revolutions
+    assert short.y.size == short.samples and not np.shares_memory(short.y, again.y)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import sys
@@ -9,7 +10,7 @@ import time
 
 import numpy as np
 
-from .._memory import scratch_empty
+from .._memory import borrowed_scratch
 from .._validate import positive
 from ..controllers.kernels import has_extras
 from ..controllers.layout import I_STORE, N_WORK, P_MAX_Y
@@ -115,6 +116,15 @@ def _announce_compile(dispatcher, learn=None, extras=None) -> None:
           file=sys.stderr, flush=True)
 
 
+def _signals(out) -> dict:
+    """The trace's channels (samples, ``CH_*``), each copied out contiguous."""
+    o = out.T
+    return dict(t=o[CH_T].copy(), q_m=o[CH_Q].copy(), speed=o[CH_SPEED].copy(),
+                r=o[CH_R].copy(), y=o[CH_Y].copy(), u=o[CH_U].copy(), u_ff=o[CH_UFF].copy(),
+                d_hat=o[CH_DHAT].copy(), y_true=o[CH_YTRUE].copy(),
+                load_speed=o[CH_LOAD_SPEED].copy())
+
+
 def simulate(plant, controller, reference: Reference | None = None, *,
              duration: float | None = None, revolutions: float | None = None,
              variable_speed_stop: tuple | None = None, max_revolutions: float = 1e9,
@@ -216,45 +226,41 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     if time_limit_s is not None:
         positive("time_limit_s", time_limit_s, "s")
     deadline = None
-    while True:  # a buffer sized too small: grow it and run again (rare, deterministic)
-        ctrl = controller_arrays(program)
-        parr = pprog.arrays(ideal_tracking=ideal_tracking)
-        out = scratch_empty((n_trace, N_CH))
-        weights = np.empty((n_revs + 2, max(1, program.n_weights)))
-        rows = np.empty((n_revs, N_ROW_FIXED + N_ORDERS))
-        macc = metrics_state(N_ORDERS)
-        lp = np.zeros(N_LOOP)
-        _announce_compile(run_loop, learn, extras)
-        run_loop(0, dt, ctrl, parr, rp, stop, out, weights, rows, macc, lp, learn,
-                 extras)  # compile/load
-        if time_limit_s is not None and deadline is None:
-            deadline = time.monotonic() + time_limit_s
-        t0 = time.perf_counter()
-        chunk = n_max if deadline is None else _TIMED_CHUNK
-        while True:
-            n, n_upd, n_rows, div, status = run_loop(min(n_max, int(lp[L_K]) + chunk), dt,
-                                                     ctrl, parr, rp, stop, out, weights, rows,
-                                                     macc, lp, learn, extras)
-            if lp[L_ENDED] > 0.5 or n >= n_max:
+    # the trace is scratch: lent (the spare of an earlier run: no zeroing), copied out
+    with contextlib.ExitStack() as lent:
+        while True:  # a buffer sized too small: grow it and run again (rare, deterministic)
+            ctrl = controller_arrays(program)
+            parr = pprog.arrays(ideal_tracking=ideal_tracking)
+            out = lent.enter_context(borrowed_scratch((n_trace, N_CH)))
+            weights = np.empty((n_revs + 2, max(1, program.n_weights)))
+            rows = np.empty((n_revs, N_ROW_FIXED + N_ORDERS))
+            macc = metrics_state(N_ORDERS)
+            lp = np.zeros(N_LOOP)
+            _announce_compile(run_loop, learn, extras)
+            run_loop(0, dt, ctrl, parr, rp, stop, out, weights, rows, macc, lp, learn,
+                     extras)  # compile/load
+            if time_limit_s is not None and deadline is None:
+                deadline = time.monotonic() + time_limit_s
+            t0 = time.perf_counter()
+            chunk = n_max if deadline is None else _TIMED_CHUNK
+            while True:
+                n, n_upd, n_rows, div, status = run_loop(
+                    min(n_max, int(lp[L_K]) + chunk), dt, ctrl, parr, rp, stop, out, weights,
+                    rows, macc, lp, learn, extras)
+                if lp[L_ENDED] > 0.5 or n >= n_max:
+                    break
+                if time.monotonic() > deadline:
+                    raise SimulationTimeout(
+                        f"simulation time_limit_s = {time_limit_s:g} s reached at sample {n} "
+                        f"of at most {n_max} ({n * dt:.3g} s simulated)")
+            wall = time.perf_counter() - t0
+            if status == STATUS_DONE:
                 break
-            if time.monotonic() > deadline:
-                raise SimulationTimeout(
-                    f"simulation time_limit_s = {time_limit_s:g} s reached at sample {n} of "
-                    f"at most {n_max} ({n * dt:.3g} s simulated)")
-        wall = time.perf_counter() - t0
-        if status == STATUS_DONE:
-            break
-        if status == STATUS_TRACE_FULL:
-            n_trace = min(2 * n_trace, n_max)
-        elif status in (STATUS_WEIGHTS_FULL, STATUS_ROWS_FULL):
-            n_revs *= 2
-    signals = {}
-    if trace:
-        o = out[:n].T  # (each channel copied out contiguous)
-        signals = dict(t=o[CH_T].copy(), q_m=o[CH_Q].copy(), speed=o[CH_SPEED].copy(),
-                       r=o[CH_R].copy(), y=o[CH_Y].copy(), u=o[CH_U].copy(),
-                       u_ff=o[CH_UFF].copy(), d_hat=o[CH_DHAT].copy(), y_true=o[CH_YTRUE].copy(),
-                       load_speed=o[CH_LOAD_SPEED].copy())
+            if status == STATUS_TRACE_FULL:
+                n_trace = min(2 * n_trace, n_max)
+            elif status in (STATUS_WEIGHTS_FULL, STATUS_ROWS_FULL):
+                n_revs *= 2
+        signals = _signals(out[:n]) if trace else {}
     return SimulationResult(
         **signals, weights=weights[:n_upd, : program.n_weights].copy(), dt=dt,
         controller=program.name, diverged_at=None if div < 0 else int(div), wall_s=wall,
