@@ -122,8 +122,9 @@ def test_the_layer_edges_chi_square(streamed):
 def _bits_and_uniforms(seed, n):
     a, b = np.empty(n, np.int64), np.empty(n, np.int64)
     np.random.seed(seed)  # noqa: NPY002 (numba's generator)
+    state = nk.random_state()
     for i in range(n):
-        a[i] = nk._bits53()
+        a[i] = nk._bits53(state)
     np.random.seed(seed)  # noqa: NPY002 (numba's generator)
     for i in range(n):
         b[i] = np.int64(np.random.random() * 9007199254740992.0)  # noqa: NPY002

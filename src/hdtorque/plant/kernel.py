@@ -43,7 +43,7 @@ from .layout import (
     PP_GEAR,
     X_HELD,
 )
-from .normal_kernel import standard_normal
+from .normal_kernel import random_state, standard_normal_at
 from .physical_kernel import physical_advance, physical_measure_cached, physical_motion
 
 __all__ = ["FASTMATH", "TWO_PI", "quantize", "quantize_step", "linear_disturbance", "sensor_seed",
@@ -96,15 +96,16 @@ def sensor_seed(io):
 
 
 @nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH, forceinline=True)
-def sensor_read(io, y_true):
+def sensor_read(io, y_true, rng=None):
     """Torque sensor: ``y_true`` plus noise, rounded to the resolution, Nm.
 
     One standard-normal draw per call when the noise is on (std ``io[IO_NOISE_STD]``,
-    Nm), none otherwise.
+    Nm), none otherwise, from the generator ``rng``
+    (:func:`~.normal_kernel.random_state`, taken once per loop; None: this thread's).
     """
     y = y_true
     if io[IO_NOISE_STD] > 0.0:
-        y += io[IO_NOISE_STD] * standard_normal()
+        y += io[IO_NOISE_STD] * standard_normal_at(random_state() if rng is None else rng)
     res = io[IO_RESOLUTION]
     if res > 0.0:
         y = math.floor(y / res + 0.5) * res
@@ -159,7 +160,7 @@ def bench_read(plant, t):
     """Sensed torque (Nm) and motor angle (rad) of a plant program at time ``t``."""
     io, pf, A, B, C, D, order, X, x, tmp = plant
     q, _, _, _, y_free = plant_read(io, pf, A, B, C, D, order, X, x, t)
-    return sensor_read(io, y_free), q
+    return sensor_read(io, y_free, random_state()), q
 
 
 @nb.njit(cache=True, error_model=ERROR_MODEL, _nrt=False, fastmath=FASTMATH)
@@ -178,6 +179,7 @@ def run_open_loop(plant, u, dt, y):
     """
     io, pf, A, B, C, D, order, X, x, tmp = plant
     sensor_seed(io)
+    rng = random_state()
     for k in range(u.shape[0]):
         t = k * dt
         q, _, _, d, y_free = plant_read(io, pf, A, B, C, D, order, X, x, t)
@@ -185,7 +187,7 @@ def run_open_loop(plant, u, dt, y):
         y_true = y_free
         if D[0] != 0.0:
             y_true += D[0] * (u_apply + d)
-        y[k] = sensor_read(io, y_true)
+        y[k] = sensor_read(io, y_true, rng)
         plant_advance(io, pf, A, B, C, D, order, X, x, tmp, u_apply, d, 0.0, dt, False)
 
 

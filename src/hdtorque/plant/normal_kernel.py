@@ -51,13 +51,14 @@ try:  # numba's MT19937 in LLVM IR (internal to numba: a numba without it takes 
     from llvmlite import ir
     from numba.core import types
     from numba.core.extending import intrinsic
-    from numba.cpython.randomimpl import get_next_int32, get_state_ptr
+    from numba.cpython.randomimpl import get_next_int32, get_state_ptr, rnd_state_ptr_t
 except ImportError:  # pragma: no cover - another numba layout
     intrinsic = None
 
 from .._jit import COLD, HOT
 
-__all__ = ["N_LAYERS", "R", "ziggurat_edges", "standard_normal", "standard_normal_fill"]
+__all__ = ["N_LAYERS", "R", "ziggurat_edges", "random_state", "standard_normal",
+           "standard_normal_at", "standard_normal_fill"]
 
 #: Number of layers (the low 8 bits of a draw).
 N_LAYERS = 256
@@ -104,8 +105,24 @@ _F = np.exp(-0.5 * _X * _X)
 
 if intrinsic is not None:
     @intrinsic
-    def _bits53(typingcontext):
-        """The 53-bit integer ``np.random.random() * 2^53`` of numba's next draw, as an int64.
+    def random_state(typingcontext):
+        """The compiled thread's NumPy-state generator (numba's MT19937), as a pointer.
+
+        A loop takes it once before its first sample and passes it to
+        :func:`standard_normal_at`: numba's ``np.random`` calls a C function per draw for
+        it (a call in the loop, and every floating-point value live across it spilled).
+        """
+
+        def codegen(context, builder, sig, args):
+            ptr = get_state_ptr(context, builder, "np")
+            return builder.bitcast(ptr, ir.IntType(8).as_pointer())
+
+        return types.voidptr(), codegen
+
+    @intrinsic
+    def _bits53(typingcontext, state):
+        """The 53-bit integer ``np.random.random() * 2^53`` of the next draw of the generator
+        at ``state`` (:func:`random_state`), as an int64.
 
         The same two MT19937 words of numba's NumPy-state generator in the same order as
         ``np.random.random()`` (``(a >> 5) * 2^26 + (b >> 6)``), generated inline: numba
@@ -113,24 +130,29 @@ if intrinsic is not None:
         """
 
         def codegen(context, builder, sig, args):
-            state = get_state_ptr(context, builder, "np")
+            ptr = builder.bitcast(args[0], rnd_state_ptr_t)
             i64 = ir.IntType(64)
-            a = builder.zext(builder.lshr(get_next_int32(context, builder, state),
+            a = builder.zext(builder.lshr(get_next_int32(context, builder, ptr),
                                           ir.Constant(ir.IntType(32), 5)), i64)
-            b = builder.zext(builder.lshr(get_next_int32(context, builder, state),
+            b = builder.zext(builder.lshr(get_next_int32(context, builder, ptr),
                                           ir.Constant(ir.IntType(32), 6)), i64)
             return builder.or_(builder.shl(a, ir.Constant(i64, 26)), b)
 
-        return types.int64(), codegen
+        return types.int64(types.voidptr), codegen
 else:  # pragma: no cover - the same bits through numba's own (called) np.random.random()
     @nb.njit(cache=True)
-    def _bits53():
+    def random_state():
+        """No pointer on this numba: :func:`_bits53` calls ``np.random.random()``."""
+        return 0
+
+    @nb.njit(cache=True)
+    def _bits53(state):
         """The 53-bit integer ``np.random.random() * 2^53`` of numba's next draw."""
         return np.int64(np.random.random() * 9007199254740992.0)  # noqa: NPY002
 
 
 @nb.njit(**COLD)
-def _slow(k):
+def _slow(k, state):
     """The rare part of a draw from its 53-bit integer ``k``: tail, wedge, rejection."""
     while True:
         i = k & 0xFF
@@ -148,20 +170,27 @@ def _slow(k):
             break
         if _F[i] + np.random.random() * (_F[i + 1] - _F[i]) < math.exp(-0.5 * x * x):  # noqa: NPY002
             break
-        k = _bits53()  # rejected: a new draw
+        k = _bits53(state)  # rejected: a new draw
     return -x if k & 0x100 else x
 
 
 @nb.njit(**HOT)
-def standard_normal():
-    """One standard-normal draw (mean 0, variance 1) from numba's seeded generator."""
-    k = _bits53()
+def standard_normal_at(state):
+    """One standard-normal draw (mean 0, variance 1) from the generator at ``state``
+    (:func:`random_state`: numba's seeded generator of this thread)."""
+    k = _bits53(state)
     i = k & 0xFF
     j = k >> 9
     if j < _K[i]:
         x = j * _W[i]
         return -x if k & 0x100 else x
-    return _slow(k)
+    return _slow(k, state)
+
+
+@nb.njit(**HOT)
+def standard_normal():
+    """One standard-normal draw (mean 0, variance 1) from numba's seeded generator."""
+    return standard_normal_at(random_state())
 
 
 @nb.njit(cache=True)
@@ -187,5 +216,6 @@ def standard_normal_fill(seed, out):
     """
     if seed >= 0:
         np.random.seed(seed)  # noqa: NPY002
+    state = random_state()
     for n in range(out.shape[0]):
-        out[n] = standard_normal()
+        out[n] = standard_normal_at(state)

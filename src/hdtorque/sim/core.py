@@ -26,6 +26,7 @@ from ..plant.kernel import (
 )
 from ..plant.kernel import quantize as _quantize  # noqa: F401 (re-exported)
 from ..plant.layout import IO_IDEAL_TRACKING
+from ..plant.normal_kernel import random_state
 from ..plant.physical_kernel import sincos_anchored
 from .layout import (
     CH_DHAT,
@@ -161,6 +162,7 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
     if k == 0:
         sensor_seed(io)
         lp[L_RA] = math.nan  # no anchor yet
+    rng = random_state()  # the sensor noise's generator (seeded above at sample 0)
     amp_q = rp[R_AMP_Q] != 0.0
     ideal = io[IO_IDEAL_TRACKING] > 0.5
     mode = int(stop[ST_MODE])
@@ -198,7 +200,7 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
             if j == 2:
                 if feedthrough != 0.0:
                     y_true = (y_free + feedthrough * (u0 + d)) / (1.0 - feedthrough * (u1 - u0))
-                y = sensor_read(io, y_true)
+                y = sensor_read(io, y_true, rng)
                 y_in = y
             else:
                 y_in = float(j)
