@@ -193,19 +193,25 @@ def bench(repeats: int) -> dict:
     return json.loads(_run([sys.executable, "-c", code])["stdout"])
 
 
-def cold() -> dict:
+def cold(repeats: int = 1) -> dict:
     """The first ``simulate`` on an empty numba cache (12 revolutions): the default
-    controller (the must-show's command), then ``-c imc`` on its own empty cache."""
+    controller (the must-show's command) ``repeats`` times, each on its own empty cache
+    (the median reported, every run listed), then ``-c imc`` once on its own."""
     out = {}
-    for label, cmd in (("default", [a for a in SIMULATE if a not in ("-c", "imc")]),
-                       ("imc", SIMULATE)):
-        with tempfile.TemporaryDirectory(prefix="hdtorque-numba-") as d:
-            env = dict(os.environ, NUMBA_CACHE_DIR=d)
-            r = _run(cmd + ["scenario.revolutions=12"], env=env)
-            warm = _run(cmd + ["scenario.revolutions=12"], env=env)
-        out[label] = {"wall_s": r["wall_s"], "cpu_s": r["cpu_s"],
-                      "announced": "compiling numba kernels" in r["stderr"],
-                      "warm_wall_s": warm["wall_s"], "warm_cpu_s": warm["cpu_s"]}
+    for label, cmd, n in (("default", [a for a in SIMULATE if a not in ("-c", "imc")], repeats),
+                          ("imc", SIMULATE, 1)):
+        runs = []
+        for _ in range(n):
+            with tempfile.TemporaryDirectory(prefix="hdtorque-numba-") as d:
+                env = dict(os.environ, NUMBA_CACHE_DIR=d)
+                r = _run(cmd + ["scenario.revolutions=12"], env=env)
+                warm = _run(cmd + ["scenario.revolutions=12"], env=env)
+            runs.append({"wall_s": r["wall_s"], "cpu_s": r["cpu_s"],
+                         "announced": "compiling numba kernels" in r["stderr"],
+                         "warm_wall_s": warm["wall_s"], "warm_cpu_s": warm["cpu_s"]})
+        med = {k: statistics.median(r[k] for r in runs)
+               for k in ("wall_s", "cpu_s", "warm_wall_s", "warm_cpu_s")}
+        out[label] = {**med, "announced": all(r["announced"] for r in runs), "runs": runs}
     return {**out["default"], "imc": out["imc"]}
 
 
@@ -228,6 +234,8 @@ def main(argv=None) -> int:
                     help="best-of repeats of the bench loop (default 5)")
     ap.add_argument("--skip-cold", action="store_true",
                     help="skip the cold compile (about 40-80 s of CPU)")
+    ap.add_argument("--cold-repeats", type=int, default=1,
+                    help="cold compiles of the default controller, median taken (default 1)")
     ap.add_argument("--no-bytecode", action="store_true",
                     help="do not compile the package's modules to bytecode first")
     ap.add_argument("--out", type=Path, default=OUT, help=f"JSON output (default {OUT})")
@@ -240,7 +248,8 @@ def main(argv=None) -> int:
     res = {"hdtorque": hdtorque.__file__, "bytecode": not args.no_bytecode,
            "loadavg_before": os.getloadavg()}
     if not args.skip_cold:
-        res["cold"] = cold()  # first: the other measurements then find the cache warm
+        # first: the other measurements then find the cache warm
+        res["cold"] = cold(args.cold_repeats)
     _run(SIMULATE + ["scenario.revolutions=1"])  # warm this tree's own cache
     res["marginal"] = marginal(args.repeats, args.long_revolutions)
     if args.at_once:
@@ -284,8 +293,10 @@ def main(argv=None) -> int:
               f"(target >= {TARGETS['bench_rtf']:.0f}x: {met(b['rtf'] >= TARGETS['bench_rtf'])})")
     if "cold" in res:
         c = res["cold"]
-        print(f"first simulate (default controller) on an empty NUMBA_CACHE_DIR: "
-              f"{c['wall_s']:.1f} s wall, {c['cpu_s']:.1f} s CPU (target <= "
+        runs = ", ".join(f"{r['wall_s']:.1f}" for r in c["runs"])
+        print(f"first simulate (default controller) on an empty NUMBA_CACHE_DIR "
+              f"(median of {len(c['runs'])}: {runs} s): {c['wall_s']:.1f} s wall, "
+              f"{c['cpu_s']:.1f} s CPU (target <= "
               f"{TARGETS['cold_s']:.0f} s: {met(c['wall_s'] <= TARGETS['cold_s'])}), message on "
               f"stderr: {'yes' if c['announced'] else 'NO'}; then {c['warm_wall_s']:.1f} s warm; "
               f"-c imc: {c['imc']['wall_s']:.1f} s wall, {c['imc']['cpu_s']:.1f} s CPU")
