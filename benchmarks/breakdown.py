@@ -57,7 +57,7 @@ def _closed(plant, ctrl, n, dt, rp, lp, part, macc, rows):
             r = _reference_sq(rp, t, q, sq)
         y = sensor_read(io, y_free)
         if part >= 2:
-            u = feedback_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q)
+            u = feedback_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
             feedback_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp)
         else:
             u = -0.001 * y

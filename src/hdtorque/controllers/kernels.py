@@ -150,8 +150,8 @@ from .stages import (
 )
 from .supervisor_kernel import sup_gain, supervise
 
-__all__ = ["controller_output", "controller_update", "controller_step", "controller_run",
-           "feedback_output", "feedback_update", "has_extras"]
+__all__ = ["scratch_length", "controller_output", "controller_update", "controller_step",
+           "controller_run", "feedback_output", "feedback_update", "has_extras"]
 
 TWO_PI = 2.0 * math.pi
 
@@ -162,6 +162,33 @@ def has_extras(ints) -> bool:
     schedule, per-direction weights or the online gain estimate."""
     return bool(ints[I_STORE] != STORE_FOURIER or ints[I_CONTINUOUS] or ints[I_NMAP]
                 or ints[I_SCHED] or ints[I_DIRW] or ints[I_ONLINE])
+
+
+def scratch_length(n_states: int, n_orders: int) -> int:
+    """Length of a controller's scratch ``tmp``: the filter bank's ``n_states`` for
+    :func:`~hdtorque.lti.kernels.bank_update`, then the sample's Fourier angle cache
+    (:func:`_angle_cache`: q_m, then cos and sin of each of the ``n_orders`` orders)."""
+    return n_states + 1 + 2 * n_orders
+
+
+@nb.njit(cache=True, inline="always")
+def _angle_cache(A, pi, tmp):
+    """Offset in ``tmp`` of the Fourier angle cache (:func:`scratch_length`), -1 when ``tmp``
+    has no room for it (a scratch sized for the bank alone: every sin and cos computed).
+
+    The synthesis writes cos(m q), sin(m q) of each order there with q last, and the
+    accumulation and the continuous adaptation of the same sample (the same guarded q)
+    read them instead of calling libm's sin and cos again: the same values, bit for bit,
+    whichever sample wrote them, since they depend on q and the orders only.
+    """
+    fc = tmp.shape[0] - 1 - 2 * pi[I_NORD]
+    return fc if fc >= A.shape[1] else -1
+
+
+@nb.njit(cache=True, inline="always")
+def _cached_angle(tmp, fc, q):
+    """Whether the angle cache at ``fc`` (:func:`_angle_cache`) holds this ``q``."""
+    return fc >= 0 and tmp[fc] == q
 
 
 # The filters' indices are passed as np.int64(F_*): a literal int argument would compile one
@@ -194,12 +221,13 @@ def _imc_output(A, B, C, D, order, X, r, y, work, hold, d_held):
 
 
 @nb.njit(**ONCE)
-def _fourier_synthesis(pf, pi, s, q, r, extras):
+def _fourier_synthesis(pf, pi, s, q, r, extras, tmp, fc):
     """CTFS: u_ff = sum_m w_a cos(m q) + w_b sin(m q), eqs. (13), (16).
 
     Scheduled weights (``dob-rlc-pc``) add their speed and torque slopes times
     this sample's features' deviation from the anchor (:mod:`.schedule_kernel`);
-    ``extras`` None: no schedule (see :func:`controller_update`).
+    ``extras`` None: no schedule (see :func:`controller_update`). The cosines and
+    sines go to the angle cache at ``fc`` (:func:`_angle_cache`; -1: none).
     """
     nord = pi[I_NORD]
     mo = off_orders(pi)
@@ -219,7 +247,14 @@ def _fourier_synthesis(pf, pi, s, q, r, extras):
         if extras is not None and pi[I_SCHED]:
             wa += s[sv + 2 * j] * dv + s[sx + 2 * j] * dx
             wb += s[sv + 2 * j + 1] * dv + s[sx + 2 * j + 1] * dx
-        u += wa * math.cos(m * q) + wb * math.sin(m * q)
+        c = math.cos(m * q)
+        sn = math.sin(m * q)
+        if fc >= 0:
+            tmp[fc + 1 + 2 * j] = c
+            tmp[fc + 2 + 2 * j] = sn
+        u += wa * c + wb * sn
+    if fc >= 0:
+        tmp[fc] = q
     return u
 
 
@@ -256,13 +291,15 @@ def _feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
 
 
 @nb.njit(**HOT)
-def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, learn, extras):
+def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, learn, extras):
     """Command u for this sample (no state change). See the module notes.
 
     r, y, q are the raw inputs; the guard (:func:`.guard_kernel.guard_inputs`)
     substitutes the last valid ones on an invalid sample, and the command
-    leaves limited (:func:`.guard_kernel.guard_command`). ``learn``,
-    ``extras``: the stages compiled, as for :func:`controller_update`.
+    leaves limited (:func:`.guard_kernel.guard_command`). ``tmp``: the scratch
+    of :func:`controller_update` (:func:`scratch_length`; the synthesis leaves its
+    sines there for the update). ``learn``, ``extras``: the stages compiled, as for
+    :func:`controller_update`.
     """
     store = pi[I_STORE]
     r, y, q, u_fb, u, in_loop = _feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q)
@@ -273,7 +310,8 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, learn, ext
         pass
     elif store == STORE_FOURIER:
         # the schedule's slope terms included, u_ff stays within max_feedforward_nm
-        u_ff = clamp(_fourier_synthesis(pf, pi, s, q, r, extras), pf[P_WMAX])
+        u_ff = clamp(_fourier_synthesis(pf, pi, s, q, r, extras, tmp, _angle_cache(A, pi, tmp)),
+                     pf[P_WMAX])
         u = u_fb + u_ff
     elif extras is not None and store == STORE_TABLE:
         u_ff = _table_readout(pi, s, q, off_table(pi))
@@ -286,10 +324,10 @@ def controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, learn, ext
 
 
 @nb.njit(**HOT)
-def feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q):
+def feedback_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """:func:`controller_output` of a program that learns nothing (``STORE_NONE``): its
     specialization without the learning stages (``learn`` None)."""
-    return controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, None, None)
+    return controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, None, None)
 
 
 @nb.njit(cache=True, inline="always")
@@ -313,14 +351,22 @@ def _gain_at_speed(pf, pi, j, speed):
 
 
 @nb.njit(**ONCE)
-def _fourier_accumulate(pf, pi, s, sig, q, dq):
-    """CTFA over the angle: accumulate sig cos(mq) |dq| and sig sin(mq) |dq|, eq. (12)."""
+def _fourier_accumulate(pf, pi, s, sig, q, dq, tmp, fc):
+    """CTFA over the angle: accumulate sig cos(mq) |dq| and sig sin(mq) |dq|, eq. (12)
+    (the cosines and sines from the synthesis's angle cache at ``fc`` when it holds q)."""
     nord, _, acc = _fourier_offsets(pi)
     mo = off_orders(pi)
+    cached = _cached_angle(tmp, fc, q)
     for j in range(nord):
-        m = pf[mo + j]
-        s[acc + 2 * j] += sig * math.cos(m * q) * dq
-        s[acc + 2 * j + 1] += sig * math.sin(m * q) * dq
+        if cached:
+            c = tmp[fc + 1 + 2 * j]
+            sn = tmp[fc + 2 + 2 * j]
+        else:
+            m = pf[mo + j]
+            c = math.cos(m * q)
+            sn = math.sin(m * q)
+        s[acc + 2 * j] += sig * c * dq
+        s[acc + 2 * j + 1] += sig * sn * dq
 
 
 @nb.njit(**COLD)  # per revolution
@@ -891,10 +937,16 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, learn
         # (not frozen while the filters settle: its weights move within a revolution as part of
         # the compensation, frozen they would be stale; on invalid data see _afc_hold)
         g = pf[P_GAIN] * dt
+        fc = _angle_cache(A, pi, tmp)
+        cached = _cached_angle(tmp, fc, q)
         for j in range(nord):
-            m = pf[mo + j]
-            c = math.cos(m * q)
-            sn = math.sin(m * q)
+            if cached:
+                c = tmp[fc + 1 + 2 * j]
+                sn = tmp[fc + 2 + 2 * j]
+            else:
+                m = pf[mo + j]
+                c = math.cos(m * q)
+                sn = math.sin(m * q)
             gj = g * sup_gain(pi, s, j)
             s[w + 2 * j] += gj * sig * c
             s[w + 2 * j + 1] += gj * sig * sn
@@ -906,7 +958,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, learn
             for k in range(2 * nord):
                 s[macc + k] += s[w + k] * dq
     elif extras is None or store == STORE_FOURIER:
-        _fourier_accumulate(pf, pi, s, sig, q, dq)
+        _fourier_accumulate(pf, pi, s, sig, q, dq, tmp, _angle_cache(A, pi, tmp))
     else:
         _table_accumulate(pi, s, sig, q, dq)
     s[S_ACC_LEN] += dq
@@ -985,7 +1037,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, learn
 def controller_step(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp):
     """Output then update: the call a hardware loop makes once per sample."""
     # every stage compiled (runtime ints: a literal would compile a specialization of its own)
-    u = controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, np.int64(1),
+    u = controller_output(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, np.int64(1),
                           np.int64(1))
     controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, np.int64(1),
                       np.int64(1))

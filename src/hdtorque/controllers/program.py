@@ -8,6 +8,7 @@ copies the program's initial state and runs the compiled kernels on it, and
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -16,7 +17,7 @@ from ..errors import ParameterError
 from ..lti.kernels import make_bank, transition_matrix
 from . import kind_table, schema
 from . import layout as _compiled_layout
-from .kernels import controller_step
+from .kernels import controller_step, scratch_length
 from .layout import (
     I_KIND,
     I_LEAD,
@@ -91,7 +92,8 @@ floats_size = layout.floats_size
 state_size = layout.state_size
 
 __all__ = ["ControllerProgram", "Controller", "Schedule", "Safety", "OnlineGain",
-           "build_program", "runtime_status", "fault_counters", "online_gain_status",
+           "build_program", "controller_scratch", "runtime_status", "fault_counters",
+           "online_gain_status",
            "SUPERVISOR_GROWTH", "SUPERVISOR_FLOOR", "SUPERVISOR_FLOOR_TABLE",
            "SUPERVISOR_JUMP", "SUPERVISOR_FAR", "RAMP_S", "RAMP_IN_S", "RESUME_PERIODS",
            "RESUME_DAMPING", "SETTLE_S", "resume_ramp_s"]
@@ -164,6 +166,15 @@ class ControllerProgram:
         if self.ints[I_STORE] == STORE_TABLE:
             return int(self.ints[I_NGRID])
         return 2 * int(self.ints[I_NORD])
+
+
+def controller_scratch(program: ControllerProgram) -> np.ndarray:
+    """A fresh scratch ``tmp`` for the controller kernels: the bank's states, then the
+    Fourier angle cache (:func:`~.kernels.scratch_length`), empty (its angle NaN)."""
+    n_orders = int(program.ints[I_NORD])
+    tmp = np.zeros(scratch_length(program.bank[1].shape[1], n_orders))
+    tmp[-1 - 2 * n_orders] = math.nan
+    return tmp
 
 
 def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=(0.0,),
@@ -660,7 +671,7 @@ class Controller:
         self._X = np.zeros_like(program.bank[1])
         self._s = program.state0.copy()
         self._work = np.zeros(N_WORK)
-        self._tmp = np.zeros(program.bank[1].shape[1])
+        self._tmp = controller_scratch(program)
 
     @property
     def dt(self) -> float:
@@ -672,6 +683,7 @@ class Controller:
         self._X[:] = 0.0
         self._s[:] = self.program.state0
         self._work[:] = 0.0
+        self._tmp[:] = controller_scratch(self.program)
 
     def step(self, r: float, y: float, q_m: float = 0.0) -> float:
         """One sample: reference r (Nm), measured torque y (Nm), motor angle q_m (rad) -> u (Nm)."""

@@ -205,7 +205,7 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
             else:
                 y_in = float(j)
             u = controller_output(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y_in, q,
-                                  learn, extras)
+                                  ctmp, learn, extras)
             if j == 2:
                 break
             if j == 0:

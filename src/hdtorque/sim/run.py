@@ -16,6 +16,7 @@ from ..controllers.kernels import has_extras
 from ..controllers.layout import I_STORE, N_WORK, P_MAX_Y
 from ..controllers.program import (
     ControllerProgram,
+    controller_scratch,
     fault_counters,
     online_gain_status,
     supervisor_events,
@@ -80,7 +81,7 @@ def controller_arrays(program: ControllerProgram) -> tuple:
     """Fresh ``(A, B, C, D, order, X, pf, pi, s, work, tmp)`` of a controller program."""
     cA, cB, cC, cD, corder = program.bank
     return (cA, cB, cC, cD, corder, np.zeros_like(cB), program.floats, program.ints,
-            program.state0.copy(), np.zeros(N_WORK), np.zeros(cA.shape[1]))
+            program.state0.copy(), np.zeros(N_WORK), controller_scratch(program))
 
 
 _announced: set = set()
