@@ -191,6 +191,16 @@ def _cached_angle(tmp, fc, q):
     return fc >= 0 and tmp[fc] == q
 
 
+@nb.njit(cache=True, inline="always")
+def _order_cos_sin(pf, mo, j, q, tmp, fc, cached):
+    """cos(m q), sin(m q) of order ``j`` (``m = pf[mo + j]``): from the angle cache at ``fc``
+    when it holds q (``cached``, :func:`_cached_angle`), else from libm."""
+    if cached:
+        return tmp[fc + 1 + 2 * j], tmp[fc + 2 + 2 * j]
+    m = pf[mo + j]
+    return math.cos(m * q), math.sin(m * q)
+
+
 # The filters' indices are passed as np.int64(F_*): a literal int argument would compile one
 # specialization of bank_output / bank_update per filter.
 @nb.njit(**ONCE)
@@ -358,13 +368,7 @@ def _fourier_accumulate(pf, pi, s, sig, q, dq, tmp, fc):
     mo = off_orders(pi)
     cached = _cached_angle(tmp, fc, q)
     for j in range(nord):
-        if cached:
-            c = tmp[fc + 1 + 2 * j]
-            sn = tmp[fc + 2 + 2 * j]
-        else:
-            m = pf[mo + j]
-            c = math.cos(m * q)
-            sn = math.sin(m * q)
+        c, sn = _order_cos_sin(pf, mo, j, q, tmp, fc, cached)
         s[acc + 2 * j] += sig * c * dq
         s[acc + 2 * j + 1] += sig * sn * dq
 
@@ -940,13 +944,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, learn
         fc = _angle_cache(A, pi, tmp)
         cached = _cached_angle(tmp, fc, q)
         for j in range(nord):
-            if cached:
-                c = tmp[fc + 1 + 2 * j]
-                sn = tmp[fc + 2 + 2 * j]
-            else:
-                m = pf[mo + j]
-                c = math.cos(m * q)
-                sn = math.sin(m * q)
+            c, sn = _order_cos_sin(pf, mo, j, q, tmp, fc, cached)
             gj = g * sup_gain(pi, s, j)
             s[w + 2 * j] += gj * sig * c
             s[w + 2 * j + 1] += gj * sig * sn
