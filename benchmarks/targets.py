@@ -15,11 +15,11 @@
    second, so it takes tens of rounds (``--repeats 30``). The 240-revolution loop
    takes a fraction of a second against several seconds of startup, so the
    same ratio at ``--long-revolutions`` (2400) and the loop's own factor
-   (``simulate --json``) are reported with it. ``--at-once ROUNDS`` adds the
-   factor from pairs of the two commands started at the same instant, one per
-   core (:func:`marginal_at_once`): the machine's drift is then common to both,
-   which halves the difference's noise on this machine (12 rounds: standard
-   deviation 204 ms in turns, 102 ms at once).
+   (``simulate --json``) are reported with it. (Pairs of the two commands
+   started at the same instant, one per core, were tried and dropped: over
+   150 rounds their difference spread more, standard deviation 272-298 ms
+   against 187-229 ms in turns, and its median, 158-167 ms, lay above the
+   50-100 ms that the 240 revolutions' ``simulate`` call takes.)
 2. ``make bench``'s loop (IMC on the physical actuator without noise or
    quantization, ``benchmarks/run.py``'s setup): real-time factor of the
    compiled loop over 2 s (with a trace) and 20 s (without), best of
@@ -146,47 +146,6 @@ def _bootstrap_factors(sim_diff: float, d: list) -> list:
     return [sim_diff / hi if hi > 0.0 else math.nan, sim_diff / lo if lo > 0.0 else math.nan]
 
 
-def marginal_at_once(rounds: int) -> dict:
-    """The 240 - 12 revolution factor from pairs started at the same instant.
-
-    Each round starts the 12- and the 240-revolution command together, each
-    pinned to its own core (swapped every round, so that a core's own speed
-    cancels over the rounds), and takes each one's wall time from its own
-    start. Both see the machine's speed of the same seconds: the drift that
-    dominates the difference of runs that follow each other is common to both.
-    """
-    cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
-    if len(cpus) < 2:
-        return {"rounds": 0, "why": "fewer than two cores to run a pair at once"}
-    diffs, sim = [], {}
-    for i in range(rounds):
-        cores = (cpus[0], cpus[1]) if i % 2 == 0 else (cpus[1], cpus[0])
-        procs = {}
-        for n, cpu in zip((12, 240), cores, strict=True):
-            fo = tempfile.TemporaryFile("w+")
-            t0 = time.perf_counter()
-            p = subprocess.Popen(SIMULATE + [f"scenario.revolutions={n}", "--json"], stdout=fo,
-                                 stderr=subprocess.DEVNULL, text=True,
-                                 preexec_fn=lambda c=cpu: os.sched_setaffinity(0, {c}))
-            procs[p.pid] = (n, t0, fo)
-        wall = {}
-        while len(wall) < 2:
-            pid, status, _ = os.wait4(-1, 0)
-            n, t0, fo = procs[pid]
-            wall[n] = time.perf_counter() - t0
-            if os.waitstatus_to_exitcode(status) != 0:
-                raise SystemExit(f"simulate at {n} revolutions failed")
-            fo.seek(0)
-            sim[n] = json.loads(fo.read())["sim_time_s"]
-            fo.close()
-        diffs.append(wall[240] - wall[12])
-    d = statistics.median(diffs)
-    sim_diff = sim[240] - sim[12]
-    return {"rounds": rounds, "cores": cpus[:2], "paired_difference_s": diffs,
-            "median_difference_s": d, "rtf_wall": sim_diff / d if d > 0.0 else math.nan,
-            "rtf_wall_range": _bootstrap_factors(sim_diff, diffs)}
-
-
 def bench(repeats: int) -> dict:
     """``make bench``'s loop: real-time factor over 2 s and 20 s simulated."""
     code = _BENCH.format(bench_dir=str(Path(__file__).resolve().parent), repeats=repeats)
@@ -227,9 +186,6 @@ def main(argv=None) -> int:
                     help="alternating command-line runs per length (default 5)")
     ap.add_argument("--long-revolutions", type=int, default=2400,
                     help="the long run of the marginal factor, revolutions (default 2400)")
-    ap.add_argument("--at-once", type=int, default=0, metavar="ROUNDS",
-                    help="also measure the 240 - 12 factor from ROUNDS pairs started at the "
-                         "same instant on two cores (default 0: not; about 2.5 s a round)")
     ap.add_argument("--bench-repeats", type=int, default=5,
                     help="best-of repeats of the bench loop (default 5)")
     ap.add_argument("--skip-cold", action="store_true",
@@ -252,8 +208,6 @@ def main(argv=None) -> int:
         res["cold"] = cold(args.cold_repeats)
     _run(SIMULATE + ["scenario.revolutions=1"])  # warm this tree's own cache
     res["marginal"] = marginal(args.repeats, args.long_revolutions)
-    if args.at_once:
-        res["marginal_at_once"] = marginal_at_once(args.at_once)
     res["bench"] = bench(args.bench_repeats)
     res["rss_1000_revolutions"] = rss()
     res["loadavg_after"] = os.getloadavg()
@@ -273,16 +227,6 @@ def main(argv=None) -> int:
           f"(target >= {goal:.0f}: {met(m['rtf_wall'] >= goal)}; nan: the median difference "
           f"is not positive, inside the startup's noise); walls "
           f"{m['median'][12]['wall_s']:.2f} s and {m['median'][240]['wall_s']:.2f} s")
-    if "marginal_at_once" in res:
-        a = res["marginal_at_once"]
-        if a["rounds"]:
-            lo, hi = a["rtf_wall_range"]
-            print(f"  the same from {a['rounds']} pairs started at once on cores {a['cores']}: "
-                  f"{a['rtf_wall']:.0f}x wall (95 % interval {lo:.0f}-{hi:.0f}x; median "
-                  f"difference {a['median_difference_s'] * 1e3:.0f} ms; target >= {goal:.0f}: "
-                  f"{met(lo >= goal)} at the interval's low end)")
-        else:
-            print(f"  pairs at once: not measured ({a['why']})")
     print(f"  {m['long']} - 12 revolutions: {m['rtf_wall_long']:.0f}x wall, "
           f"{m['rtf_cpu_long']:.0f}x CPU (walls {m['median'][m['long']]['wall_s']:.2f} s); "
           f"the loop alone (simulate --json real_time_factor, medians): "
