@@ -150,8 +150,9 @@ from .stages import (
 )
 from .supervisor_kernel import sup_gain, supervise
 
-__all__ = ["scratch_length", "controller_output", "controller_update", "controller_step",
-           "controller_run", "feedback_output", "feedback_update", "has_extras"]
+__all__ = ["scratch_length", "new_scratch", "controller_output", "controller_update",
+           "controller_step", "controller_run", "feedback_output", "feedback_update",
+           "has_extras"]
 
 TWO_PI = 2.0 * math.pi
 
@@ -169,6 +170,13 @@ def scratch_length(n_states: int, n_orders: int) -> int:
     :func:`~hdtorque.lti.kernels.bank_update`, then the sample's Fourier angle cache
     (:func:`_angle_cache`: q_m, then cos and sin of each of the ``n_orders`` orders)."""
     return n_states + 1 + 2 * n_orders
+
+
+def new_scratch(n_states: int, n_orders: int) -> np.ndarray:
+    """A fresh scratch of :func:`scratch_length`, its angle cache empty (the angle NaN)."""
+    tmp = np.zeros(scratch_length(n_states, n_orders))
+    tmp[n_states] = np.nan
+    return tmp
 
 
 @nb.njit(cache=True, inline="always")

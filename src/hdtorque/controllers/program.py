@@ -8,7 +8,6 @@ copies the program's initial state and runs the compiled kernels on it, and
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
@@ -17,7 +16,7 @@ from ..errors import ParameterError
 from ..lti.kernels import make_bank, transition_matrix
 from . import kind_table, schema
 from . import layout as _compiled_layout
-from .kernels import controller_step, scratch_length
+from .kernels import controller_step, new_scratch
 from .layout import (
     I_KIND,
     I_LEAD,
@@ -170,11 +169,8 @@ class ControllerProgram:
 
 def controller_scratch(program: ControllerProgram) -> np.ndarray:
     """A fresh scratch ``tmp`` for the controller kernels: the bank's states, then the
-    Fourier angle cache (:func:`~.kernels.scratch_length`), empty (its angle NaN)."""
-    n_orders = int(program.ints[I_NORD])
-    tmp = np.zeros(scratch_length(program.bank[1].shape[1], n_orders))
-    tmp[-1 - 2 * n_orders] = math.nan
-    return tmp
+    Fourier angle cache (:func:`~.kernels.new_scratch`), empty."""
+    return new_scratch(program.bank[1].shape[1], int(program.ints[I_NORD]))
 
 
 def build_program(name: str, realizations, dt: float, *, orders=(), gain_speeds=(0.0,),
