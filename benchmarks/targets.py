@@ -26,7 +26,10 @@
    ``--bench-repeats``, and its nanoseconds per sample.
 3. The first ``hdtorque simulate quasi-constant`` on an empty ``NUMBA_CACHE_DIR``
    with the default controller (dob-rlc, the must-show) and with ``-c imc``:
-   wall and CPU time (the numba kernels compile), and whether stderr said so.
+   wall and CPU time (the numba kernels compile), and whether stderr said so. The
+   default command runs in turns with itself compiled in one process
+   (``HDTORQUE_COMPILE_JOBS=1``; by default the compile is split over two,
+   ``hdtorque.sim.split_compile``), and the paired ratio is reported.
 4. Peak resident memory of a 1000-revolution ``simulate`` (``ru_maxrss``).
 
 Every number runs the hdtorque that this interpreter imports (``PYTHONPATH``
@@ -153,25 +156,41 @@ def bench(repeats: int) -> dict:
 
 
 def cold(repeats: int = 1) -> dict:
-    """The first ``simulate`` on an empty numba cache (12 revolutions): the default
-    controller (the must-show's command) ``repeats`` times, each on its own empty cache
-    (the median reported, every run listed), then ``-c imc`` once on its own."""
+    """The first ``simulate`` on an empty numba cache (12 revolutions).
+
+    The default controller (the must-show's command) ``repeats`` times, each on its own empty
+    cache, in turns with the same command compiled in one process
+    (``HDTORQUE_COMPILE_JOBS=1``; the default splits the compile over two,
+    :mod:`hdtorque.sim.split_compile`): medians reported, every run listed. Then ``-c imc``
+    once on its own.
+    """
+    default = [a for a in SIMULATE if a not in ("-c", "imc")]
+    plan = [("default", default, {}), ("one_process", default, {"HDTORQUE_COMPILE_JOBS": "1"})]
+    runs = {"default": [], "one_process": [], "imc": []}
+    for _ in range(repeats):
+        for label, cmd, extra in plan:
+            runs[label].append(_cold_run(cmd, extra))
+    runs["imc"].append(_cold_run(SIMULATE, {}))
     out = {}
-    for label, cmd, n in (("default", [a for a in SIMULATE if a not in ("-c", "imc")], repeats),
-                          ("imc", SIMULATE, 1)):
-        runs = []
-        for _ in range(n):
-            with tempfile.TemporaryDirectory(prefix="hdtorque-numba-") as d:
-                env = dict(os.environ, NUMBA_CACHE_DIR=d)
-                r = _run(cmd + ["scenario.revolutions=12"], env=env)
-                warm = _run(cmd + ["scenario.revolutions=12"], env=env)
-            runs.append({"wall_s": r["wall_s"], "cpu_s": r["cpu_s"],
-                         "announced": "compiling numba kernels" in r["stderr"],
-                         "warm_wall_s": warm["wall_s"], "warm_cpu_s": warm["cpu_s"]})
-        med = {k: statistics.median(r[k] for r in runs)
+    for label, rs in runs.items():
+        med = {k: statistics.median(r[k] for r in rs)
                for k in ("wall_s", "cpu_s", "warm_wall_s", "warm_cpu_s")}
-        out[label] = {**med, "announced": all(r["announced"] for r in runs), "runs": runs}
-    return {**out["default"], "imc": out["imc"]}
+        out[label] = {**med, "announced": all(r["announced"] for r in rs), "runs": rs}
+    pairs = [o["wall_s"] / d["wall_s"]
+             for d, o in zip(runs["default"], runs["one_process"], strict=True)]
+    return {**out["default"], "one_process": out["one_process"], "imc": out["imc"],
+            "one_over_two": statistics.median(pairs)}
+
+
+def _cold_run(cmd, extra_env) -> dict:
+    """One cold run and the warm run after it, on an empty cache of their own."""
+    with tempfile.TemporaryDirectory(prefix="hdtorque-numba-") as d:
+        env = dict(os.environ, NUMBA_CACHE_DIR=d, **extra_env)
+        r = _run(cmd + ["scenario.revolutions=12"], env=env)
+        warm = _run(cmd + ["scenario.revolutions=12"], env=env)
+    return {"wall_s": r["wall_s"], "cpu_s": r["cpu_s"],
+            "announced": "compiling numba kernels" in r["stderr"],
+            "warm_wall_s": warm["wall_s"], "warm_cpu_s": warm["cpu_s"]}
 
 
 def rss() -> dict:
@@ -244,6 +263,11 @@ def main(argv=None) -> int:
               f"{TARGETS['cold_s']:.0f} s: {met(c['wall_s'] <= TARGETS['cold_s'])}), message on "
               f"stderr: {'yes' if c['announced'] else 'NO'}; then {c['warm_wall_s']:.1f} s warm; "
               f"-c imc: {c['imc']['wall_s']:.1f} s wall, {c['imc']['cpu_s']:.1f} s CPU")
+        one = c["one_process"]
+        one_runs = ", ".join(f"{r['wall_s']:.1f}" for r in one["runs"])
+        print(f"  the same compiled in one process (in turns): median {one['wall_s']:.1f} s wall "
+              f"({one_runs} s), {one['cpu_s']:.1f} s CPU; one / two processes, paired: "
+              f"{c['one_over_two']:.2f}x")
     r = res["rss_1000_revolutions"]
     print(f"peak RSS of 1000 revolutions: {r['rss_mb']:.0f} MB "
           f"(target <= {TARGETS['rss_mb']:.0f}: {met(r['rss_mb'] <= TARGETS['rss_mb'])})")

@@ -67,7 +67,7 @@ def test_the_compile_message_is_said_once_per_specialization(monkeypatch, capsys
         sim_run._announce_compile(Fresh(), learn, extras)
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 3 and all("compiling numba kernels" in line for line in err)
-    assert [f"about {sim_run.COMPILE_SECONDS[k]} s" in line
+    assert [f"about {sim_run.COMPILE_SECONDS[k][0]} s" in line  # (one process: conftest)
             for k, line in zip(("feedback", "paper", "generic"), err, strict=True)] == [True] * 3
 
     class Compiled(Fresh):  # the paper's learner's specialization is compiled already

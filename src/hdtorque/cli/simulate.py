@@ -34,6 +34,7 @@ def simulate_command(
     from ..app.checks import scenario_warnings
     from ..app.preflight import check_scenario_size, nyquist_warnings
     from ..app.scenario import build_scenario, run_scenario
+    from ..sim.run import prepare_compile
 
     extra = {"scenario.name": json.dumps(scenario)}
     if controller is not None:
@@ -45,6 +46,7 @@ def simulate_command(
     check_scenario_size(cfg)
     warn(nyquist_warnings(cfg))
     built = build_scenario(cfg)
+    prepare_compile(built.design)  # a cold compile's second process runs during the checks
     warn(scenario_warnings(built))
     run = run_scenario(built, trace=trace or plot)
     data = run.to_dict()

@@ -59,8 +59,9 @@ from .limits import buffer_samples, check_samples, step_bound
 from .reference import Reference
 from .result import SimulationResult
 from .revolutions import N_ROW_FIXED, metrics_state, rows_to_metrics
+from .split_compile import compile_callees, compile_jobs, pending, start_helper
 
-__all__ = ["simulate", "controller_arrays"]
+__all__ = ["simulate", "controller_arrays", "prepare_compile"]
 
 #: Orders of the per-revolution metrics (1 to this).
 N_ORDERS = 6
@@ -70,11 +71,12 @@ _TRACE_CHUNK = 1 << 16
 #: read between two calls: about 10 ms of simulation).
 _TIMED_CHUNK = 1 << 15
 #: Cold compilation of the first simulate on an empty cache, s, per specialization of the loop
-#: (``learn``, ``extras`` of :func:`~hdtorque.sim.core.run_loop`), measured as the whole first
-#: ``simulate quasi-constant`` on the 2-core machine at load 3-4 (session 7, user + sys CPU):
-#: feedback-only (imc) 25-38 s, the paper's learner (dob-rlc) 38 s, every stage
-#: (dob-rlc-memory) 57 s; of that about 6 s is the import and the design.
-COMPILE_SECONDS = {"feedback": 25, "paper": 35, "generic": 55}
+#: (``learn``, ``extras`` of :func:`~hdtorque.sim.core.run_loop`): in one process and in two
+#: (:mod:`hdtorque.sim.split_compile`). Measured as the whole first ``simulate
+#: quasi-constant`` on the 2-core machine at load 1.1-1.3 (session 11): feedback-only (imc)
+#: 25-33 s and 22 s, the paper's learner (dob-rlc) 45-47 s and 26-32 s, every stage
+#: (dob-rlc-memory) 74 s and 57 s; of that about 2-5 s is the import and the design.
+COMPILE_SECONDS = {"feedback": (30, 25), "paper": (45, 30), "generic": (75, 60)}
 
 
 def controller_arrays(program: ControllerProgram) -> tuple:
@@ -98,23 +100,54 @@ def _sig_specialization(sig) -> str:
     return _specialization(str(sig[-2]) == "none", str(sig[-1]) == "none")
 
 
-def _announce_compile(dispatcher, learn=None, extras=None) -> None:
+def _announce_compile(dispatcher, learn=None, extras=None) -> bool:
     """Say once per specialization of the loop on stderr that the kernels compile, when
-    numba's cache has no entry for it yet."""
+    numba's cache has no entry for it yet; return whether it said so."""
     key = _specialization(learn is None, extras is None)
     if key in _announced or any(_sig_specialization(sig) == key for sig in dispatcher.signatures):
-        return
+        return False
     cache_file = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
     index = getattr(cache_file, "_index_path", None)  # numba's on-disk index of the kernel
     if index is not None and os.path.exists(index):
         try:  # the index maps (signature, target, ...) to the cached code
             if any(_sig_specialization(k[0]) == key for k in cache_file._load_index()):
-                return
+                return False
         except Exception:  # noqa: BLE001 - another numba layout: an index is an entry
-            return
+            return False
     _announced.add(key)
-    print(f"hdtorque: compiling numba kernels (first run only, about {COMPILE_SECONDS[key]} s)...",
+    seconds = COMPILE_SECONDS[key][compile_jobs() > 1]
+    print(f"hdtorque: compiling numba kernels (first run only, about {seconds} s)...",
           file=sys.stderr, flush=True)
+    return True
+
+
+def _program(controller) -> ControllerProgram:
+    """The program of a design (anything with ``program()``) or the program itself."""
+    return controller if isinstance(controller, ControllerProgram) else controller.program()
+
+
+def _stages(program: ControllerProgram) -> tuple:
+    """``run_loop``'s ``learn`` and ``extras`` for a program (its specialization)."""
+    learn = None if int(program.ints[I_STORE]) == STORE_NONE else 1
+    extras = 1 if learn is not None and has_extras(program.ints) else None
+    return learn, extras
+
+
+def prepare_compile(controller) -> bool:
+    """Start a cold compile's second process now, ahead of :func:`simulate`.
+
+    For a caller that builds for a while before it simulates (the command line's checks
+    linearize the actuator): the helper of :mod:`hdtorque.sim.split_compile` then compiles
+    the controller's kernels meanwhile. Does nothing when the loop of the controller's
+    specialization is compiled or cached; says on stderr that the kernels compile, as
+    :func:`simulate` would. Returns whether a helper runs.
+    """
+    program = _program(controller)
+    learn, extras = _stages(program)
+    if not _announce_compile(run_loop, learn, extras):
+        return pending(learn, extras)
+    return start_helper(controller_arrays(program), metrics_state(N_ORDERS),
+                        np.empty((1, N_ROW_FIXED + N_ORDERS)), learn, extras)
 
 
 def _signals(out) -> dict:
@@ -175,7 +208,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     SimulationTimeout
         The run was not done after ``time_limit_s``.
     """
-    program = controller if isinstance(controller, ControllerProgram) else controller.program()
+    program = _program(controller)
     dt = program.dt
     reference = reference or Reference()
     pprog = plant if hasattr(plant, "arrays") else plant.program(dt)
@@ -222,8 +255,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
     rp = reference.array()
     # a program that learns nothing runs the loop's feedback-only specialization, the paper's
     # learner one without the other stages (run_loop)
-    learn = None if int(program.ints[I_STORE]) == STORE_NONE else 1
-    extras = 1 if learn is not None and has_extras(program.ints) else None
+    learn, extras = _stages(program)
     if time_limit_s is not None:
         positive("time_limit_s", time_limit_s, "s")
     deadline = None
@@ -237,7 +269,8 @@ def simulate(plant, controller, reference: Reference | None = None, *,
             rows = np.empty((n_revs, N_ROW_FIXED + N_ORDERS))
             macc = metrics_state(N_ORDERS)
             lp = np.zeros(N_LOOP)
-            _announce_compile(run_loop, learn, extras)
+            if _announce_compile(run_loop, learn, extras) or pending(learn, extras):
+                compile_callees(ctrl, parr, macc, rows, lp, learn, extras)  # cold: 2 processes
             run_loop(0, dt, ctrl, parr, rp, stop, out, weights, rows, macc, lp, learn,
                      extras)  # compile/load
             if time_limit_s is not None and deadline is None:

@@ -1,0 +1,129 @@
+"""The loop's cold compile split over two processes (hdtorque.sim.split_compile).
+
+The full check, two real cold compiles on an empty cache, is in
+``test_split_compile_long.py`` (``make check-long``).
+"""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from hdtorque.controllers import ControllerSettings, design_controller
+from hdtorque.errors import ParameterError
+from hdtorque.plant import PhysicalActuator
+from hdtorque.plant.kernel import quantize_step
+from hdtorque.sim import Reference, simulate, split_compile
+from hdtorque.sim.layout import N_LOOP
+from hdtorque.sim.revolutions import N_ROW_FIXED, metrics_state
+from hdtorque.sim.run import N_ORDERS, _stages, controller_arrays
+
+
+def _loop_arguments(name):
+    """run_loop's arguments of a controller, built as simulate builds them."""
+    design = design_controller(ControllerSettings(name=name))
+    program = design.controller().program
+    plant = PhysicalActuator().program(design.dt).arrays(ideal_tracking=False)
+    rows = np.empty((8, N_ROW_FIXED + N_ORDERS))
+    learn, extras = _stages(program)
+    return design, (controller_arrays(program), plant, metrics_state(N_ORDERS), rows,
+                    np.zeros(N_LOOP), learn, extras)
+
+
+def _cached_signatures(dispatcher):
+    """The signatures of numba's on-disk index of a kernel."""
+    cache_file = dispatcher._cache._cache_file
+    if not os.path.exists(cache_file._index_path):
+        return set()
+    return {key[0] for key in cache_file._load_index()}
+
+
+_EVERY = {"controller_output", "controller_update", "sensor_seed", "plant_read",
+          "sincos_anchored", "sensor_read", "dac_write", "revolution_fold", "plant_advance",
+          "plant_mean_speed"}
+
+
+@pytest.mark.parametrize("name, helper", [
+    ("imc", ["controller_output", "controller_update", "revolution_fold"]),
+    ("dob-rlc", ["controller_output", "controller_update"]),
+    ("dob-rlc-memory", ["controller_update"]),
+])
+def test_the_loop_calls_each_callee_with_the_planned_signature(name, helper):
+    # the suite runs with HDTORQUE_COMPILE_JOBS=1 (conftest): the index's entries are those
+    # run_loop's own typing compiled, not the plan's
+    design, args = _loop_arguments(name)
+    simulate(PhysicalActuator(), design, Reference.quasi_constant(), revolutions=1, trace=False)
+    half, own = split_compile.loop_callees(*args)
+    assert [d.py_func.__name__ for d, _ in half] == helper
+    assert sorted(d.py_func.__name__ for d, _ in half + own) == sorted(_EVERY)
+    for dispatcher, sig in half + own:
+        assert sig in _cached_signatures(dispatcher), dispatcher.py_func.__name__
+
+
+def test_the_plan_follows_the_specialization():
+    sigs = {}
+    for name in ("imc", "dob-rlc", "dob-rlc-memory"):
+        _, args = _loop_arguments(name)
+        (_, sig), *_ = split_compile.loop_callees(*args)[0]
+        sigs[name] = [str(t) for t in sig[-2:]]
+    assert sigs == {"imc": ["none", "none"], "dob-rlc": ["int64", "none"],
+                    "dob-rlc-memory": ["int64", "int64"]}
+
+
+@pytest.mark.parametrize("value, jobs", [("1", 1), ("2", 2), (" 8 ", 2)])
+def test_the_environment_sets_the_processes(monkeypatch, value, jobs):
+    monkeypatch.setenv(split_compile.ENV_JOBS, value)
+    assert split_compile.compile_jobs() == jobs
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "two", "1.5"])
+def test_a_bad_number_of_processes_is_an_error(monkeypatch, value):
+    monkeypatch.setenv(split_compile.ENV_JOBS, value)
+    with pytest.raises(ParameterError, match="HDTORQUE_COMPILE_JOBS must be a positive integer"):
+        split_compile.compile_jobs()
+
+
+def test_without_the_variable_the_cores_decide(monkeypatch):
+    monkeypatch.delenv(split_compile.ENV_JOBS, raising=False)
+    assert split_compile.compile_jobs() == min(2, len(os.sched_getaffinity(0)))
+
+
+def test_one_process_starts_no_helper(monkeypatch):
+    monkeypatch.setenv(split_compile.ENV_JOBS, "1")
+    monkeypatch.setattr(split_compile, "_start_helper", lambda _: pytest.fail("started"))
+    _, args = _loop_arguments("imc")
+    assert split_compile.compile_callees(*args) is False
+
+
+def test_a_failing_helper_leaves_its_kernels_to_this_process(monkeypatch, capsys):
+    monkeypatch.setenv(split_compile.ENV_JOBS, "2")
+    monkeypatch.setattr(split_compile, "_helper_command", lambda: [
+        sys.executable, "-c", "import sys; print('no numba here', file=sys.stderr); sys.exit(3)"])
+    design, args = _loop_arguments("imc")
+    assert split_compile.compile_callees(*args) is True
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["hdtorque: the second compile process failed (exit 3: no numba here); this "
+                   "one compiles its kernels"]
+    res = simulate(PhysicalActuator(), design, Reference.quasi_constant(), revolutions=2,
+                   trace=False)
+    assert not res.diverged
+
+
+def test_the_helper_compiles_its_plan_into_the_cache(monkeypatch, tmp_path):
+    # a real helper process on a small kernel, in a cache of its own; a second process
+    # then loads that kernel from the cache instead of compiling it
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    sig = (split_compile.types.float64,) * 3
+    helper = split_compile._start_helper([(quantize_step, sig)])
+    assert helper is not None
+    split_compile._wait(helper)
+    assert helper.returncode == 0
+    assert any("quantize_step" in f.name for f in tmp_path.rglob("*.nbi"))
+    probe = ("from numba import types; from hdtorque.plant.kernel import quantize_step as q; "
+             "sig = (types.float64,) * 3; q.compile(sig); print(q.stats.cache_hits[sig])")
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}, timeout=300,
+                         check=True).stdout
+    assert out.strip() == "1"
