@@ -3,9 +3,9 @@ import os
 import numpy as np
 import pytest
 
-# One compile process per test worker: the suite's workers use the cores already, and the
-# index of each kernel's cache then holds only what run_loop's own typing compiled
-# (test_split_compile.py checks the split's plan against it).
+# One compile process per test worker: the suite's workers use the cores already, and on a
+# fresh clone no helper puts the split's plan into the kernels' cache indexes before
+# test_split_compile.py checks that plan against the entries of run_loop's own typing.
 os.environ["HDTORQUE_COMPILE_JOBS"] = "1"
 
 

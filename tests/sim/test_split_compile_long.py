@@ -1,7 +1,9 @@
 """Cold compiles on an empty cache, split over two processes (``make check-long``).
 
 Each case is a real first ``simulate`` in a fresh interpreter on an empty
-``NUMBA_CACHE_DIR``. It checks two things. First, that ``run_loop``'s own compile compiles
+``NUMBA_CACHE_DIR``, one per specialization of the loop (imc: feedback only; dob-rlc: the
+paper's stages, the controller's whole half in the helper; dob-rlc-memory: every stage, the
+output in this process). It checks two things. First, that ``run_loop``'s own compile compiles
 none of the kernels the split gave to either process, so its plan has every signature
 right. Second, that the run's samples equal those of this process's kernels, bit for bit.
 The short checks are in ``test_split_compile.py``.
@@ -50,7 +52,7 @@ print(json.dumps({"split": state["split"], "planned": state["planned"],
 
 
 @pytest.mark.long
-@pytest.mark.parametrize("name", ["imc", "dob-rlc"])
+@pytest.mark.parametrize("name", ["imc", "dob-rlc", "dob-rlc-memory"])
 def test_a_cold_compile_on_two_processes_compiles_each_kernel_once(tmp_path, name):
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path), "HDTORQUE_COMPILE_JOBS": "2"}
     proc = subprocess.run([sys.executable, "-c", _CHILD, name], env=env, capture_output=True,

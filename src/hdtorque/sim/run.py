@@ -114,8 +114,8 @@ def _announce_compile(dispatcher, learn=None, extras=None) -> bool:
                 return False
         except Exception:  # noqa: BLE001 - another numba layout: an index is an entry
             return False
+    seconds = COMPILE_SECONDS[key][compile_jobs() > 1]  # (a bad HDTORQUE_COMPILE_JOBS: raises)
     _announced.add(key)
-    seconds = COMPILE_SECONDS[key][compile_jobs() > 1]
     print(f"hdtorque: compiling numba kernels (first run only, about {seconds} s)...",
           file=sys.stderr, flush=True)
     return True

@@ -16,9 +16,17 @@ process compiles the other half. It then waits for the helper. ``run_loop``'s ow
 finds every callee in the cache, and only the loop itself is left to compile.
 
 Nothing depends on the helper for its results. It may fail, or not be started: on one
-core, with ``HDTORQUE_COMPILE_JOBS=1``, or with no interpreter to start. ``run_loop`` then
-compiles the callees as it types them, as it did before this module existed, and the
-compiled code is the same either way.
+core, in a Dask worker (the cluster's workers use the cores), with
+``HDTORQUE_COMPILE_JOBS=1``, or in a frozen application. ``run_loop`` then compiles the
+callees as it types them, as it did before this module existed, and the compiled code is
+the same either way. A helper that did not save its kernels to the cache exits with an
+error, which this process reports in one line on stderr.
+
+The two halves share only the linear banks' kernels (``bank_output``, ``bank_update``),
+which both compile with the same signature: numba's cache index (which takes no lock)
+then gets the same entry from each, never two signatures of one kernel at the same time.
+A helper killed on its way (Ctrl-C, the process's exit) may leave a temporary file in the
+cache, which numba ignores.
 """
 
 from __future__ import annotations
@@ -32,9 +40,11 @@ import sys
 import tempfile
 
 from numba import typeof, types
+from numba.core.errors import NumbaError
 
 from ..controllers.kernels import controller_output, controller_update
-from ..errors import ParameterError
+from ..errors import ConfigError
+from ..plant import normal_kernel
 from ..plant.kernel import (
     dac_write,
     plant_advance,
@@ -54,13 +64,26 @@ __all__ = ["ENV_JOBS", "compile_jobs", "loop_callees", "helper_callees", "start_
 ENV_JOBS = "HDTORQUE_COMPILE_JOBS"
 #: Longest wait for the helper, s: the helper's half takes 5-45 s (every stage).
 HELPER_TIMEOUT_S = 600.0
+#: Seconds a helper that is ended gets to stop before it is killed.
+_END_GRACE_S = 2.0
+#: The type of the noise generator's state in run_loop (normal_kernel.random_state).
+_RNG = types.voidptr if normal_kernel.intrinsic is not None else types.int64
 
 
 def compile_jobs() -> int:
-    """Processes the loop's cold compile uses: ``HDTORQUE_COMPILE_JOBS``, else 1 or 2.
+    """Processes the loop's cold compile uses.
 
-    Only two are ever used (the loop's callees split in two halves); a larger value is
-    accepted and means two.
+    Returns
+    -------
+    int
+        ``HDTORQUE_COMPILE_JOBS`` when set (a larger value than 2 means 2: the loop's callees
+        split in two halves); else 1 in a Dask worker (the cluster's workers use the cores),
+        else 2 where this process may run on two cores or more, else 1.
+
+    Raises
+    ------
+    ConfigError
+        ``HDTORQUE_COMPILE_JOBS`` is not a positive integer.
     """
     value = os.environ.get(ENV_JOBS, "").strip()
     if value:
@@ -69,13 +92,27 @@ def compile_jobs() -> int:
         except ValueError:
             jobs = 0
         if jobs < 1:
-            raise ParameterError(f"{ENV_JOBS} must be a positive integer, got {value!r}")
+            raise ConfigError(f"{ENV_JOBS} must be a positive integer, got {value!r}")
         return min(jobs, 2)
+    if _in_a_dask_worker():
+        return 1
     try:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:  # (not Linux)
         cores = os.cpu_count() or 1
     return min(cores, 2)
+
+
+def _in_a_dask_worker() -> bool:
+    """Whether this process runs a Dask worker's task (without importing Dask)."""
+    distributed = sys.modules.get("distributed")
+    if distributed is None:
+        return False
+    try:
+        distributed.get_worker()
+    except ValueError:
+        return False
+    return True
 
 
 def loop_callees(ctrl, plant, macc, rows, lp, learn, extras) -> tuple[list, list]:
@@ -84,7 +121,8 @@ def loop_callees(ctrl, plant, macc, rows, lp, learn, extras) -> tuple[list, list
     Parameters
     ----------
     ctrl, plant, macc, rows, lp, learn, extras
-        ``run_loop``'s arguments of those names (:func:`~hdtorque.sim.core.run_loop`).
+        ``run_loop``'s arguments of those names (:func:`~hdtorque.sim.core.run_loop`; its
+        ``dt`` is a float).
 
     Returns
     -------
@@ -99,14 +137,15 @@ def loop_callees(ctrl, plant, macc, rows, lp, learn, extras) -> tuple[list, list
         (sensor_seed, (io,)),
         (plant_read, (*tp[:9], f8)),
         (sincos_anchored, (f8, typeof(lp), i8)),
-        (sensor_read, (io, f8, types.voidptr)),
+        (sensor_read, (io, f8, _RNG)),
         (dac_write, (io, x, f8)),
         (revolution_fold, _fold_signature(macc, rows)),
         (plant_advance, (*tp, f8, f8, f8, f8, types.boolean)),
         (plant_mean_speed, (io, pf, f8, f8)),
     ]
     helper = helper_callees(ctrl, macc, rows, learn, extras)
-    return helper, [c for c in every if c[0] not in {d for d, _ in helper}]
+    taken = {d for d, _ in helper}
+    return helper, [c for c in every if c[0] not in taken]
 
 
 def _controller_callees(ctrl, learn, extras) -> list:
@@ -132,6 +171,15 @@ def helper_callees(ctrl, macc, rows, learn, extras) -> list:
     - a loop that learns nothing (``learn`` None): the update is small, so the helper also
       takes the metrics' fold (the controller alone took 4 s against 14 s);
     - every stage: the update alone, 45 s (the output joins this process's half).
+
+    Parameters
+    ----------
+    ctrl, macc, rows, learn, extras
+        As for :func:`loop_callees`.
+
+    Returns
+    -------
+    list of (dispatcher, tuple of numba types)
     """
     output, update = _controller_callees(ctrl, learn, extras)
     if learn is None:
@@ -144,31 +192,39 @@ def _plan(callees) -> list:
     return [(d.py_func.__module__, d.py_func.__name__, sig) for d, sig in callees]
 
 
+#: The helper's program: this process's ``sys.path`` is set before anything of hdtorque
+#: or numba is imported (the plan's types unpickle only then).
+_HELPER_CODE = ("import pickle, sys; m = pickle.load(sys.stdin.buffer); sys.path[:] = m['path']; "
+                "from hdtorque.sim.split_compile import _helper_main; _helper_main(m['plan'])")
+
+
 def _helper_command() -> list:
-    """The command of the helper process (:func:`_helper_main`)."""
-    return [sys.executable, "-c", f"from {__name__} import _helper_main; _helper_main()"]
+    """The helper's command: isolated (``-I``: no current folder, no ``PYTHON*`` variables)."""
+    return [sys.executable, "-I", "-c", _HELPER_CODE]
 
 
 def _start_helper(callees):
     """Start the helper on ``callees``; None where it cannot start."""
-    if not sys.executable:
+    if not sys.executable or getattr(sys, "frozen", False):
         return None
-    env = dict(os.environ)
-    package_root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
+    message = pickle.dumps({"path": list(sys.path), "plan": pickle.dumps(_plan(callees))})
     err = tempfile.TemporaryFile()  # (a pipe could fill up while this process compiles)
     try:
         helper = subprocess.Popen(_helper_command(), stdin=subprocess.PIPE,
-                                  stdout=subprocess.DEVNULL, stderr=err, env=env)
+                                  stdout=subprocess.DEVNULL, stderr=err)
     except OSError:
         err.close()
         return None
     helper.err = err
     try:
-        helper.stdin.write(pickle.dumps(_plan(callees)))
-        helper.stdin.close()
+        helper.stdin.write(message)
     except OSError:  # it ended already: its exit code says why (see _wait)
         pass
+    finally:
+        try:
+            helper.stdin.close()
+        except OSError:
+            pass
     return helper
 
 
@@ -178,8 +234,7 @@ def _wait(helper) -> None:
         try:
             code = helper.wait(timeout=HELPER_TIMEOUT_S)
         except subprocess.TimeoutExpired:
-            helper.kill()
-            helper.wait()
+            _end(helper)
             why = f"no result after {HELPER_TIMEOUT_S:g} s"
         else:
             if code == 0:
@@ -189,6 +244,17 @@ def _wait(helper) -> None:
             why = f"exit {code}" + (f": {lines[-1]}" if lines else "")
     print(f"hdtorque: the second compile process failed ({why}); this one compiles its "
           "kernels", file=sys.stderr, flush=True)
+
+
+def _end(helper) -> None:
+    """End a helper: terminate, kill if it has not stopped after a grace period, reap."""
+    if helper.poll() is None:
+        helper.terminate()
+        try:
+            helper.wait(timeout=_END_GRACE_S)
+        except subprocess.TimeoutExpired:
+            helper.kill()
+            helper.wait()
 
 
 #: Helpers started ahead (:func:`start_helper`), by specialization (``learn``, ``extras``
@@ -203,9 +269,19 @@ def _key(learn, extras) -> tuple:
 def start_helper(ctrl, macc, rows, learn, extras) -> bool:
     """Start the helper on its half now, ahead of :func:`compile_callees`.
 
-    So that it compiles while this process still builds (a scenario's checks compile the
-    plant's derivative, which its half needs too). A helper is started once per
-    specialization; returns whether one runs.
+    So that it compiles while this process still builds: a scenario's checks linearize the
+    actuator, which compiles the plant's derivative, part of this process's half. A helper is
+    started once per specialization.
+
+    Parameters
+    ----------
+    ctrl, macc, rows, learn, extras
+        As for :func:`loop_callees`.
+
+    Returns
+    -------
+    bool
+        Whether a helper runs for this specialization.
     """
     key = _key(learn, extras)
     if key not in _pending and compile_jobs() > 1:
@@ -223,18 +299,38 @@ def pending(learn, extras) -> bool:
 def compile_callees(ctrl, plant, macc, rows, lp, learn, extras) -> bool:
     """Compile ``run_loop``'s callees on two processes, before ``run_loop`` itself.
 
-    Call it when numba's cache has no ``run_loop`` of this specialization (a cold compile),
-    with ``run_loop``'s arguments. Returns whether a helper process took part.
+    Call it when numba's cache has no ``run_loop`` of this specialization (a cold compile).
+    Without a helper started ahead, none is started when this process has its half compiled
+    already (a second specialization in one process: the helper would only add its start).
+    A typing error in this process's half ends it (``run_loop``'s compile then says what is
+    wrong); an interrupt ends the helper too.
+
+    Parameters
+    ----------
+    ctrl, plant, macc, rows, lp, learn, extras
+        ``run_loop``'s arguments of those names.
+
+    Returns
+    -------
+    bool
+        Whether a helper process took part.
     """
+    helper_half, own = loop_callees(ctrl, plant, macc, rows, lp, learn, extras)
+    if not pending(learn, extras) and all(sig in d.overloads for d, sig in own):
+        return False
     if not start_helper(ctrl, macc, rows, learn, extras):
         return False
     helper = _pending.pop(_key(learn, extras))
-    _, own = loop_callees(ctrl, plant, macc, rows, lp, learn, extras)
     try:
         for dispatcher, sig in own:
             dispatcher.compile(sig)
-    finally:
-        _wait(helper)  # (also on Ctrl-C: it had the signal too)
+    except NumbaError:
+        pass  # (run_loop's own compile reports it where it is)
+    except BaseException:
+        _end(helper)
+        helper.err.close()
+        raise
+    _wait(helper)
     return True
 
 
@@ -242,17 +338,21 @@ def compile_callees(ctrl, plant, macc, rows, lp, learn, extras) -> bool:
 def _end_pending() -> None:
     """End the helpers no run waited for (the process ended before its simulation)."""
     for helper in _pending.values():
-        helper.kill()
-        helper.wait()
+        _end(helper)
         helper.err.close()
     _pending.clear()
 
 
-def _helper_main() -> None:
-    """The helper: compile each ``(module, name, signature)`` read from stdin, then exit."""
-    plan = pickle.load(sys.stdin.buffer)
-    for module, name, sig in plan:
-        getattr(importlib.import_module(module), name).compile(sig)
-    sys.stdout.flush()
+def _helper_main(plan: bytes) -> None:
+    """The helper: compile each ``(module, name, signature)`` of the plan, check that numba
+    cached it, then exit (exit 3 and a line on stderr when it did not)."""
+    for module, name, sig in pickle.loads(plan):
+        dispatcher = getattr(importlib.import_module(module), name)
+        dispatcher.compile(sig)
+        index = dispatcher._cache._cache_file
+        if not any(key[0] == sig for key in index._load_index()):
+            print(f"numba did not cache {name} in {index._cache_path}", file=sys.stderr,
+                  flush=True)
+            os._exit(3)
     sys.stderr.flush()
     os._exit(0)  # (the interpreter's shutdown took seconds after a compile)
