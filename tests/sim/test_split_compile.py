@@ -200,6 +200,7 @@ def test_a_helper_started_ahead_is_waited_for_by_the_run(monkeypatch):
 
     monkeypatch.setenv(split_compile.ENV_JOBS, "2")
     monkeypatch.setattr(split_compile, "_helper_command", lambda: _sleeper(0.5))
+    monkeypatch.setattr(sim_run, "_cold", lambda *_: True)
     monkeypatch.setattr(sim_run, "_announce_compile", lambda *_: True)
     design = design_controller(ControllerSettings(name="imc"))
     assert sim_run.prepare_compile(design) is True
@@ -257,3 +258,17 @@ def test_an_interrupt_ends_the_helper(monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         split_compile.compile_callees(*args)
     assert started[0].returncode is not None and not split_compile.pending(None, None)
+
+
+def test_preparing_says_nothing_and_starts_nothing_when_cached(monkeypatch, capsys):
+    from hdtorque.sim import run as sim_run
+
+    monkeypatch.setenv(split_compile.ENV_JOBS, "2")
+    monkeypatch.setattr(split_compile, "_start_helper", lambda _: pytest.fail("started"))
+    design = design_controller(ControllerSettings(name="imc"))
+    simulate(PhysicalActuator(), design, Reference.quasi_constant(), revolutions=1, trace=False)
+    assert sim_run.prepare_compile(design) is False
+    monkeypatch.setattr(sim_run, "_cold", lambda *_: True)  # cold: a helper, and no message
+    monkeypatch.setattr(split_compile, "_start_helper", lambda _: None)
+    assert sim_run.prepare_compile(design) is False
+    assert capsys.readouterr().err == ""

@@ -100,11 +100,9 @@ def _sig_specialization(sig) -> str:
     return _specialization(str(sig[-2]) == "none", str(sig[-1]) == "none")
 
 
-def _announce_compile(dispatcher, learn=None, extras=None) -> bool:
-    """Say once per specialization of the loop on stderr that the kernels compile, when
-    numba's cache has no entry for it yet; return whether it said so."""
-    key = _specialization(learn is None, extras is None)
-    if key in _announced or any(_sig_specialization(sig) == key for sig in dispatcher.signatures):
+def _cold(dispatcher, key: str) -> bool:
+    """Whether the loop's specialization ``key`` is neither compiled nor in numba's cache."""
+    if any(_sig_specialization(sig) == key for sig in dispatcher.signatures):
         return False
     cache_file = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
     index = getattr(cache_file, "_index_path", None)  # numba's on-disk index of the kernel
@@ -114,6 +112,15 @@ def _announce_compile(dispatcher, learn=None, extras=None) -> bool:
                 return False
         except Exception:  # noqa: BLE001 - another numba layout: an index is an entry
             return False
+    return True
+
+
+def _announce_compile(dispatcher, learn=None, extras=None) -> bool:
+    """Say once per specialization of the loop on stderr that the kernels compile, when
+    numba's cache has no entry for it yet; return whether it said so."""
+    key = _specialization(learn is None, extras is None)
+    if key in _announced or not _cold(dispatcher, key):
+        return False
     seconds = COMPILE_SECONDS[key][compile_jobs() > 1]  # (a bad HDTORQUE_COMPILE_JOBS: raises)
     _announced.add(key)
     print(f"hdtorque: compiling numba kernels (first run only, about {seconds} s)...",
@@ -139,12 +146,13 @@ def prepare_compile(controller) -> bool:
     For a caller that builds for a while before it simulates (the command line's checks
     linearize the actuator): the helper of :mod:`hdtorque.sim.split_compile` then compiles
     the controller's kernels meanwhile. Does nothing when the loop of the controller's
-    specialization is compiled or cached; says on stderr that the kernels compile, as
-    :func:`simulate` would. Returns whether a helper runs.
+    specialization is compiled or cached. The message that the kernels compile is
+    :func:`simulate`'s, when it compiles. Returns whether a helper runs.
     """
     program = _program(controller)
     learn, extras = _stages(program)
-    if not _announce_compile(run_loop, learn, extras):
+    if pending(learn, extras) or not _cold(run_loop, _specialization(learn is None,
+                                                                      extras is None)):
         return pending(learn, extras)
     return start_helper(controller_arrays(program), metrics_state(N_ORDERS),
                         np.empty((1, N_ROW_FIXED + N_ORDERS)), learn, extras)
