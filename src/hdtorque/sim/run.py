@@ -151,11 +151,11 @@ def prepare_compile(controller) -> bool:
     """
     program = _program(controller)
     learn, extras = _stages(program)
-    if pending(learn, extras) or not _cold(run_loop, _specialization(learn is None,
-                                                                      extras is None)):
-        return pending(learn, extras)
-    return start_helper(controller_arrays(program), metrics_state(N_ORDERS),
-                        np.empty((1, N_ROW_FIXED + N_ORDERS)), learn, extras)
+    if not pending(learn, extras) and _cold(run_loop, _specialization(learn is None,
+                                                                       extras is None)):
+        start_helper(controller_arrays(program), metrics_state(N_ORDERS),
+                     np.empty((1, N_ROW_FIXED + N_ORDERS)), learn, extras)
+    return pending(learn, extras)
 
 
 def _signals(out) -> dict:
