@@ -73,9 +73,10 @@ _TIMED_CHUNK = 1 << 15
 #: Cold compilation of the first simulate on an empty cache, s, per specialization of the loop
 #: (``learn``, ``extras`` of :func:`~hdtorque.sim.core.run_loop`): in one process and in two
 #: (:mod:`hdtorque.sim.split_compile`). Measured as the whole first ``simulate
-#: quasi-constant`` on the 2-core machine at load 1.1-1.3 (session 11): feedback-only (imc)
-#: 25-33 s and 22 s, the paper's learner (dob-rlc) 45-47 s and 26-32 s, every stage
-#: (dob-rlc-memory) 74 s and 57 s; of that about 2-5 s is the import and the design.
+#: quasi-constant`` on the 2-core machine at load 1.0-1.3 (one process: sessions 7-11; two:
+#: session 11): feedback-only (imc) 25-40 s and 21-23 s, the paper's learner (dob-rlc)
+#: 37-50 s and 24-32 s, every stage (dob-rlc-memory) 57-74 s and 57 s; of that about 2-5 s
+#: is the import and the design.
 COMPILE_SECONDS = {"feedback": (30, 25), "paper": (45, 30), "generic": (75, 60)}
 
 
