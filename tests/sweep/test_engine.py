@@ -134,3 +134,27 @@ def test_local_cluster_runs_with_its_settings(cluster):
     with Client(cluster) as client:
         seen = client.run(lambda: {k: dask.config.get(k) for k in LOCAL_CONFIG})
     assert len(seen) == 2 and all(v == LOCAL_CONFIG for v in seen.values())
+
+
+def test_a_worker_compiles_in_one_process(cluster):
+    """A cold compile inside a worker's task does not split (hdtorque.sim.split_compile): the
+    cluster's workers use the cores already."""
+    from distributed import Client
+
+    def jobs_without_the_variable():
+        import os
+
+        from hdtorque.sim.split_compile import ENV_JOBS, compile_jobs
+
+        saved = os.environ.pop(ENV_JOBS, None)  # (the suite sets it: see tests/conftest.py)
+        try:
+            return compile_jobs(), len(os.sched_getaffinity(0))
+        finally:
+            if saved is not None:
+                os.environ[ENV_JOBS] = saved
+
+    with Client(cluster) as client:
+        jobs, cores = client.submit(jobs_without_the_variable, pure=False).result()
+    if cores < 2:
+        pytest.skip("a worker on one core compiles in one process anyway")
+    assert jobs == 1
