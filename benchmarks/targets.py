@@ -210,7 +210,8 @@ def main(argv=None) -> int:
     ap.add_argument("--skip-cold", action="store_true",
                     help="skip the cold compile (about 40-80 s of CPU)")
     ap.add_argument("--cold-repeats", type=int, default=1,
-                    help="cold compiles of the default controller, median taken (default 1)")
+                    help="rounds of cold compiles of the default controller, split and in one "
+                         "process in turns, medians taken (default 1)")
     ap.add_argument("--no-bytecode", action="store_true",
                     help="do not compile the package's modules to bytecode first")
     ap.add_argument("--out", type=Path, default=OUT, help=f"JSON output (default {OUT})")

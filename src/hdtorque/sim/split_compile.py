@@ -247,7 +247,8 @@ def _wait(helper) -> None:
 
 
 def _end(helper) -> None:
-    """End a helper: terminate, kill if it has not stopped after a grace period, reap."""
+    """End a helper: terminate, kill if it has not stopped after a grace period, reap, and
+    close its stderr file."""
     if helper.poll() is None:
         helper.terminate()
         try:
@@ -255,6 +256,7 @@ def _end(helper) -> None:
         except subprocess.TimeoutExpired:
             helper.kill()
             helper.wait()
+    helper.err.close()
 
 
 #: Helpers started ahead (:func:`start_helper`), by specialization (``learn``, ``extras``
@@ -315,7 +317,7 @@ def compile_callees(ctrl, plant, macc, rows, lp, learn, extras) -> bool:
     bool
         Whether a helper process took part.
     """
-    helper_half, own = loop_callees(ctrl, plant, macc, rows, lp, learn, extras)
+    _, own = loop_callees(ctrl, plant, macc, rows, lp, learn, extras)
     if not pending(learn, extras) and all(sig in d.overloads for d, sig in own):
         return False
     if not start_helper(ctrl, macc, rows, learn, extras):
@@ -328,7 +330,6 @@ def compile_callees(ctrl, plant, macc, rows, lp, learn, extras) -> bool:
         pass  # (run_loop's own compile reports it where it is)
     except BaseException:
         _end(helper)
-        helper.err.close()
         raise
     _wait(helper)
     return True
@@ -339,7 +340,6 @@ def _end_pending() -> None:
     """End the helpers no run waited for (the process ended before its simulation)."""
     for helper in _pending.values():
         _end(helper)
-        helper.err.close()
     _pending.clear()
 
 
