@@ -11,10 +11,15 @@ folder ``NUMBA_CACHE_DIR`` names (``<dir>/<folder>_<sha1 of its path>``, when
 set), the ``__pycache__`` beside the source, the user-wide cache
 (``~/.cache/numba/...``, when the source folder is read-only). Each place
 gets its own stamp, so a cache in any of them is checked.
+
+The kernels then load from the cache without numba's full refresh of its
+target (:mod:`hdtorque._numba_load`), which only a compilation needs.
 """
 
 import hashlib
 from pathlib import Path
+
+from . import _numba_load
 
 __all__ = ["guard_cache", "cache_places"]
 
@@ -88,3 +93,4 @@ def guard_cache() -> None:
 
 
 guard_cache()
+_numba_load.install()
