@@ -1,10 +1,11 @@
-"""Four-lane vector intrinsics (hdtorque._simd): each lane rounds as the scalar expression."""
+"""Vector intrinsics (hdtorque._simd), four lanes and pairs: each lane rounds as the scalar
+expression."""
 
 import numba as nb
 import numpy as np
 import pytest
 
-from hdtorque._simd import add4, load4, mul4, mul_add4, store4
+from hdtorque._simd import add2, add4, load2, load4, mul2, mul4, mul_add4, store4, swap2
 
 
 @nb.njit(cache=False)
@@ -59,3 +60,54 @@ def test_an_array_that_is_not_c_contiguous_float64_is_refused(bad):
 
     with pytest.raises(nb.core.errors.TypingError, match="C-contiguous float64"):
         read(bad)
+
+
+@nb.njit(cache=False)
+def _pairs(a, o, s, c, n, out):
+    """The kinematic error's recurrence on pairs (plant.physical_kernel), ``n`` steps."""
+    acc = (a[o + 2], a[o + 1])
+    sc = (s, c)
+    cc = (c, c)
+    rot = (s, -s)
+    for k in range(n):
+        t = o + 4 * (k + 1)
+        acc = add2(acc, add2(mul2(sc, load2(a, t)), mul2(swap2(sc), load2(a, t + 2))))
+        sc = add2(mul2(sc, cc), mul2(swap2(sc), rot))
+    out[0], out[1], out[2], out[3] = acc[0], acc[1], sc[0], sc[1]
+
+
+@nb.njit(cache=False)
+def _pairs_scalar(a, o, s, c, n, out):
+    e, de = a[o + 2], a[o + 1]
+    sk, ck = s, c
+    for k in range(n):
+        t = o + 4 * (k + 1)
+        e += sk * a[t] + ck * a[t + 2]
+        de += ck * a[t + 1] - sk * -a[t + 3]
+        sk, ck = sk * c + ck * s, ck * c - sk * s
+    out[0], out[1], out[2], out[3] = e, de, sk, ck
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_pairs_round_as_scalar_code(seed):
+    rng = np.random.default_rng(seed)
+    a = _values(rng, 64)
+    for _ in range(200):
+        o = int(rng.integers(0, 30))
+        n = int(rng.integers(0, 8))
+        s, c = _values(rng, 2)
+        got, want = np.empty(4), np.empty(4)
+        _pairs(a, o, s, c, n, got)
+        _pairs_scalar(a, o, s, c, n, want)
+        nan = np.isnan(want)
+        assert np.array_equal(np.isnan(got), nan)
+        assert np.array_equal(got[~nan].view(np.int64), want[~nan].view(np.int64))
+
+
+def test_a_pair_is_a_two_float_tuple():
+    @nb.njit(cache=False)
+    def bad(x):
+        return add2((x, x, x), (x, x, x))
+
+    with pytest.raises(nb.core.errors.TypingError, match="pair"):
+        bad(1.0)

@@ -25,13 +25,14 @@ __all__ = ["guard_cache", "cache_places"]
 
 _ROOT = Path(__file__).parent
 _KERNEL_DIRS = ("lti", "controllers", "plant", "sim")
-_FLAGS = "_jit.py"  # the kernels' compile flags
+_SHARED = ("_jit.py", "_simd.py", "_branch.py")  # the kernels' flags, vectors and hints
 _STAMP = "numba-kernels.sha256"
 
 
 def _digest() -> str:
     digest = hashlib.sha256()
-    digest.update((_ROOT / _FLAGS).read_bytes())
+    for f in _SHARED:
+        digest.update((_ROOT / f).read_bytes())
     for d in _KERNEL_DIRS:
         for f in sorted((_ROOT / d).glob("*.py")):
             source = f.read_bytes()

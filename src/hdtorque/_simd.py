@@ -12,6 +12,11 @@ adds two vectors, :func:`store4` writes four consecutive numbers. A vector is a
 Each lane is the IEEE product and sum of that lane, in the order the calls are
 written: the same bits as the scalar expression with the same parentheses
 (no fast-math, no contraction into FMA).
+
+The two-lane forms work on pairs (``UniTuple(float64, 2)``, LLVM's ``<2 x double>``):
+:func:`load2` reads two consecutive numbers, :func:`mul2`, :func:`add2` and :func:`sub2`
+multiply, add and subtract two pairs lane by lane, :func:`swap2` exchanges the lanes. A
+pair carried from one iteration of a loop to the next stays in one register.
 """
 
 from __future__ import annotations
@@ -21,23 +26,26 @@ from numba import types
 from numba.core.errors import TypingError
 from numba.extending import intrinsic
 
-__all__ = ["load4", "mul4", "mul_add4", "add4", "store4"]
+__all__ = ["load4", "mul4", "mul_add4", "add4", "store4", "load2", "mul2", "add2", "sub2",
+           "swap2"]
 
 _VEC = ir.VectorType(ir.DoubleType(), 4)
+_VEC2 = ir.VectorType(ir.DoubleType(), 2)
 _I32 = ir.IntType(32)
 _VEC4 = types.UniTuple(types.float64, 4)
+_PAIR = types.UniTuple(types.float64, 2)
 
 
-def _to_vector(builder, tup):
-    vec = ir.Constant(_VEC, ir.Undefined)
-    for i in range(4):
+def _to_vector(builder, tup, n=4):
+    vec = ir.Constant(_VEC if n == 4 else _VEC2, ir.Undefined)
+    for i in range(n):
         vec = builder.insert_element(vec, builder.extract_value(tup, i), ir.Constant(_I32, i))
     return vec
 
 
-def _to_tuple(context, builder, vec):
-    tup = context.get_constant_undef(_VEC4)
-    for i in range(4):
+def _to_tuple(context, builder, vec, n=4):
+    tup = context.get_constant_undef(_VEC4 if n == 4 else _PAIR)
+    for i in range(n):
         tup = builder.insert_value(tup, builder.extract_element(vec, ir.Constant(_I32, i)), i)
     return tup
 
@@ -120,3 +128,66 @@ def store4(typingctx, arr, off, vec):
 
     return types.none(arr, types.intp, _VEC4), codegen
 
+
+
+def _check_pairs(*args):
+    for a in args:
+        if a != _PAIR:
+            raise TypingError(f"a pair (UniTuple(float64, 2)) is needed, got {a}")
+
+
+def _lanewise(a, b, op):
+    """The signature and code of the builder's ``op`` (``fmul``, ...) on two pairs."""
+    _check_pairs(a, b)
+
+    def codegen(context, builder, sig, args):
+        r = getattr(builder, op)(_to_vector(builder, args[0], 2), _to_vector(builder, args[1], 2))
+        return _to_tuple(context, builder, r, 2)
+
+    return _PAIR(_PAIR, _PAIR), codegen
+
+
+@intrinsic
+def load2(typingctx, arr, off):
+    """``(arr[off], arr[off + 1])`` in one vector load (no bounds check)."""
+    _check_array(arr)
+
+    def codegen(context, builder, sig, args):
+        ary = context.make_array(sig.args[0])(context, builder, args[0])
+        ptr = builder.bitcast(builder.gep(ary.data, [args[1]], inbounds=True),
+                              _VEC2.as_pointer())
+        return _to_tuple(context, builder, builder.load(ptr, align=8), 2)
+
+    return _PAIR(arr, types.intp), codegen
+
+
+@intrinsic
+def mul2(typingctx, a, b):
+    """``(a[0] * b[0], a[1] * b[1])``."""
+    return _lanewise(a, b, "fmul")
+
+
+@intrinsic
+def add2(typingctx, a, b):
+    """``(a[0] + b[0], a[1] + b[1])``."""
+    return _lanewise(a, b, "fadd")
+
+
+@intrinsic
+def sub2(typingctx, a, b):
+    """``(a[0] - b[0], a[1] - b[1])``."""
+    return _lanewise(a, b, "fsub")
+
+
+@intrinsic
+def swap2(typingctx, a):
+    """``(a[1], a[0])``."""
+    _check_pairs(a)
+
+    def codegen(context, builder, sig, args):
+        v = _to_vector(builder, args[0], 2)
+        r = builder.shuffle_vector(v, ir.Constant(_VEC2, ir.Undefined),
+                                   ir.Constant(ir.VectorType(_I32, 2), [1, 0]))
+        return _to_tuple(context, builder, r, 2)
+
+    return _PAIR(_PAIR), codegen

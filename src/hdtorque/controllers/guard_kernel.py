@@ -60,6 +60,7 @@ import math
 
 import numba as nb
 
+from .._branch import likely, unlikely
 from .._jit import ONCE
 from .bound_kernel import clamp
 from .layout import (
@@ -128,16 +129,16 @@ def guard_inputs(pf, s, work, r, y, q):
     have = s[S_HAVE_VALID] != 0.0
     valid = abs(y) <= pf[P_MAX_Y] and abs(r) < math.inf and abs(q) < Q_LIMIT
     flag = VALID
-    if valid and have:
-        if not abs(q - s[S_VALID_Q]) <= pf[P_MAX_DQ] * (s[S_GAP] + 1.0):
+    if likely(valid and have):
+        if unlikely(not abs(q - s[S_VALID_Q]) <= pf[P_MAX_DQ] * (s[S_GAP] + 1.0)):
             # impossible from the last valid angle; a lasting offset is a re-homing
             valid = (s[S_REHOME_N] + 1.0 >= pf[P_REHOME_N]
                      and abs(q - s[S_Q_RAW]) <= pf[P_MAX_DQ])
             flag = REHOMED
-        if (y == s[S_Y_RAW] and s[S_STUCK_N] + 1.0 >= pf[P_STUCK_N]
-                and s[S_STUCK_UHI] - s[S_STUCK_ULO] > pf[P_STUCK_DU]):
+        if unlikely(y == s[S_Y_RAW] and s[S_STUCK_N] + 1.0 >= pf[P_STUCK_N]
+                    and s[S_STUCK_UHI] - s[S_STUCK_ULO] > pf[P_STUCK_DU]):
             valid = False
-    if valid:
+    if likely(valid):
         work[W_VALID] = flag
         rr = clamp(r, pf[P_MAX_Y])
         yy = y
@@ -173,7 +174,7 @@ def guard_command(pf, s, work, u_raw, u_fb):
     work[W_URAW] = u_raw
     ff = work[W_UFF]
     ramp = s[S_RAMP]
-    if ramp < 1.0 and s[S_FAULT] == 0.0:
+    if unlikely(ramp < 1.0 and s[S_FAULT] == 0.0):
         # resuming: the feedback continues from its (scaled) state, the feedforward ramps in
         sc = resume_shape(ramp)
         v = u_fb + sc * (u_raw - u_fb)
@@ -182,7 +183,7 @@ def guard_command(pf, s, work, u_raw, u_fb):
         work[W_U] = u
         return u
     u = clamp(u_raw, pf[P_MAX_U])
-    if u == u_raw and ramp == 1.0:
+    if likely(u == u_raw and ramp == 1.0):
         work[W_UIN] = u_fb
     else:
         u *= ramp
@@ -201,13 +202,13 @@ def guard_update(pf, s, work, y, q):
     """
     flag = work[W_VALID]
     u = work[W_U]
-    if not (abs(work[W_URAW]) <= pf[P_MAX_U]):
+    if unlikely(not (abs(work[W_URAW]) <= pf[P_MAX_U])):
         s[S_N_LIMITED] += 1.0
         s[S_LIMITED] = 1.0
     else:
         s[S_LIMITED] = 0.0
     # a y that does not move (bit for bit) while the command does
-    if y == s[S_Y_RAW]:
+    if unlikely(y == s[S_Y_RAW]):
         s[S_STUCK_N] += 1.0
         s[S_STUCK_ULO] = min(s[S_STUCK_ULO], u)
         s[S_STUCK_UHI] = max(s[S_STUCK_UHI], u)
@@ -218,15 +219,15 @@ def guard_update(pf, s, work, y, q):
     if abs(y) < math.inf:  # the state stays finite (a saved state must load)
         s[S_Y_RAW] = y
     # raw angles that move consistently among themselves, away from the last valid one
-    if (abs(q) < Q_LIMIT and abs(q - s[S_Q_RAW]) <= pf[P_MAX_DQ]
-            and not abs(q - s[S_VALID_Q]) <= pf[P_MAX_DQ] * (s[S_GAP] + 1.0)):
+    if unlikely(abs(q) < Q_LIMIT and abs(q - s[S_Q_RAW]) <= pf[P_MAX_DQ]
+                and not abs(q - s[S_VALID_Q]) <= pf[P_MAX_DQ] * (s[S_GAP] + 1.0)):
         s[S_REHOME_N] += 1.0
     else:
         s[S_REHOME_N] = 0.0
     if abs(q) < Q_LIMIT:
         s[S_Q_RAW] = q
     resumed = False
-    if flag == 0.0:
+    if unlikely(flag == 0.0):
         s[S_N_INVALID] += 1.0
         s[S_INVALID] = 1.0
         s[S_GAP] += 1.0
@@ -240,20 +241,20 @@ def guard_update(pf, s, work, y, q):
         if s[S_FAULT] != 0.0:
             s[S_RAMP] = max(s[S_RAMP] - pf[P_RAMP_STEP], 0.0)
         return False, False, 0.0
-    if flag == REHOMED:
+    if unlikely(flag == REHOMED):
         s[S_INIT] = 0.0  # the revolution counting re-anchors on this angle
         s[S_ENTRY_VALID] = 0.0
         s[S_N_REHOMED] += 1.0
         s[S_REHOME_N] = 0.0
-    if s[S_FAULT] != 0.0:
+    if unlikely(s[S_FAULT] != 0.0):
         s[S_FAULT] = 0.0
         resumed = True
         # from the command's scale reached to the phase of the resume's raised cosine there
         s[S_RAMP] = math.acos(1.0 - 2.0 * s[S_RAMP]) / math.pi
         s[S_SETTLE] = max(s[S_SETTLE], (1.0 - s[S_RAMP]) / pf[P_RAMP_IN_STEP] + pf[P_SETTLE_N])
-    if s[S_RAMP] < 1.0:  # the resume's ramp (K's input and the learned feedforward)
+    if unlikely(s[S_RAMP] < 1.0):  # the resume's ramp (K's input and the learned feedforward)
         s[S_RAMP] = min(s[S_RAMP] + pf[P_RAMP_IN_STEP], 1.0)
-    if s[S_SETTLE] > 0.0:
+    if unlikely(s[S_SETTLE] > 0.0):
         s[S_SETTLE] -= 1.0
         s[S_ENTRY_VALID] = 0.0
     gap = s[S_GAP]

@@ -32,6 +32,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .._branch import likely, unlikely
 from .._jit import COLD, ERROR_MODEL, FASTMATH, HOT, ONCE
 from ..lti.kernels import bank_output, bank_update
 from .bound_kernel import bound_pair, clamp
@@ -224,7 +225,7 @@ def _imc_output(A, B, C, D, order, X, r, y, work, hold, d_held):
     kx = bank_output(A, B, C, D, order, X, np.int64(F_K), 0.0)
     dk = D[F_K]
     dm = D[F_MODEL]
-    if hold:
+    if unlikely(hold):
         u_fb = kx + dk * (r - d_held)
         y_m = ymx + dm * u_fb
         y = y_m + d_held
@@ -862,7 +863,7 @@ def _feedback_update(A, B, C, D, order, X, pf, pi, s, work, y, q, tmp):
     y = work[W_Y]
     q = work[W_Q]
     dob = pi[I_DOB]
-    if resumed:
+    if unlikely(resumed):
         _resume_filters(X, ramp)
     u_fb = work[W_UIN]  # the feedback part of the applied (limited) command
     bank_update(A, B, C, D, order, X, np.int64(F_K), work[W_E], tmp)
@@ -914,7 +915,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, learn
         _afc_hold(pf, pi, s, d_hat, q)
     if store == STORE_NONE or not valid:
         return 0
-    if s[S_INIT] == 0.0:
+    if unlikely(s[S_INIT] == 0.0):
         s[S_INIT] = 1.0
         s[S_QPREV] = q
         s[S_CELL] = math.floor(q / TWO_PI)
@@ -974,7 +975,7 @@ def controller_update(A, B, C, D, order, X, pf, pi, s, work, r, y, q, tmp, learn
     signed = q - s[S_QPREV]
     s[S_QPREV] = q
     cell = math.floor(q / TWO_PI)
-    if cell == s[S_CELL]:
+    if likely(cell == s[S_CELL]):
         return 0
     boundary = cell if cell > s[S_CELL] else cell + 1.0  # the last boundary crossed
     complete = (s[S_ENTRY_VALID] == 1.0 and s[S_ENTRY] != boundary

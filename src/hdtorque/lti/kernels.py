@@ -14,6 +14,7 @@ fourth-order update is four vector products (:mod:`hdtorque._simd`).
 import numba as nb
 import numpy as np
 
+from .._branch import likely
 from .._jit import ERROR_MODEL, HOT
 from .._simd import mul4, mul_add4, store4
 
@@ -28,7 +29,7 @@ def bank_output(A, B, C, D, order, X, f, u):
     """Output y = C x + D u of filter ``f`` without advancing its state."""
     y = D[f] * u
     n = order[f]
-    if n == 4:  # every controller filter today: written out, the sums in the loop's order
+    if likely(n == 4):  # every controller filter today: written out, the sums in the loop's order
         return (((y + C[f, 0] * X[f, 0]) + C[f, 1] * X[f, 1]) + C[f, 2] * X[f, 2]
                 + C[f, 3] * X[f, 3])
     for i in range(n):
@@ -40,7 +41,7 @@ def bank_output(A, B, C, D, order, X, f, u):
 def bank_update(A, B, C, D, order, X, f, u, tmp):
     """Advance filter ``f``: x <- A x + B u (``tmp`` is scratch of length nmax)."""
     n = order[f]
-    if n == 4:  # every controller filter today: the four rows as one vector per term (no
+    if likely(n == 4):  # every controller filter today: the four rows as one vector per term (no
         # scratch round trip), each row's sum in the order of the loop below
         nmax = B.shape[1]
         fo = f * nmax

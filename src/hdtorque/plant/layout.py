@@ -74,8 +74,8 @@ PP_WE2 = 55         # w_e^2
 PP_2ZW = 56         # 2 z_e w_e
 PP_INV_WS = 57      # 1 / coulomb_speed
 PP_KE_MMAX = 58     # integer orders <= KE_DENSE_MAX: the highest (its dense table follows the
-                    # harmonics: a cos(phi), a sin(phi), a m cos(phi), a m sin(phi) for m = 0..);
-                    # -1: no table
+                    # harmonics: a cos(phi), a m cos(phi), a sin(phi), -a m sin(phi) for
+                    # m = 0..: two pairs per order); -1: no table
 PP_NSEG = 59        # segments of the dynamometer's speed schedule (0: constant speed)
 PP_SEG = 60         # offset of the schedule's (end sample, mean load acceleration rad/s^2,
 #                     shape) per segment, after the harmonics and their dense table

@@ -55,10 +55,11 @@ try:  # numba's MT19937 in LLVM IR (internal to numba: a numba without it takes 
 except ImportError:  # pragma: no cover - another numba layout
     intrinsic = None
 
+from .._branch import likely
 from .._jit import COLD, HOT
 
-__all__ = ["N_LAYERS", "R", "ziggurat_edges", "random_state", "standard_normal",
-           "standard_normal_at", "standard_normal_fill"]
+__all__ = ["N_LAYERS", "R", "RANDOM_STATE_TYPE", "ziggurat_edges", "random_state",
+           "standard_normal", "standard_normal_at", "standard_normal_fill"]
 
 #: Number of layers (the low 8 bits of a draw).
 N_LAYERS = 256
@@ -139,11 +140,16 @@ if intrinsic is not None:
             return builder.or_(builder.shl(a, ir.Constant(i64, 26)), b)
 
         return types.int64(types.voidptr), codegen
+
+    #: numba's type of :func:`random_state`'s value (a loop's generator argument)
+    RANDOM_STATE_TYPE = types.voidptr
 else:  # pragma: no cover - the same bits through numba's own (called) np.random.random()
     @nb.njit(cache=True)
     def random_state():
         """No pointer on this numba: :func:`_bits53` calls ``np.random.random()``."""
         return 0
+
+    RANDOM_STATE_TYPE = nb.int64
 
     @nb.njit(cache=True)
     def _bits53(state):
@@ -181,7 +187,7 @@ def standard_normal_at(state):
     k = _bits53(state)
     i = k & 0xFF
     j = k >> 9
-    if j < _K[i]:
+    if likely(j < _K[i]):
         x = j * _W[i]
         return -x if k & 0x100 else x
     return _slow(k, state)

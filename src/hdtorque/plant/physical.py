@@ -365,8 +365,8 @@ class PhysicalActuator:
         for m, a, ph in zip(p.ke_orders, p.ke_amplitudes, p.ke_phases, strict=True):
             if mmax >= 0:
                 o = dense + 4 * int(round(m))
-                pp[o:o + 4] += (a * math.cos(ph), a * math.sin(ph), a * m * math.cos(ph),
-                                a * m * math.sin(ph))
+                pp[o:o + 4] += (a * math.cos(ph), a * m * math.cos(ph), a * math.sin(ph),
+                                -(a * m * math.sin(ph)))
         return pp
 
     def initial_state(self) -> np.ndarray:

@@ -26,8 +26,9 @@ import math
 import numba as nb
 import numpy as np
 
+from .._branch import likely, unlikely
 from .._jit import HOT, NONNEG
-from .._simd import add4, mul4, mul_add4, store4
+from .._simd import add2, add4, load2, mul2, mul4, mul_add4, store4, sub2, swap2
 from .layout import (
     EXP_BA,
     EXP_BAND,
@@ -124,6 +125,25 @@ def _rotation(d):
     return sd, cd
 
 
+@nb.njit(cache=True, inline="always")
+def _rotation_pairs(d):
+    """:func:`_rotation` with both series' Horner steps on one pair each (:mod:`.._simd`):
+    the same products and sums lane by lane, so the same bits."""
+    d2 = d * d
+    dd = (d2, d2)
+    v = sub2(_SERIES_TOP, mul2(dd, _SERIES_END))  # (F5 - d2 F7, F6 - d2 F8)
+    v = sub2(_SERIES_MID, mul2(dd, v))  # (F3 - d2 (.), F4 - d2 (.))
+    v = sub2(_SERIES_LOW, mul2(dd, v))  # (1 - d2 (.), 0.5 - d2 (.))
+    return d * v[0], 1.0 - d2 * v[1]
+
+
+#: constant pairs of :func:`_rotation_pairs` (lane 0 the sine's series, lane 1 the cosine's)
+_SERIES_END = (_F[7], _F[8])
+_SERIES_TOP = (_F[5], _F[6])
+_SERIES_MID = (_F[3], _F[4])
+_SERIES_LOW = (1.0, 0.5)
+
+
 # sincos_near and sincos_anchored are HOT (typed once, inlined by LLVM), not numba-inlined (each
 # of their call sites was typed anew); the anchor's index is passed as np.int64: a literal int
 # argument would compile a specialization per index
@@ -135,7 +155,7 @@ def sincos_near(x, x0, s0, c0):
     rounding; farther away it calls sin and cos.
     """
     d = x - x0
-    if abs(d) < 0.05:
+    if likely(abs(d) < 0.05):
         sd, cd = _rotation(d)
         return s0 * cd + c0 * sd, c0 * cd - s0 * sd
     return math.sin(x), math.cos(x)
@@ -153,10 +173,11 @@ def sincos_anchored(x, a, i):
     """
     d = x - a[i]
     c0 = a[i + 2]
-    if abs(d) < 0.05 and c0 != 0.0:  # cos of a double is never 0: a zeroed anchor is none
-        sd, cd = _rotation(d)
-        s0 = a[i + 1]
-        return s0 * cd + c0 * sd, c0 * cd - s0 * sd
+    if likely(abs(d) < 0.05 and c0 != 0.0):  # cos of a double is never 0: a zeroed anchor is none
+        sd, cd = _rotation_pairs(d)
+        # (s0 cd + c0 sd, c0 cd + s0 (-sd)) on pairs: the same bits as s0 cd + c0 sd, c0 cd - s0 sd
+        sc0 = load2(a, (i + 1) & NONNEG)
+        return add2(mul2(sc0, (cd, cd)), mul2(swap2(sc0), (sd, -sd)))
     s = math.sin(x)
     c = math.cos(x)
     a[i] = x
@@ -185,19 +206,23 @@ def kinematic_error_sc(pp, q, s1, c1):
     mmax = int(pp[PP_KE_MMAX])
     if mmax >= 0 and n > 0:  # (no harmonic: no kinematic error, whatever the table holds)
         o = N_PP_FIXED + 3 * n
-        # order 0 (sin 0 = 0, cos 0 = 1: its terms without the products), then from m = 1
-        e = pp[o + 1]
-        de = pp[o + 2]
+        # order 0 (sin 0 = 0, cos 0 = 1: its terms without the products), then from m = 1; the
+        # pair (e, de) and the pair (sin m q, cos m q) in one register each (:mod:`.._simd`):
+        #   e  += sin(mq) a cos(phi)   + cos(mq) a sin(phi)         (a sin(m q + phi))
+        #   de += cos(mq) a m cos(phi) + sin(mq) (-a m sin(phi))    (its m-fold derivative)
+        # (a sum with a negated product is the difference, bit for bit)
+        acc = (pp[o + 2], pp[o + 1])
         o += 4
-        sk, ck = s1, c1  # sin(m q), cos(m q)
+        sc = (s1, c1)  # (sin m q, cos m q)
+        c11 = (c1, c1)
+        rot = (s1, -s1)
         for _ in range(mmax):
-            # a sin(m q + phi) = sin(mq) a cos(phi) + cos(mq) a sin(phi), and its m-fold derivative
-            t = o & NONNEG  # (no negative-index code on the four reads)
-            e += sk * pp[t] + ck * pp[t + 1]
-            de += ck * pp[t + 2] - sk * pp[t + 3]
-            sk, ck = sk * c1 + ck * s1, ck * c1 - sk * s1
+            t = o & NONNEG  # (no negative-index code on the two reads)
+            acc = add2(acc, add2(mul2(sc, load2(pp, t)), mul2(swap2(sc), load2(pp, t + 2))))
+            # sin((m+1) q) = sin(mq) c1 + cos(mq) s1, cos((m+1) q) = cos(mq) c1 - sin(mq) s1
+            sc = add2(mul2(sc, c11), mul2(swap2(sc), rot))
             o += 4
-        return e, de
+        return acc[0], acc[1]
     if pp[PP_KE_INTEGER] > 0.5:
         sk, ck = 0.0, 1.0
         m = 0
@@ -320,7 +345,7 @@ def load_acceleration(pp, x):
     ``x[X_SAMPLE]``.
     """
     n = int(pp[PP_NSEG])
-    if n == 0 or x.shape[0] <= X_SAMPLE:
+    if likely(n == 0 or x.shape[0] <= X_SAMPLE):
         return 0.0
     o = int(pp[PP_SEG])
     k = x[X_SAMPLE]
@@ -352,7 +377,7 @@ def physical_advance(pp, x, u, r, dt, ideal):
     """
     nsub = int(pp[PP_NSUB])
     h = dt / nsub
-    if ideal:
+    if unlikely(ideal):
         for _ in range(nsub):
             th, w = x[X_THL], x[X_WL]
             jl = pp[PP_JL]
@@ -379,7 +404,7 @@ def physical_advance(pp, x, u, r, dt, ideal):
     for sub in range(nsub):
         x2, x3, x4, x5 = x[2], x[3], x[4], x[5]
         q0 = n * x2
-        if not program:
+        if unlikely(not program):
             s0, c0 = math.sin(q0), math.cos(q0)
             sl0, cl0 = math.sin(x4), math.cos(x4)
         else:
@@ -392,7 +417,7 @@ def physical_advance(pp, x, u, r, dt, ideal):
             ts, dgear = x[X_TS], x[X_DGEAR]
         else:
             ts, dgear = transmitted_torque_sc(pp, x3, x4, x5, x2, s0, c0)
-        if exponential and _exponential_step(pp, x, u, acc, h, ts, dgear, sl0):
+        if likely(exponential and _exponential_step(pp, x, u, acc, h, ts, dgear, sl0)):
             continue
         _rk4_step(pp, x, u, h, acc, ts, dgear, q0, s0, c0, sl0, cl0)
     if program:
@@ -496,7 +521,7 @@ def _exponential_step(pp, x, u, acc, h, ts, dgear, sl):
     sliding = abs(v) < EXP_SLIDING and pp[PP_TC] > 0.0
     ready = (x[X_HN] >= EXP_HISTORY and new == seg and not sliding
              and abs(a - pp[PP_T1]) > band and abs(a - pp[PP_T2]) > band)
-    if ready:
+    if likely(ready):
         o = (int(pp[PP_EXP]) + seg * EXP_STRIDE) & NONNEG  # (no negative-index code per read)
         # the drive electronics: decoupled, no nonlinear term
         r0 = pp[o] * x0 + pp[o + 6] * x1 + pp[o + EXP_BU] * u  # (e^{hA} by columns)

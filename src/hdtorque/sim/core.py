@@ -12,6 +12,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .._branch import unlikely
 from .._jit import ERROR_MODEL, FASTMATH, NONNEG
 from ..controllers.kernels import controller_output, controller_update
 from ..controllers.layout import N_FIXED_STATES, W_DHAT, W_EVENT, W_UFF, W_URAW
@@ -186,7 +187,7 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
         r = _reference_sq(rp, t, q, sq)
         if ideal:  # the sensed torque is imposed equal to the reference
             y_free = r
-        if k == 0:
+        if unlikely(k == 0):
             q_start = q
         # With a direct feedthrough y = y_free + D (u + d) and u affine in y: solve
         # exactly from the outputs at y = 0 and y = 1. One call site of the
@@ -215,8 +216,8 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
             j += 1
         controller_update(cA, cB, cC, cD, corder, cX, cf, ci, cs, cwork, r, y, q, ctmp, learn,
                           extras)
-        if cwork[W_EVENT] > 0.5:
-            if n_upd >= weights_out.shape[0]:
+        if unlikely(cwork[W_EVENT] > 0.5):
+            if unlikely(n_upd >= weights_out.shape[0]):
                 status = STATUS_WEIGHTS_FULL
                 k += 1
                 ended = True
@@ -226,7 +227,7 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
             n_upd += 1
         u_apply = dac_write(io, px, u)
         if n_trace > 0:
-            if k >= n_trace:
+            if unlikely(k >= n_trace):
                 status = STATUS_TRACE_FULL
                 k += 1
                 ended = True
@@ -243,14 +244,14 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
             out[kt, CH_YTRUE] = y_true
             out[kt, CH_LOAD_SPEED] = load_speed
         n_rows = revolution_record(macc, rows, n_rows, k, q, r - y, dt)
-        if n_rows < 0:
+        if unlikely(n_rows < 0):
             status = STATUS_ROWS_FULL
             k += 1
             ended = True
             break
         # divergence: |y_true| beyond the limit or a non-finite state (the command is limited,
         # so its value before the limit shows it)
-        if not (abs(y_true) < y_limit and abs(cwork[W_URAW]) < math.inf):
+        if unlikely(not (abs(y_true) < y_limit and abs(cwork[W_URAW]) < math.inf)):
             diverged = k
             k += 1
             ended = True
@@ -261,17 +262,17 @@ def run_loop(n_max, dt, ctrl, plant, rp, stop, out, weights_out, rows, macc, lp,
         if mode == STOP_REVOLUTIONS:
             # complete revolutions as the records count them: a pendulum that stalls or turns
             # back completes none while it does, so a run asked for N has N records
-            if n_rows >= stop[ST_REVS]:
+            if unlikely(n_rows >= stop[ST_REVS]):
                 ended = True
                 break
         elif mode == STOP_VARIABLE_SPEED:
             if q < stop[ST_Q_SWITCH]:
                 passed_switch = True
             smooth = plant_mean_speed(io, pf, speed, load_speed)
-            if passed_switch and abs(smooth) < stop[ST_SPEED0]:
+            if unlikely(passed_switch and abs(smooth) < stop[ST_SPEED0]):
                 ended = True
                 break
-            if travelled >= stop[ST_MAX_REVS] * TWO_PI:
+            if unlikely(travelled >= stop[ST_MAX_REVS] * TWO_PI):
                 ended = True
                 break
     lp[L_K] = k

@@ -30,6 +30,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .._branch import likely
 from .._jit import ERROR_MODEL, NONNEG
 from ..plant.physical_kernel import INV_FACTORIAL, sincos_near
 
@@ -176,7 +177,7 @@ def revolution_record(m, rows, n_rows, k, q, e, dt):
     m[(b + n) & NONNEG] = q
     m[(b + 1 + int(m[M_CAP]) + n) & NONNEG] = e
     m[M_NB] = n
-    if q >= m[M_LO] and q < m[M_HI] and n < m[M_CAP]:  # (NaN folds)
+    if likely(q >= m[M_LO] and q < m[M_HI] and n < m[M_CAP]):  # (NaN folds)
         return n_rows
     return revolution_fold(m, rows, n_rows, k, dt)
 

@@ -66,8 +66,6 @@ ENV_JOBS = "HDTORQUE_COMPILE_JOBS"
 HELPER_TIMEOUT_S = 600.0
 #: Seconds a helper that is ended gets to stop before it is killed.
 _END_GRACE_S = 2.0
-#: The type of the noise generator's state in run_loop (normal_kernel.random_state).
-_RNG = types.voidptr if normal_kernel.intrinsic is not None else types.int64
 
 
 def compile_jobs() -> int:
@@ -137,7 +135,7 @@ def loop_callees(ctrl, plant, macc, rows, lp, learn, extras) -> tuple[list, list
         (sensor_seed, (io,)),
         (plant_read, (*tp[:9], f8)),
         (sincos_anchored, (f8, typeof(lp), i8)),
-        (sensor_read, (io, f8, _RNG)),
+        (sensor_read, (io, f8, normal_kernel.RANDOM_STATE_TYPE)),
         (dac_write, (io, x, f8)),
         (revolution_fold, _fold_signature(macc, rows)),
         (plant_advance, (*tp, f8, f8, f8, f8, types.boolean)),
