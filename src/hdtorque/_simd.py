@@ -56,10 +56,10 @@ def _splat(builder, s):
                                   ir.Constant(ir.VectorType(_I32, 4), [0, 0, 0, 0]))
 
 
-def _pointer(context, builder, arrtype, arr, off):
+def _pointer(context, builder, arrtype, arr, off, vec=_VEC):
     ary = context.make_array(arrtype)(context, builder, arr)
     ptr = builder.gep(ary.data, [off], inbounds=True)
-    return builder.bitcast(ptr, _VEC.as_pointer())
+    return builder.bitcast(ptr, vec.as_pointer())
 
 
 def _check_array(arr):
@@ -129,7 +129,6 @@ def store4(typingctx, arr, off, vec):
     return types.none(arr, types.intp, _VEC4), codegen
 
 
-
 def _check_pairs(*args):
     for a in args:
         if a != _PAIR:
@@ -153,9 +152,7 @@ def load2(typingctx, arr, off):
     _check_array(arr)
 
     def codegen(context, builder, sig, args):
-        ary = context.make_array(sig.args[0])(context, builder, args[0])
-        ptr = builder.bitcast(builder.gep(ary.data, [args[1]], inbounds=True),
-                              _VEC2.as_pointer())
+        ptr = _pointer(context, builder, sig.args[0], args[0], args[1], _VEC2)
         return _to_tuple(context, builder, builder.load(ptr, align=8), 2)
 
     return _PAIR(arr, types.intp), codegen

@@ -116,28 +116,27 @@ _F = INV_FACTORIAL
 
 
 @nb.njit(cache=True, inline="always")
-def _rotation(d):
-    """sin(d), cos(d) for |d| < 0.05 rad by their series to d^7 and d^8 (the first term
-    left out is below 5e-18: exact to rounding)."""
-    d2 = d * d
-    sd = d * (1.0 - d2 * (_F[3] - d2 * (_F[5] - d2 * _F[7])))
-    cd = 1.0 - d2 * (0.5 - d2 * (_F[4] - d2 * (_F[6] - d2 * _F[8])))
-    return sd, cd
+def _rotated(sc0, d):
+    """(sin, cos) of x0 + d from the pair ``sc0`` = (sin x0, cos x0), |d| < 0.05 rad.
 
-
-@nb.njit(cache=True, inline="always")
-def _rotation_pairs(d):
-    """:func:`_rotation` with both series' Horner steps on one pair each (:mod:`.._simd`):
-    the same products and sums lane by lane, so the same bits."""
+    sin d and cos d by their series to d^7 and d^8 (the first term left out is below
+    5e-18: exact to rounding), both series' Horner steps on one pair each
+    (:mod:`.._simd`), then the rotation ``(s0 cd + c0 sd, c0 cd + s0 (-sd))``: lane by lane
+    the products and sums of ``d (1 - d2 (F3 - d2 (F5 - d2 F7)))``,
+    ``1 - d2 (0.5 - d2 (F4 - d2 (F6 - d2 F8)))`` and ``s0 cd + c0 sd, c0 cd - s0 sd``, so
+    their bits.
+    """
     d2 = d * d
     dd = (d2, d2)
     v = sub2(_SERIES_TOP, mul2(dd, _SERIES_END))  # (F5 - d2 F7, F6 - d2 F8)
     v = sub2(_SERIES_MID, mul2(dd, v))  # (F3 - d2 (.), F4 - d2 (.))
     v = sub2(_SERIES_LOW, mul2(dd, v))  # (1 - d2 (.), 0.5 - d2 (.))
-    return d * v[0], 1.0 - d2 * v[1]
+    sd = d * v[0]
+    cd = 1.0 - d2 * v[1]
+    return add2(mul2(sc0, (cd, cd)), mul2(swap2(sc0), (sd, -sd)))
 
 
-#: constant pairs of :func:`_rotation_pairs` (lane 0 the sine's series, lane 1 the cosine's)
+#: constant pairs of :func:`_rotated` (lane 0 the sine's series, lane 1 the cosine's)
 _SERIES_END = (_F[7], _F[8])
 _SERIES_TOP = (_F[5], _F[6])
 _SERIES_MID = (_F[3], _F[4])
@@ -156,8 +155,7 @@ def sincos_near(x, x0, s0, c0):
     """
     d = x - x0
     if likely(abs(d) < 0.05):
-        sd, cd = _rotation(d)
-        return s0 * cd + c0 * sd, c0 * cd - s0 * sd
+        return _rotated((s0, c0), d)
     return math.sin(x), math.cos(x)
 
 
@@ -174,10 +172,7 @@ def sincos_anchored(x, a, i):
     d = x - a[i]
     c0 = a[i + 2]
     if likely(abs(d) < 0.05 and c0 != 0.0):  # cos of a double is never 0: a zeroed anchor is none
-        sd, cd = _rotation_pairs(d)
-        # (s0 cd + c0 sd, c0 cd + s0 (-sd)) on pairs: the same bits as s0 cd + c0 sd, c0 cd - s0 sd
-        sc0 = load2(a, (i + 1) & NONNEG)
-        return add2(mul2(sc0, (cd, cd)), mul2(swap2(sc0), (sd, -sd)))
+        return _rotated(load2(a, (i + 1) & NONNEG), d)
     s = math.sin(x)
     c = math.cos(x)
     a[i] = x
