@@ -206,7 +206,7 @@ def test_a_helper_started_ahead_is_waited_for_by_the_run(monkeypatch):
     assert sim_run.prepare_compile(design) is True
     assert split_compile.pending(None, None)
     assert sim_run.prepare_compile(design) is True  # (one helper per specialization)
-    helper = split_compile._pending[(True, True)]
+    helper = split_compile._pending["feedback"]
     t0 = time.perf_counter()
     res = simulate(PhysicalActuator(), design, Reference.quasi_constant(), revolutions=1,
                    trace=False)
@@ -232,7 +232,7 @@ def test_a_helper_nobody_waited_for_ends_with_the_process(monkeypatch):
     monkeypatch.setattr(split_compile, "_helper_command", lambda: _sleeper(60))
     _, args = _loop_arguments("dob-rlc")
     assert _ahead(args)
-    helper = split_compile._pending[(False, True)]
+    helper = split_compile._pending["paper"]
     split_compile._end_pending()
     assert helper.returncode is not None and split_compile._pending == {}
 

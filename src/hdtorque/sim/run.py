@@ -59,7 +59,13 @@ from .limits import buffer_samples, check_samples, step_bound
 from .reference import Reference
 from .result import SimulationResult
 from .revolutions import N_ROW_FIXED, metrics_state, rows_to_metrics
-from .split_compile import compile_callees, compile_jobs, pending, start_helper
+from .split_compile import (
+    compile_callees,
+    compile_jobs,
+    pending,
+    specialization,
+    start_helper,
+)
 
 __all__ = ["simulate", "controller_arrays", "prepare_compile"]
 
@@ -90,15 +96,10 @@ def controller_arrays(program: ControllerProgram) -> tuple:
 _announced: set = set()
 
 
-def _specialization(learn_none: bool, extras_none: bool) -> str:
-    """Name of a specialization of run_loop: "feedback" (``learn`` None), "paper" (``extras``
-    None) or "generic"."""
-    return "feedback" if learn_none else ("paper" if extras_none else "generic")
-
-
 def _sig_specialization(sig) -> str:
-    """The specialization of a signature of run_loop (its last two arguments)."""
-    return _specialization(str(sig[-2]) == "none", str(sig[-1]) == "none")
+    """The specialization of a signature of run_loop (its last two arguments' types)."""
+    learn, extras = (None if str(t) == "none" else t for t in sig[-2:])
+    return specialization(learn, extras)
 
 
 def _cold(dispatcher, key: str) -> bool:
@@ -119,7 +120,7 @@ def _cold(dispatcher, key: str) -> bool:
 def _announce_compile(dispatcher, learn=None, extras=None) -> bool:
     """Say once per specialization of the loop on stderr that the kernels compile, when
     numba's cache has no entry for it yet; return whether it said so."""
-    key = _specialization(learn is None, extras is None)
+    key = specialization(learn, extras)
     if key in _announced or not _cold(dispatcher, key):
         return False
     seconds = COMPILE_SECONDS[key][compile_jobs() > 1]  # (a bad HDTORQUE_COMPILE_JOBS: raises)
@@ -152,8 +153,7 @@ def prepare_compile(controller) -> bool:
     """
     program = _program(controller)
     learn, extras = _stages(program)
-    if not pending(learn, extras) and _cold(run_loop, _specialization(learn is None,
-                                                                       extras is None)):
+    if not pending(learn, extras) and _cold(run_loop, specialization(learn, extras)):
         start_helper(controller_arrays(program), metrics_state(N_ORDERS),
                      np.empty((1, N_ROW_FIXED + N_ORDERS)), learn, extras)
     return pending(learn, extras)

@@ -257,13 +257,16 @@ def _end(helper) -> None:
     helper.err.close()
 
 
-#: Helpers started ahead (:func:`start_helper`), by specialization (``learn``, ``extras``
-#: None or not), for :func:`compile_callees` to wait for.
+#: Helpers started ahead (:func:`start_helper`), by :func:`specialization`, for
+#: :func:`compile_callees` to wait for.
 _pending: dict = {}
 
 
-def _key(learn, extras) -> tuple:
-    return learn is None, extras is None
+def specialization(learn, extras) -> str:
+    """Name of the specialization of :func:`~hdtorque.sim.core.run_loop` that its ``learn``
+    and ``extras`` arguments select: "feedback" (``learn`` None: IMC alone), "paper"
+    (``extras`` None: a learner without the stages beyond the paper) or "generic"."""
+    return "feedback" if learn is None else ("paper" if extras is None else "generic")
 
 
 def start_helper(ctrl, macc, rows, learn, extras) -> bool:
@@ -283,7 +286,7 @@ def start_helper(ctrl, macc, rows, learn, extras) -> bool:
     bool
         Whether a helper runs for this specialization.
     """
-    key = _key(learn, extras)
+    key = specialization(learn, extras)
     if key not in _pending and compile_jobs() > 1:
         helper = _start_helper(helper_callees(ctrl, macc, rows, learn, extras))
         if helper is not None:
@@ -293,7 +296,7 @@ def start_helper(ctrl, macc, rows, learn, extras) -> bool:
 
 def pending(learn, extras) -> bool:
     """Whether a helper started ahead for this specialization is still to be waited for."""
-    return _key(learn, extras) in _pending
+    return specialization(learn, extras) in _pending
 
 
 def compile_callees(ctrl, plant, macc, rows, lp, learn, extras) -> bool:
@@ -320,7 +323,7 @@ def compile_callees(ctrl, plant, macc, rows, lp, learn, extras) -> bool:
         return False
     if not start_helper(ctrl, macc, rows, learn, extras):
         return False
-    helper = _pending.pop(_key(learn, extras))
+    helper = _pending.pop(specialization(learn, extras))
     try:
         for dispatcher, sig in own:
             dispatcher.compile(sig)
