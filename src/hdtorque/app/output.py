@@ -33,4 +33,7 @@ def to_json(data, *, indent: int | None = None) -> str:
             return [clean(v) for v in x]
         return x
 
-    return json.dumps(clean(data), indent=indent, allow_nan=False)
+    try:  # every number finite (the common case): one pass of json's encoder, no copy
+        return json.dumps(data, indent=indent, allow_nan=False)
+    except ValueError:  # a NaN or an infinity somewhere
+        return json.dumps(clean(data), indent=indent, allow_nan=False)
