@@ -16,8 +16,10 @@ def pyplot():
 
 
 def save_figure(fig, path, *, dpi: int = 110) -> Path:
-    """Lay out, write ``fig`` as PNG at ``path`` (creating folders), close it; return the path."""
-    fig.tight_layout()
+    """Lay out (tightly, unless the figure has its own layout engine), write ``fig`` as PNG at
+    ``path`` (creating folders), close it; return the path."""
+    if fig.get_layout_engine() is None:
+        fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=dpi)

@@ -53,38 +53,72 @@ def _cells(x: np.ndarray, bins: int = 10):
     return idx, 0.5 * (edges[1:] + edges[:-1])
 
 
-def plot_heatmap(df, keys, controller: str, path: str | Path, *, title: str = "") -> Path:
-    """Median ``reduction_db`` of ``controller`` over two swept keys (grid values or bins).
-
-    Cells where a case did not converge are hatched over; empty cells are blank.
-    """
-    plt = pyplot()
-    kx, ky = keys
-    d = df[df["controller"] == controller]
-    x = d[kx].to_numpy(float)
-    y = d[ky].to_numpy(float)
+def _median_grid(d, kx, ky, cx_idx, cy_idx, shape):
+    """Median ``reduction_db`` of the converged cases per cell, and the cells where a case
+    did not converge."""
     red = d["reduction_db"].to_numpy(float)
     conv = d["converged"].fillna(False).astype(bool).to_numpy()
-    ix, cx = _cells(x)
-    iy, cy = _cells(y)
-    grid = np.full((cy.size, cx.size), np.nan)
-    bad = np.zeros((cy.size, cx.size), bool)
-    for j in range(cy.size):
-        for i in range(cx.size):
-            sel = (ix == i) & (iy == j)
+    grid = np.full(shape, np.nan)
+    bad = np.zeros(shape, bool)
+    for j in range(shape[0]):
+        for i in range(shape[1]):
+            sel = (cx_idx == i) & (cy_idx == j)
             ok = sel & conv & np.isfinite(red)
             if ok.any():
                 grid[j, i] = np.median(red[ok])
             bad[j, i] = bool((sel & ~conv).any())
-    fig, ax = plt.subplots(figsize=(7.0, 5.0))
-    im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis_r",
-                   extent=(-0.5, cx.size - 0.5, -0.5, cy.size - 0.5))
-    for j, i in zip(*np.nonzero(bad), strict=True):
-        ax.text(i, j, "x", ha="center", va="center", color="red")
-    ax.set_xticks(range(cx.size), [f"{v:.4g}" for v in cx], rotation=45)
-    ax.set_yticks(range(cy.size), [f"{v:.4g}" for v in cy])
-    ax.set_xlabel(kx)
-    ax.set_ylabel(ky)
-    fig.colorbar(im, ax=ax, label="median reduction against IMC (dB); x: not converged")
-    ax.set_title(title)
+    return grid, bad
+
+
+def plot_heatmap(df, keys, controllers, path: str | Path, *, title: str = "") -> Path:
+    """Median ``reduction_db`` over two swept keys (grid values or bins), a panel per controller.
+
+    The colour scale is shared and centred on 0 dB: blue cells gain against IMC on the same
+    plant, red cells lose. Cells where a case did not converge are marked with a red x (its
+    median is over the converged cases; a cell with none is grey).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Rows of :func:`hdtorque.sweep.run_sweep`.
+    keys : (str, str)
+        The swept keys on the x and y axes.
+    controllers : str or sequence of str
+        The learning controllers, one panel each.
+    path : str or Path
+        PNG file to write.
+    title : str
+        Figure title.
+    """
+    from matplotlib.colors import TwoSlopeNorm
+
+    plt = pyplot()
+    controllers = [controllers] if isinstance(controllers, str) else list(controllers)
+    kx, ky = keys
+    ix, cx = _cells(df[kx].to_numpy(float))
+    iy, cy = _cells(df[ky].to_numpy(float))
+    panels = []
+    for name in controllers:
+        sel = (df["controller"] == name).to_numpy()
+        panels.append(_median_grid(df[sel], kx, ky, ix[sel], iy[sel], (cy.size, cx.size)))
+    finite = np.concatenate([g[np.isfinite(g)] for g, _ in panels] + [np.zeros(1)])
+    span = max(float(np.max(np.abs(finite))), 1.0)
+    norm = TwoSlopeNorm(vcenter=0.0, vmin=-span, vmax=span)
+    cmap = plt.get_cmap("RdBu_r").with_extremes(bad="0.8")  # (grey, not the white of 0 dB)
+    fig, axes = plt.subplots(1, len(controllers), figsize=(1.0 + 5.2 * len(controllers), 4.8),
+                             squeeze=False, sharey=True, layout="constrained")
+    for ax, name, (grid, bad) in zip(axes[0], controllers, panels, strict=True):
+        im = ax.imshow(grid, origin="lower", aspect="auto", cmap=cmap, norm=norm,
+                       extent=(-0.5, cx.size - 0.5, -0.5, cy.size - 0.5))
+        for j, i in zip(*np.nonzero(bad), strict=True):
+            ax.text(i, j, "x", ha="center", va="center", color="red", fontsize=14,
+                    fontweight="bold")
+        ax.set_xticks(range(cx.size), [f"{v:.4g}" for v in cx], rotation=45)
+        ax.set_yticks(range(cy.size), [f"{v:.4g}" for v in cy])
+        ax.set_xlabel(kx)
+        ax.set_title(name)
+    axes[0][0].set_ylabel(ky)
+    fig.colorbar(im, ax=axes[0].tolist(),
+                 label="median reduction against IMC (dB); x: not converged")
+    fig.suptitle(title)
     return save_figure(fig, path)

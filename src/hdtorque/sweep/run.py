@@ -213,6 +213,6 @@ def write_outputs(df, spec, out) -> dict:
     plot_reduction_hist(df, learners, out / "reduction_hist.png",
                         title=f"{spec.scenario}: order-2 reduction against IMC")
     if len(spec.keys) == 2 and learners:
-        plot_heatmap(df, spec.keys, learners[0], out / "heatmap.png",
-                     title=f"{spec.scenario}, {learners[0]}: reduction against IMC (dB)")
+        plot_heatmap(df, spec.keys, learners, out / "heatmap.png",
+                     title=f"{spec.scenario}: order-2 reduction against IMC (dB)")
     return summary

@@ -1,0 +1,62 @@
+"""The sweep's figures: the heatmap's cells (medians of the converged cases, non-converged
+cells marked) and one panel per learning controller on a shared scale."""
+
+import warnings
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from hdtorque.plots.sweep import _cells, _median_grid, plot_heatmap, plot_reduction_hist
+
+KX, KY = "plant.stiffness_scale", "plant.inertia_scale"
+
+
+def _rows():
+    rows = []
+    for name, offset in (("dob-rlc", 0.0), ("dob-rlc-pc", -5.0)):
+        for x in (0.9, 1.1):
+            for y in (0.8, 1.2):
+                for rep in range(3):  # three cases per cell: reductions -10, -20, -30 + offset
+                    conv = not (name == "dob-rlc" and x == 0.9 and y == 1.2 and rep == 0)
+                    rows.append({"controller": name, KX: x, KY: y, "converged": conv,
+                                 "reduction_db": np.nan if not conv
+                                 else -10.0 * (rep + 1) + offset + 40 * (x == 1.1 and y == 1.2)})
+    return pd.DataFrame(rows)
+
+
+def test_a_cell_is_the_median_of_its_converged_cases_and_marks_the_others():
+    df = _rows()
+    d = df[df["controller"] == "dob-rlc"]
+    ix, cx = _cells(d[KX].to_numpy(float))
+    iy, cy = _cells(d[KY].to_numpy(float))
+    assert list(cx) == [0.9, 1.1] and list(cy) == [0.8, 1.2]
+    grid, bad = _median_grid(d, KX, KY, ix, iy, (2, 2))
+    # rows are y, columns x; (x 0.9, y 1.2) lost its first case: median of -20 and -30
+    np.testing.assert_allclose(grid, [[-20.0, -20.0], [-25.0, 20.0]])
+    assert bad.tolist() == [[False, False], [True, False]]
+
+
+@pytest.mark.parametrize("controllers", ["dob-rlc", ["dob-rlc", "dob-rlc-pc"]])
+def test_the_heatmap_and_histogram_are_written_without_warnings(tmp_path, controllers):
+    df = _rows()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        path = plot_heatmap(df, (KX, KY), controllers, tmp_path / "heatmap.png", title="t")
+        hist = plot_reduction_hist(df, ["dob-rlc", "dob-rlc-pc"], tmp_path / "hist.png")
+    assert path.stat().st_size > 2000 and hist.stat().st_size > 2000
+
+
+def test_each_controller_has_its_panel(tmp_path, monkeypatch):
+    import matplotlib.figure
+
+    seen = []
+    save = matplotlib.figure.Figure.savefig
+
+    def spy(fig, *a, **k):
+        seen.append([ax.get_title() for ax in fig.axes if ax.get_title()])
+        return save(fig, *a, **k)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", spy)
+    plot_heatmap(_rows(), (KX, KY), ["dob-rlc", "dob-rlc-pc"], tmp_path / "h.png")
+    assert seen == [["dob-rlc", "dob-rlc-pc"]]
