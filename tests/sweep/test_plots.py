@@ -60,3 +60,21 @@ def test_each_controller_has_its_panel(tmp_path, monkeypatch):
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", spy)
     plot_heatmap(_rows(), (KX, KY), ["dob-rlc", "dob-rlc-pc"], tmp_path / "h.png")
     assert seen == [["dob-rlc", "dob-rlc-pc"]]
+
+
+def test_the_histogram_has_one_set_of_bins(tmp_path, monkeypatch):
+    import matplotlib.axes
+
+    calls = []
+    hist = matplotlib.axes.Axes.hist
+
+    def spy(ax, x, *a, **k):
+        calls.append((x, k["label"]))
+        return hist(ax, x, *a, **k)
+
+    monkeypatch.setattr(matplotlib.axes.Axes, "hist", spy)
+    plot_reduction_hist(_rows(), ["dob-rlc", "dob-rlc-pc"], tmp_path / "h.png")
+    # both controllers in one call (one set of bins), each with its converged cases only
+    (data, labels), = calls
+    assert [len(x) for x in data] == [11, 12]
+    assert labels == ["dob-rlc (11 converged of 12)", "dob-rlc-pc (12 converged of 12)"]

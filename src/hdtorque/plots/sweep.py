@@ -27,13 +27,18 @@ def plot_reduction_hist(df, controllers, path: str | Path, *, title: str = "") -
     """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 4.0))
+    converged = df["converged"].fillna(False).astype(bool)
+    values = {}
     for name in controllers:
-        d = df[(df["controller"] == name) & df["converged"].fillna(False).astype(bool)]
-        x = d["reduction_db"].to_numpy(float)
-        x = x[np.isfinite(x)]
-        if x.size:
-            ax.hist(x, bins=min(40, max(5, x.size // 5)), alpha=0.6,
-                    label=f"{name} ({x.size} converged of {int((df['controller'] == name).sum())})")
+        x = df.loc[(df["controller"] == name) & converged, "reduction_db"].to_numpy(float)
+        values[name] = x[np.isfinite(x)]
+    shown = {name: x for name, x in values.items() if x.size}
+    if shown:  # one call: the same bins for every controller, their bars side by side
+        pooled = np.concatenate(list(shown.values()))
+        edges = np.histogram_bin_edges(pooled, bins=min(40, max(5, pooled.size // 5)))
+        ax.hist(list(shown.values()), bins=edges,
+                label=[f"{name} ({x.size} converged of {int((df['controller'] == name).sum())})"
+                       for name, x in shown.items()])
     ax.set_xlabel("order-2 reduction against IMC on the same plant (dB)")
     ax.set_ylabel("cases")
     if ax.get_legend_handles_labels()[0]:
