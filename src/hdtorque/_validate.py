@@ -57,4 +57,4 @@ def below_nyquist(name: str, freq_hz: float, dt: float) -> float:
 
 
 def _u(unit: str) -> str:
-    return f" {unit}" if unit else ""
+    return f" {unit}" if unit and unit != "-" else ""  # ("-": dimensionless)

@@ -169,8 +169,9 @@ def _build(section: str, values: dict):
         kwargs[key] = _coerce(section, key, fields[key], value)
     try:
         return cls(**kwargs)
-    except ParameterError as exc:
-        raise ConfigError(f"{section}.{exc}") from None
+    except ParameterError as exc:  # (a message that names its key in full keeps it)
+        msg = str(exc)
+        raise ConfigError(msg if msg.startswith(f"{section}.") else f"{section}.{msg}") from None
 
 
 def _coerce(section, key, field, value):

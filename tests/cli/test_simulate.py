@@ -52,7 +52,8 @@ def test_simulate_plot(tmp_path, capsys):
     (["--set", "plant.bogus=1"], "unknown key plant.bogus"),
     (["--set", "nosection=1"], "--set expects section.key=value"),
     (["--set", "scenario.initial_speed_rps=0"], "never completes a motor revolution"),
-    (["--controller", "pid"], "controller.controller name must be one of"),
+    (["--controller", "pid"], "error: controller.name must be one of"),
+    (["--set", "plant.inertia_scale=-1"], "plant.inertia_scale must be > 0, got -1.0"),
 ])
 def test_bad_input_is_one_line(capsys, args, needle):
     code, out, err = run(capsys, "simulate", "quasi-constant", *args)

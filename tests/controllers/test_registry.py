@@ -48,7 +48,7 @@ def test_the_settings_record_is_the_union_of_the_kinds_parameters():
 
 
 def test_an_unknown_kind_is_refused():
-    with pytest.raises(ParameterError, match="controller name must be one of"):
+    with pytest.raises(ParameterError, match="controller.name must be one of"):
         registry.kind("pid")
 
 
@@ -58,7 +58,7 @@ def test_a_kind_registered_in_a_test_is_known_everywhere_while_registered():
         assert "half-gain-rlc" in registry.learning_kinds()
         assert ControllerSettings(name="half-gain-rlc").name == "half-gain-rlc"
     assert "half-gain-rlc" not in registry.names()
-    with pytest.raises(ParameterError, match="controller name must be one of"):
+    with pytest.raises(ParameterError, match="controller.name must be one of"):
         ControllerSettings(name="half-gain-rlc")
 
 

@@ -13,7 +13,7 @@ from hdtorque.sim import Reference
 
 
 @pytest.mark.parametrize("kw,msg", [
-    ({"name": "pid"}, "controller name must be one of"),
+    ({"name": "pid"}, "controller.name must be one of"),
     ({"wc": -1.0}, "wc must be > 0 rad/s, got -1.0"),
     ({"dt": 0.0}, "dt must be > 0 s, got 0.0"),
     ({"method": "euler"}, "method must be one of"),

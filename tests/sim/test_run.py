@@ -83,7 +83,9 @@ def test_bench_driven_by_step_equals_the_simulator_bit_for_bit(dob_rlc):
 
 
 def test_a_run_in_chunks_with_a_time_limit_equals_one_run(dob_rlc, traced, monkeypatch):
-    monkeypatch.setattr(importlib.import_module("hdtorque.sim.run"), "_TIMED_CHUNK", 333)
+    run_module = importlib.import_module("hdtorque.sim.run")
+    monkeypatch.setattr(run_module, "_FIRST_TIMED_CHUNK", 333)
+    monkeypatch.setattr(run_module, "_MAX_TIMED_CHUNK", 333)
     chunked = simulate(PhysicalActuator(), dob_rlc, Reference.quasi_constant(), revolutions=5,
                        time_limit_s=1e6)
     assert traced.samples > 10 * 333
@@ -91,6 +93,26 @@ def test_a_run_in_chunks_with_a_time_limit_equals_one_run(dob_rlc, traced, monke
     assert np.array_equal(chunked.weights, traced.weights)
     assert chunked.revolutions == traced.revolutions
     assert chunked.samples == traced.samples
+
+
+def test_a_slow_run_shorter_than_a_chunk_of_the_default_still_stops():
+    # RK4 at 64 sub-steps: about 15 us per sample, so 12 revolutions (9544 samples) take
+    # about 0.14 s, in what used to be one chunk of 32768 samples that no clock read
+    design = design_controller(ControllerSettings(name="imc"))
+    slow = PhysicalActuator(ActuatorParams(integrator="rk4", substeps=64))
+    simulate(slow, design, Reference.quasi_constant(), revolutions=1, trace=False)  # compile
+    with pytest.raises(SimulationTimeout, match=r"time_limit_s = 0\.01 s reached at sample"):
+        simulate(slow, design, Reference.quasi_constant(), revolutions=12, trace=False,
+                 time_limit_s=0.01)
+
+
+def test_the_chunks_follow_the_pace():
+    run_module = importlib.import_module("hdtorque.sim.run")
+    first, top = run_module._FIRST_TIMED_CHUNK, run_module._MAX_TIMED_CHUNK
+    assert run_module._next_chunk(0.001, 1024) == int(1024 * run_module._TIMED_CHUNK_S / 0.001)
+    assert run_module._next_chunk(1.0, 1024) == first  # slower than 10 ms: never below the first
+    assert run_module._next_chunk(1e-9, 1024) == top
+    assert run_module._next_chunk(0.0, 0) == first
 
 
 def test_a_run_longer_than_its_time_limit_stops():

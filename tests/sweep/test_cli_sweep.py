@@ -25,8 +25,10 @@ def run(capsys, *args):
     (["--scheduler", "tcp://127.0.0.1:9"], "cannot reach the scheduler at 'tcp://127.0.0.1:9'"),
     (["--workers", "0"], "--workers must be an integer >= 1, got 0"),
     (["--case-timeout", "0"], "--case-timeout must be a number of seconds > 0, got 0.0"),
-    (["-c", "pid"], "controller"),
+    (["-c", "pid"], "controller.name must be one of imc, "),
     (["--set", "plant.motor_inertia=-1"], "plant.motor_inertia must be > 0"),
+    (["--vary", "plant.ke_scale=1:2:2", "--set", "plant.ke_scale=2"],
+     "plant.ke_scale is both swept and set (--set)"),
 ])
 def test_bad_input_is_one_line(capsys, tmp_path, args, needle):
     code, out, err = run(capsys, "sweep", "quasi-constant", "--out", str(tmp_path / "s"), *args)
@@ -35,6 +37,9 @@ def test_bad_input_is_one_line(capsys, tmp_path, args, needle):
     assert len(lines) == 1 and lines[0].startswith("hdtorque: error: "), err
     assert needle in lines[0]
     assert out == ""
+    # a sweep that never started leaves no sweep of its own in --out (another may run there)
+    assert not (tmp_path / "s" / "sweep.json").exists()
+    assert not (tmp_path / "s" / "results.parquet").exists()
 
 
 def test_json_summary_and_files(capsys, tmp_path, address):

@@ -31,10 +31,23 @@ def test_a_cell_is_the_median_of_its_converged_cases_and_marks_the_others():
     ix, cx = _cells(d[KX].to_numpy(float))
     iy, cy = _cells(d[KY].to_numpy(float))
     assert list(cx) == [0.9, 1.1] and list(cy) == [0.8, 1.2]
-    grid, bad = _median_grid(d, KX, KY, ix, iy, (2, 2))
+    grid, bad, empty = _median_grid(d, KX, KY, ix, iy, (2, 2))
     # rows are y, columns x; (x 0.9, y 1.2) lost its first case: median of -20 and -30
     np.testing.assert_allclose(grid, [[-20.0, -20.0], [-25.0, 20.0]])
     assert bad.tolist() == [[False, False], [True, False]]
+    assert not empty.any()
+
+
+def test_a_sampled_key_is_binned_a_grid_key_is_not():
+    rng = np.random.default_rng(0)
+    sampled = rng.uniform(0.9, 1.1, 100)
+    idx, centres = _cells(sampled, grid=False)
+    assert centres.size == 5 and idx.min() == 0 and idx.max() == 4  # sqrt(100 / 4) bins
+    idx, centres = _cells(sampled[:12], grid=False)  # 12 samples: 3 bins, not 12 categories
+    assert centres.size == 3
+    grid = np.repeat(np.linspace(0.8, 1.2, 25), 4)  # 25 grid values: a cell each
+    idx, centres = _cells(grid, grid=True)
+    assert centres.size == 25 and np.array_equal(centres[idx], grid)
 
 
 @pytest.mark.parametrize("controllers", ["dob-rlc", ["dob-rlc", "dob-rlc-pc"]])

@@ -23,7 +23,7 @@ def lookup(name: str):
     try:
         return KINDS[name]
     except KeyError:
-        raise ParameterError(f"controller name must be one of {', '.join(KINDS)}, "
+        raise ParameterError(f"controller.name must be one of {', '.join(KINDS)}, "
                              f"got {name!r}") from None
 
 

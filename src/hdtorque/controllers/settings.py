@@ -31,7 +31,7 @@ def _union_fields() -> list:
                                 "declare it once in a shared record (kinds/base.py)")
             fields.setdefault(f.name, f)
     out = [("name", str, param("dob-rlc", "-", "controller: " + ", ".join(registry.names()),
-                               OneOf(registry.names, "controller name")))]
+                               OneOf(registry.names, "controller.name")))]
     for f in fields.values():
         new = dataclasses.field(default=f.default, metadata=f.metadata)
         out.append((f.name, f.type, new))

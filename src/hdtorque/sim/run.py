@@ -73,9 +73,13 @@ __all__ = ["simulate", "controller_arrays", "prepare_compile"]
 N_ORDERS = 6
 #: First trace length tried when the run's length is not known in advance, samples.
 _TRACE_CHUNK = 1 << 16
-#: Samples per call of the compiled loop when the run has a wall-clock limit (the clock is
-#: read between two calls: about 10 ms of simulation).
-_TIMED_CHUNK = 1 << 15
+#: Wall time per call of the compiled loop when the run has a wall-clock limit, s: the clock
+#: is read between two calls, so the limit holds to about this. The first call runs
+#: ``_FIRST_TIMED_CHUNK`` samples; the next ones as many as its pace says fit (a plant with
+#: RK4 sub-steps costs several times the default's microsecond per sample).
+_TIMED_CHUNK_S = 0.01
+_FIRST_TIMED_CHUNK = 1 << 10
+_MAX_TIMED_CHUNK = 1 << 20
 #: Cold compilation of the first simulate on an empty cache, s, per specialization of the loop
 #: (``learn``, ``extras`` of :func:`~hdtorque.sim.core.run_loop`): in one process and in two
 #: (:mod:`hdtorque.sim.split_compile`). Measured as the whole first ``simulate
@@ -157,6 +161,14 @@ def prepare_compile(controller) -> bool:
         start_helper(controller_arrays(program), metrics_state(N_ORDERS),
                      np.empty((1, N_ROW_FIXED + N_ORDERS)), learn, extras)
     return pending(learn, extras)
+
+
+def _next_chunk(wall_s: float, samples: int) -> int:
+    """Samples for the next call of a run with a wall-clock limit: about
+    :data:`_TIMED_CHUNK_S` at the pace of the last call (``samples`` in ``wall_s``)."""
+    if samples <= 0 or wall_s <= 0.0:
+        return _FIRST_TIMED_CHUNK
+    return int(min(max(samples * _TIMED_CHUNK_S / wall_s, _FIRST_TIMED_CHUNK), _MAX_TIMED_CHUNK))
 
 
 def _signals(out) -> dict:
@@ -285,10 +297,11 @@ def simulate(plant, controller, reference: Reference | None = None, *,
             if time_limit_s is not None and deadline is None:
                 deadline = time.monotonic() + time_limit_s
             t0 = time.perf_counter()
-            chunk = n_max if deadline is None else _TIMED_CHUNK
+            chunk = n_max if deadline is None else _FIRST_TIMED_CHUNK
             while True:
+                k0, c0 = int(lp[L_K]), time.perf_counter()
                 n, n_upd, n_rows, div, status = run_loop(
-                    min(n_max, int(lp[L_K]) + chunk), dt, ctrl, parr, rp, stop, out, weights,
+                    min(n_max, k0 + chunk), dt, ctrl, parr, rp, stop, out, weights,
                     rows, macc, lp, learn, extras)
                 if lp[L_ENDED] > 0.5 or n >= n_max:
                     break
@@ -296,6 +309,7 @@ def simulate(plant, controller, reference: Reference | None = None, *,
                     raise SimulationTimeout(
                         f"simulation time_limit_s = {time_limit_s:g} s reached at sample {n} "
                         f"of at most {n_max} ({n * dt:.3g} s simulated)")
+                chunk = _next_chunk(time.perf_counter() - c0, int(lp[L_K]) - k0)
             wall = time.perf_counter() - t0
             if status == STATUS_DONE:
                 break

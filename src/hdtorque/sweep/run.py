@@ -146,6 +146,8 @@ def execute(spec: SweepSpec, *, workers=None, scheduler=None, out=None, progress
     if todo:
         with connect(workers=workers, scheduler=scheduler) as client, \
                 _progress(progress, len(todo), len(done)) as tick:
+            if store is not None:
+                store.claim()
             ran = run_chunks(client, spec, todo, on_rows, progress=tick)
     if store is not None:
         return store.read(), ran
@@ -214,5 +216,6 @@ def write_outputs(df, spec, out) -> dict:
                         title=f"{spec.scenario}: order-2 reduction against IMC")
     if len(spec.keys) == 2 and learners:
         plot_heatmap(df, spec.keys, learners, out / "heatmap.png",
-                     title=f"{spec.scenario}: order-2 reduction against IMC (dB)")
+                     title=f"{spec.scenario}: order-2 reduction against IMC (dB)",
+                     grid_keys={a.key for a in spec.grid})
     return summary

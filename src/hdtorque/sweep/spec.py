@@ -277,6 +277,11 @@ class SweepSpec:
         dup = sorted({k for k in keys if keys.count(k) > 1})
         if dup:
             raise ConfigError(f"a key may be swept once, got {', '.join(dup)} more than once")
+        fixed = {o.split("=", 1)[0].strip() for o in self.overrides}
+        both = sorted(k for k in dict.fromkeys(keys) if k in fixed)
+        if both:
+            raise ConfigError(f"{', '.join(both)} is both swept and set (--set): sweep it or "
+                              f"set it, not both")
         if self.cases_total > MAX_CASES:
             raise ConfigError(f"a sweep may have at most {MAX_CASES} cases, got "
                               f"{self.cases_total} ({self.n_grid} grid points x {self.n} samples)")

@@ -53,26 +53,32 @@ class ResultStore:
         if self.out.exists() and not self.out.is_dir():
             raise ConfigError(f"--out must be a folder, but {str(self.out)!r} is a file")
         self.parts = self.out / "results.parquet"
-        self.parts.mkdir(parents=True, exist_ok=True)
-        for stale in self.parts.glob(".*.tmp"):  # a part file a killed sweep left half-written
-            stale.unlink(missing_ok=True)
+        self.manifest = self.out / "sweep.json"
         self.spec = spec
         self.schema = schema(spec.keys)
-        manifest = self.out / "sweep.json"
-        ident = spec.identity()
-        if manifest.exists():
+        self.identity = spec.identity()
+        if self.manifest.exists():
             try:
-                old = json.loads(manifest.read_text())
+                old = json.loads(self.manifest.read_text())
             except (json.JSONDecodeError, UnicodeDecodeError):
-                raise ConfigError(f"{str(manifest)!r} is not a sweep manifest") from None
-            diff = sorted(k for k in set(old) | set(ident) if old.get(k) != ident.get(k))
+                raise ConfigError(f"{str(self.manifest)!r} is not a sweep manifest") from None
+            diff = sorted(k for k in set(old) | set(self.identity)
+                          if old.get(k) != self.identity.get(k))
             if diff:
                 raise ConfigError(f"--out {str(self.out)!r} holds another sweep (it differs in "
                                   f"{', '.join(diff)}); use a new --out folder")
-        else:
+
+    def claim(self) -> None:
+        """Make the folder this sweep's: its ``sweep.json`` (once), the part files' folder,
+        no half-written part file of a killed run. Called when the cases are about to run, so
+        that a sweep that never started (an unreachable scheduler) leaves the folder as it was."""
+        self.parts.mkdir(parents=True, exist_ok=True)
+        for stale in self.parts.glob(".*.tmp"):  # a part file a killed sweep left half-written
+            stale.unlink(missing_ok=True)
+        if not self.manifest.exists():
             tmp = self.out / f".sweep.json.{uuid.uuid4().hex}"
-            tmp.write_text(json.dumps(ident, indent=1))
-            os.replace(tmp, manifest)
+            tmp.write_text(json.dumps(self.identity, indent=1))
+            os.replace(tmp, self.manifest)
 
     def files(self) -> list[Path]:
         """The complete part files."""
