@@ -96,3 +96,26 @@ def test_kill_and_resume(tmp_path, address):
     assert len(rows) == 40 and not rows.duplicated(["case", "controller"]).any()
     assert sorted(rows["case"].unique()) == list(range(20))
     assert not list(parts_dir.glob(".*"))  # no temporary file left behind
+
+
+def test_an_interrupted_sweep_says_how_to_resume(tmp_path):
+    out = tmp_path / "int"
+    parts_dir = out / "results.parquet"
+    cmd = [str(BIN / "hdtorque"), "sweep", "constant-speed", "-c", "dob-rlc", "--n", "400",
+           "--sample", "plant.stiffness_scale=uniform:0.9:1.1", "--last", "1",
+           "--set", "scenario.revolutions=4", "--workers", "1", "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        _wait(lambda: any(parts_dir.glob("part-*.parquet")) or proc.poll() is not None, 300,
+              "a part file", poll=0.01)
+        proc.send_signal(signal.SIGINT)  # as Ctrl-C does
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 130, err
+    assert f"sweep interrupted; the finished chunks are in {parts_dir}: the same command " \
+           "resumes" in err
+    done = pd.read_parquet(parts_dir)
+    assert 0 < done["case"].nunique() < 400 and not done.duplicated(["case", "controller"]).any()

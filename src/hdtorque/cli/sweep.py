@@ -50,7 +50,12 @@ def sweep_command(
                      last=last, overrides=set_ or (), config=config,
                      case_timeout=case_timeout)
     output_dir(out)
-    df, _ = execute(spec, workers=workers, scheduler=scheduler, out=out, progress=True)
+    try:
+        df, _ = execute(spec, workers=workers, scheduler=scheduler, out=out, progress=True)
+    except KeyboardInterrupt:
+        typer.echo(f"hdtorque: sweep interrupted; the finished chunks are in "
+                   f"{out / 'results.parquet'}: the same command resumes", err=True)
+        raise
     summary = write_outputs(df, spec, out)
     if json_out:
         typer.echo(to_json(summary))
