@@ -96,6 +96,10 @@ def test_resume_runs_only_missing_cases(small, cluster):
     assert len(new) == 1 and pd.read_parquet(new[0])["case"].tolist() == [3, 3]
     pd.testing.assert_frame_equal(df3.iloc[:6], df)
     assert not df3.duplicated(["case", "controller"]).any()
+    # a smaller --n in that folder is its first cases: nothing runs, case 3 is not its own
+    df2 = run_sweep("quasi-constant", controllers="dob-rlc", sample=SAMPLE, n=2, seed=11,
+                    last=2, overrides=SHORT, scheduler=cluster.scheduler_address, out=out)
+    pd.testing.assert_frame_equal(df2, df.iloc[:4])
 
 
 def test_another_sweep_in_the_same_folder_is_refused(small, cluster):

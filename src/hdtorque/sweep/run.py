@@ -149,8 +149,9 @@ def execute(spec: SweepSpec, *, workers=None, scheduler=None, out=None, progress
             if store is not None:
                 store.claim()
             ran = run_chunks(client, spec, todo, on_rows, progress=tick)
-    if store is not None:
-        return store.read(), ran
+    if store is not None:  # (a folder of a larger --n holds more: this sweep is its first cases)
+        df = store.read()
+        return df[df["case"] < spec.cases_total].reset_index(drop=True), ran
     import pyarrow as pa
 
     table = pa.Table.from_pylist(rows_mem, schema=schema(spec.keys))
