@@ -31,7 +31,7 @@ def test_a_cell_is_the_median_of_its_converged_cases_and_marks_the_others():
     ix, cx = _cells(d[KX].to_numpy(float))
     iy, cy = _cells(d[KY].to_numpy(float))
     assert list(cx) == [0.9, 1.1] and list(cy) == [0.8, 1.2]
-    grid, bad, empty = _median_grid(d, KX, KY, ix, iy, (2, 2))
+    grid, bad, empty = _median_grid(d, ix, iy, (2, 2))
     # rows are y, columns x; (x 0.9, y 1.2) lost its first case: median of -20 and -30
     np.testing.assert_allclose(grid, [[-20.0, -20.0], [-25.0, 20.0]])
     assert bad.tolist() == [[False, False], [True, False]]

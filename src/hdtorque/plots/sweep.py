@@ -68,7 +68,7 @@ def _cells(x: np.ndarray, bins: int = 10, *, grid: bool | None = None):
     return idx, 0.5 * (edges[1:] + edges[:-1])
 
 
-def _median_grid(d, kx, ky, cx_idx, cy_idx, shape):
+def _median_grid(d, cx_idx, cy_idx, shape):
     """Median ``reduction_db`` of the converged cases per cell, the cells where a case did
     not converge (or failed: an ``error`` row) and the cells with no case."""
     red = d["reduction_db"].to_numpy(float)
@@ -123,7 +123,7 @@ def plot_heatmap(df, keys, controllers, path: str | Path, *, title: str = "",
     panels = []
     for name in controllers:
         sel = (df["controller"] == name).to_numpy()
-        panels.append(_median_grid(df[sel], kx, ky, ix[sel], iy[sel], (cy.size, cx.size)))
+        panels.append(_median_grid(df[sel], ix[sel], iy[sel], (cy.size, cx.size)))
     finite = np.concatenate([g[np.isfinite(g)] for g, _, _ in panels] + [np.zeros(1)])
     span = max(float(np.max(np.abs(finite))), 1.0)
     norm = TwoSlopeNorm(vcenter=0.0, vmin=-span, vmax=span)
