@@ -62,6 +62,30 @@ def _pointer(context, builder, arrtype, arr, off, vec=_VEC):
     return builder.bitcast(ptr, vec.as_pointer())
 
 
+_LANES = {2: (_PAIR, "a pair (UniTuple(float64, 2))"), 4: (_VEC4, "a UniTuple(float64, 4)")}
+
+
+def _check_lanes(n, *args):
+    """The tuple type of ``n`` (2 or 4) float64; a TypingError for an argument of another."""
+    tup, name = _LANES[n]
+    for a in args:
+        if a != tup:
+            raise TypingError(f"{name} is needed, got {a}")
+    return tup
+
+
+def _lanewise(a, b, op, n=2):
+    """The signature and code of the builder's ``op`` (``fmul``, ...) lane by lane on two
+    tuples of ``n`` (2 or 4) float64."""
+    tup = _check_lanes(n, a, b)
+
+    def codegen(context, builder, sig, args):
+        r = getattr(builder, op)(_to_vector(builder, args[0], n), _to_vector(builder, args[1], n))
+        return _to_tuple(context, builder, r, n)
+
+    return tup(tup, tup), codegen
+
+
 def _check_array(arr):
     if not (isinstance(arr, types.Array) and arr.dtype == types.float64 and arr.layout == "C"):
         raise TypingError(f"a C-contiguous float64 array is needed, got {arr}")
@@ -108,12 +132,7 @@ def mul_add4(typingctx, acc, arr, off, s):
 @intrinsic
 def add4(typingctx, a, b):
     """``a[i] + b[i]`` for i = 0..3."""
-
-    def codegen(context, builder, sig, args):
-        r = builder.fadd(_to_vector(builder, args[0]), _to_vector(builder, args[1]))
-        return _to_tuple(context, builder, r)
-
-    return _VEC4(_VEC4, _VEC4), codegen
+    return _lanewise(a, b, "fadd", 4)
 
 
 @intrinsic
@@ -129,21 +148,6 @@ def store4(typingctx, arr, off, vec):
     return types.none(arr, types.intp, _VEC4), codegen
 
 
-def _check_pairs(*args):
-    for a in args:
-        if a != _PAIR:
-            raise TypingError(f"a pair (UniTuple(float64, 2)) is needed, got {a}")
-
-
-def _lanewise(a, b, op):
-    """The signature and code of the builder's ``op`` (``fmul``, ...) on two pairs."""
-    _check_pairs(a, b)
-
-    def codegen(context, builder, sig, args):
-        r = getattr(builder, op)(_to_vector(builder, args[0], 2), _to_vector(builder, args[1], 2))
-        return _to_tuple(context, builder, r, 2)
-
-    return _PAIR(_PAIR, _PAIR), codegen
 
 
 @intrinsic
@@ -179,7 +183,7 @@ def sub2(typingctx, a, b):
 @intrinsic
 def swap2(typingctx, a):
     """``(a[1], a[0])``."""
-    _check_pairs(a)
+    _check_lanes(2, a)
 
     def codegen(context, builder, sig, args):
         v = _to_vector(builder, args[0], 2)
