@@ -299,17 +299,18 @@ def simulate(plant, controller, reference: Reference | None = None, *,
             t0 = time.perf_counter()
             chunk = n_max if deadline is None else _FIRST_TIMED_CHUNK
             while True:
-                k0, c0 = int(lp[L_K]), time.perf_counter()
+                k0, c0 = int(lp[L_K]), time.monotonic()
                 n, n_upd, n_rows, div, status = run_loop(
                     min(n_max, k0 + chunk), dt, ctrl, parr, rp, stop, out, weights,
                     rows, macc, lp, learn, extras)
                 if lp[L_ENDED] > 0.5 or n >= n_max:
                     break
-                if time.monotonic() > deadline:
+                now = time.monotonic()
+                if now > deadline:
                     raise SimulationTimeout(
                         f"simulation time_limit_s = {time_limit_s:g} s reached at sample {n} "
                         f"of at most {n_max} ({n * dt:.3g} s simulated)")
-                chunk = _next_chunk(time.perf_counter() - c0, int(lp[L_K]) - k0)
+                chunk = _next_chunk(now - c0, int(lp[L_K]) - k0)
             wall = time.perf_counter() - t0
             if status == STATUS_DONE:
                 break

@@ -277,8 +277,7 @@ class SweepSpec:
         dup = sorted({k for k in keys if keys.count(k) > 1})
         if dup:
             raise ConfigError(f"a key may be swept once, got {', '.join(dup)} more than once")
-        fixed = {o.split("=", 1)[0].strip() for o in self.overrides}
-        both = sorted(k for k in dict.fromkeys(keys) if k in fixed)
+        both = sorted(k for k in dict.fromkeys(keys) if k in self._set_keys)
         if both:
             raise ConfigError(f"{', '.join(both)} is both swept and set (--set): sweep it or "
                               f"set it, not both")
@@ -317,6 +316,13 @@ class SweepSpec:
         return self._seed_free
 
     @property
+    def _set_keys(self) -> set:
+        """The ``section.key`` of each ``--set`` item."""
+        from ..config import parse_override
+
+        return {f"{section}.{key}" for section, key, _ in map(parse_override, self.overrides)}
+
+    @property
     def config_text(self) -> str:
         """The ``--config`` file's text as read when the sweep was made (shipped to workers)."""
         return self._config_text
@@ -324,8 +330,7 @@ class SweepSpec:
     def _seed_is_free(self, text: str) -> bool:
         import tomllib
 
-        if "plant.seed" in self.keys or any(
-                o.split("=", 1)[0].strip() == "plant.seed" for o in self.overrides):
+        if "plant.seed" in self.keys or "plant.seed" in self._set_keys:
             return False
         return not (text and "seed" in tomllib.loads(text).get("plant", {}))
 

@@ -14,6 +14,7 @@ import os
 import uuid
 from pathlib import Path
 
+from .._atomic import atomic_write
 from ..errors import ConfigError
 from .case import ROW_FIELDS
 from .spec import key_type
@@ -76,9 +77,7 @@ class ResultStore:
         for stale in self.parts.glob(".*.tmp"):  # a part file a killed sweep left half-written
             stale.unlink(missing_ok=True)
         if not self.manifest.exists():
-            tmp = self.out / f".sweep.json.{uuid.uuid4().hex}"
-            tmp.write_text(json.dumps(self.identity, indent=1))
-            os.replace(tmp, self.manifest)
+            atomic_write(self.manifest, json.dumps(self.identity, indent=1))
 
     def files(self) -> list[Path]:
         """The complete part files."""
